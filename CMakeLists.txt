@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.20)
+project(efgsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the physics tests and the studies are numerically heavy.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EFGSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EFGSIM_WERROR "Treat compiler warnings as errors" OFF)
+option(EFGSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(EFGSIM_BUILD_TOOLS "Build the efgsim command and study tools" ${PROJECT_IS_TOP_LEVEL})
+
+add_library(efgsim_warnings INTERFACE)
+target_compile_options(efgsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                 -Wno-sign-conversion)
+if(EFGSIM_WERROR)
+  target_compile_options(efgsim_warnings INTERFACE -Werror)
+endif()
+
+if(EFGSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(engine)
+
+if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS)
+  find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(tools/scene)
+endif()
+
+if(EFGSIM_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+  find_package(fmt REQUIRED)
+  add_subdirectory(tools)
+endif()
+
+if(EFGSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,17 @@
+# The simulation engine: Eigen and the standard library only. It knows no file format and
+# nothing of rendering.
+add_library(efgsim_engine STATIC
+  beam.cpp
+  fem_shape.cpp
+  loads.cpp
+  mls_shape.cpp
+  model.cpp
+  modified_shape.cpp
+  quadrature.cpp
+  reissner_beam.cpp
+  shape_table.cpp
+  static_solver.cpp
+  strain_energy.cpp
+)
+target_include_directories(efgsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(efgsim_engine PUBLIC Eigen3::Eigen PRIVATE efgsim_warnings)

@@ -1,0 +1,44 @@
+#pragma once
+// One discretised beam of a Model: geometry, section, its shape provider and the tables of N,
+// N' at its Gauss points. Parameters are numbered (u, v, psi) per node from `offset`.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "engine/model_spec.hpp"
+#include "engine/shape_provider.hpp"
+#include "engine/shape_table.hpp"
+
+namespace efgsim {
+
+struct Beam {
+  std::string name;
+  Eigen::Vector2d start;  // undeformed start point [length]
+  double length = 0.0;    // undeformed length L [length]
+  double phi0 = 0.0;      // initial angle of the axis to the X axis [rad]
+  Section section;
+  double rhoA = 0.0;      // [mass/length]
+  double rhoI = 0.0;      // [mass length]
+  BoundaryMethod boundary = BoundaryMethod::Modified;
+  double penalty = 0.0;   // penalty factor alpha [force/length], penalty method only
+  std::shared_ptr<const ShapeProvider> shape;
+  std::shared_ptr<const ShapeTable> membrane;  // axial and shear terms of Eq. 39
+  std::shared_ptr<const ShapeTable> bending;   // bending term of Eq. 39, loads
+  int offset = 0;         // index of this beam's first parameter in the full vector
+
+  int nodes() const { return shape->nodeCount(); }
+  int params() const { return 3 * nodes(); }
+  // Undeformed position of material coordinate x [length].
+  Eigen::Vector2d reference(double x) const {
+    return start + x * Eigen::Vector2d(std::cos(phi0), std::sin(phi0));
+  }
+};
+
+// Builds a beam from its description; throws ModelError naming the key at fault.
+// physicalPoints: interior material coordinates that need physical values (supports, joints).
+Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints);
+
+// Field values (u, v, psi) of a beam at material coordinate x, from its parameters.
+Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full, double x);
+
+}  // namespace efgsim

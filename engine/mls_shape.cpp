@@ -1,0 +1,110 @@
+#include "engine/mls_shape.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "engine/weight.hpp"
+
+namespace efgsim {
+namespace {
+
+// Number of nodes with |x - x_i| < r (strictly inside the support).
+std::size_t countInside(const std::vector<double>& nodes, double x, double r) {
+  std::size_t count = 0;
+  auto it = std::upper_bound(nodes.begin(), nodes.end(), x - r);
+  for (; it != nodes.end() && *it < x + r; ++it)
+    if (std::abs(x - *it) < r) ++count;
+  return count;
+}
+
+}  // namespace
+
+MlsShape::MlsShape(std::vector<double> nodes, double r) : nodes_(std::move(nodes)), r_(r) {
+  if (nodes_.size() < 2) throw std::invalid_argument("MLS needs at least 2 nodes");
+  for (std::size_t i = 1; i < nodes_.size(); ++i)
+    if (!(nodes_[i] > nodes_[i - 1]))
+      throw std::invalid_argument("MLS nodes must be strictly increasing");
+  if (!(r_ > 0.0) || !std::isfinite(r_))
+    throw std::invalid_argument("MLS support radius must be positive and finite");
+  if (auto x = singularPoint(nodes_, r_))
+    throw std::invalid_argument("MLS moment matrix A(x) is singular at x = " + std::to_string(*x));
+  // Largest number of nodes inside an open interval of length 2r (two pointers).
+  std::size_t lo = 0;
+  for (std::size_t hi = 0; hi < nodes_.size(); ++hi) {
+    while (nodes_[hi] - nodes_[lo] >= 2.0 * r_) ++lo;
+    maxSupport_ = std::max(maxSupport_, hi - lo + 1);
+  }
+}
+
+std::vector<double> MlsShape::regularNodes(int count, double length) {
+  std::vector<double> x(count);
+  for (int i = 0; i < count; ++i) x[i] = length * i / (count - 1);
+  if (count > 0) x.back() = length;
+  return x;
+}
+
+std::optional<double> MlsShape::singularPoint(const std::vector<double>& nodes, double r) {
+  if (nodes.size() < 2) return nodes.empty() ? std::nullopt : std::optional<double>(nodes[0]);
+  // The count of nodes inside the support is piecewise constant in x, changing only at
+  // x_i +- r. Checking every breakpoint and the midpoint of every piece is exhaustive.
+  const double a = nodes.front(), b = nodes.back();
+  std::vector<double> pts{a, b};
+  for (double xi : nodes) {
+    pts.push_back(xi);
+    if (xi - r > a && xi - r < b) pts.push_back(xi - r);
+    if (xi + r > a && xi + r < b) pts.push_back(xi + r);
+  }
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (countInside(nodes, pts[k], r) < 2) return pts[k];
+    if (k + 1 < pts.size()) {
+      const double mid = 0.5 * (pts[k] + pts[k + 1]);
+      if (countInside(nodes, mid, r) < 2) return mid;
+    }
+  }
+  return std::nullopt;
+}
+
+// Eq. 6-11 with the basis centred and scaled at the evaluation point, p(y) = [1, (y - x)/r]:
+// the linear basis spans the same space for any centre, so N is unchanged, and A stays
+// well-conditioned. With gamma = A^-1 p (so N_i = w_i gamma . p_i), the exact derivative is
+// gamma' = A^-1 (p' - A' gamma), i.e. (A^-1)' = -A^-1 A' A^-1, and
+// N_i' = w_i' gamma . p_i + w_i gamma' . p_i.
+void MlsShape::evaluate(double x, ShapeEval& out) const {
+  out.clear();
+  const auto first = std::upper_bound(nodes_.begin(), nodes_.end(), x - r_);
+  double a00 = 0, a01 = 0, a11 = 0, d00 = 0, d01 = 0, d11 = 0;  // A and A' (symmetric)
+  for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
+    const WeightValue w = quarticWeight(x, *it, r_);
+    const double s = (*it - x) / r_;
+    a00 += w.w;
+    a01 += w.w * s;
+    a11 += w.w * s * s;
+    d00 += w.dwdx;
+    d01 += w.dwdx * s;
+    d11 += w.dwdx * s * s;
+  }
+  const double det = a00 * a11 - a01 * a01;
+  assert(det > 0.0 && "A(x) singular: MlsShape validated the support radius");
+  // gamma = A^-1 [1, 0]
+  const double g0 = a11 / det, g1 = -a01 / det;
+  // rhs = p' - A' gamma with p' = [0, 1/r]
+  const double r0 = -(d00 * g0 + d01 * g1);
+  const double r1 = 1.0 / r_ - (d01 * g0 + d11 * g1);
+  const double h0 = (a11 * r0 - a01 * r1) / det;
+  const double h1 = (-a01 * r0 + a00 * r1) / det;
+  for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
+    const WeightValue w = quarticWeight(x, *it, r_);
+    if (w.w == 0.0 && w.dwdx == 0.0) continue;
+    const double s = (*it - x) / r_;
+    const double gp = g0 + g1 * s;
+    const double hp = h0 + h1 * s;
+    out.push(static_cast<int>(it - nodes_.begin()), w.w * gp, w.dwdx * gp + w.w * hp);
+  }
+}
+
+}  // namespace efgsim

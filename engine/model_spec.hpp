@@ -1,0 +1,89 @@
+#pragma once
+// A plain description of what to model, filled by a scene loader (or by hand in a test) and
+// turned into a Model once. Units are consistent but free: the scene chooses them.
+#include <Eigen/Core>
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/reissner_beam.hpp"
+
+namespace efgsim {
+
+enum class SolverKind { Static, Dynamic };
+enum class ShapeMethod { Efg, Fem };
+// How essential boundary conditions are imposed (paper Sec. 6.1 compares the three for EFG).
+enum class BoundaryMethod {
+  Modified,  // modified shape function N*: fix the physical value as in FEM (Sec. 3)
+  Penalty,   // plain N, penalty factor alpha times the squared constraint
+  Lagrange,  // plain N, Lagrange multipliers
+};
+
+struct DiscretizationSpec {
+  ShapeMethod method = ShapeMethod::Efg;
+  std::vector<double> nodes;   // material coordinates of the nodes, 0 .. L [length]
+  std::vector<double> cells;   // background cell boundaries, 0 .. L [length] (FEM: the nodes)
+  double support = 0.0;        // EFG support radius r [length]
+  int gauss = 3;               // Gauss points per cell for bending and mass
+  int reducedGauss = 0;        // Gauss points per cell for axial and shear terms; 0: default
+                               // (1 for FEM as Simo and Vu-Quoc, `gauss` for EFG)
+  BoundaryMethod boundary = BoundaryMethod::Modified;
+  double penalty = 0.0;        // penalty factor alpha [force/length]; 0: scale-aware default
+};
+
+struct BeamSpec {
+  std::string name;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();  // undeformed start point [length]
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();    // undeformed end point [length]
+  Section section;
+  double rhoA = 0.0;  // mass per unit length A_rho (Eq. 40) [mass/length]
+  double rhoI = 0.0;  // rotary inertia per unit length I_rho (Eq. 40) [mass length]
+  DiscretizationSpec disc;
+};
+
+// A support fixes some of u, v, psi of a beam at a material coordinate (usually an end).
+struct SupportSpec {
+  int beam = 0;
+  double at = 0.0;                         // material coordinate [length]
+  std::array<bool, 3> fix{false, false, false};  // u, v, psi
+  std::string key;                         // scene key path, for error messages
+};
+
+// External dead loads in the global frame.
+struct LoadSpec {
+  enum class Kind { Point, Distributed } kind = Kind::Point;
+  int beam = 0;
+  double at = 0.0;                                   // point loads: material coordinate [length]
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();   // point force [force]
+  double moment = 0.0;                               // point moment, counter-clockwise [force length]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();       // distributed force [force/length]
+  double m = 0.0;                                    // distributed moment [force]
+  std::string key;
+};
+
+struct SolverSpec {
+  SolverKind kind = SolverKind::Static;
+  bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
+  int loadSteps = 10;       // static nonlinear: equal load increments
+  int maxIterations = 30;   // Newton iterations per load step
+  double tolerance = 1e-9;  // relative residual for Newton convergence
+  double dt = 1e-3;         // dynamic: time step [time]
+  double tEnd = 1.0;        // dynamic: end time [time]
+};
+
+struct ModelSpec {
+  std::vector<BeamSpec> beams;
+  std::vector<SupportSpec> supports;
+  std::vector<LoadSpec> loads;
+  SolverSpec solver;
+};
+
+// A description that cannot be modelled; `key` is the scene key path at fault
+// (e.g. "beam.cantilever.discretization.support") so that a loader can say where it is.
+struct ModelError : std::runtime_error {
+  ModelError(std::string k, const std::string& what) : std::runtime_error(what), key(std::move(k)) {}
+  std::string key;
+};
+
+}  // namespace efgsim

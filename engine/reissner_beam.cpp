@@ -1,0 +1,100 @@
+#include "engine/reissner_beam.hpp"
+
+#include <cmath>
+
+namespace efgsim {
+
+Strains reissnerStrains(double phi0, const LocalVars& a) {
+  const double p = std::cos(phi0) + a[0], q = std::sin(phi0) + a[1];
+  const double th = phi0 + a[2];
+  const double c = std::cos(th), s = std::sin(th);
+  return {p * c + q * s - 1.0, q * c - p * s, a[3]};
+}
+
+PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a, bool linear) {
+  const LocalVars at = linear ? LocalVars::Zero() : a;
+  const double p = std::cos(phi0) + at[0], q = std::sin(phi0) + at[1];
+  const double th = phi0 + at[2];
+  const double c = std::cos(th), s = std::sin(th);
+  const double eps = p * c + q * s - 1.0;
+  const double gam = q * c - p * s;
+  // First derivatives of the strains with respect to a.
+  const Eigen::Vector4d de(c, s, gam, 0.0);
+  const Eigen::Vector4d dg(-s, c, -(1.0 + eps), 0.0);
+  // Second derivatives: only the (u', psi), (v', psi), (psi, psi) entries are nonzero.
+  Eigen::Matrix4d d2e = Eigen::Matrix4d::Zero(), d2g = Eigen::Matrix4d::Zero();
+  d2e(0, 2) = d2e(2, 0) = -s;
+  d2e(1, 2) = d2e(2, 1) = c;
+  d2e(2, 2) = -(1.0 + eps);
+  d2g(0, 2) = d2g(2, 0) = -c;
+  d2g(1, 2) = d2g(2, 1) = -s;
+  d2g(2, 2) = -gam;
+  PointResponse r;
+  r.H = sec.EA * (de * de.transpose() + eps * d2e) + sec.GA * (dg * dg.transpose() + gam * d2g);
+  r.H(3, 3) += sec.EI;
+  if (linear) {
+    r.g = r.H * a;
+    r.W = 0.5 * a.dot(r.g);
+  } else {
+    const double kap = a[3];
+    r.g = sec.EA * eps * de + sec.GA * gam * dg;
+    r.g[3] += sec.EI * kap;
+    r.W = 0.5 * (sec.EA * eps * eps + sec.GA * gam * gam + sec.EI * kap * kap);
+  }
+  return r;
+}
+
+double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
+                       const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
+                       double* f, const MatrixSink* K) {
+  double energy = 0.0;
+  for (int g = 0; g < t.points(); ++g) {
+    const int b = t.start[g], e = t.start[g + 1];
+    // a = B d: u' = sum N_i' u_i, v' = sum N_i' v_i, psi = sum N_i psi_i, psi' = sum N_i' psi_i.
+    LocalVars a = LocalVars::Zero();
+    for (int k = b; k < e; ++k) {
+      const int i = t.index[k];
+      a[0] += t.dN[k] * d[3 * i];
+      a[1] += t.dN[k] * d[3 * i + 1];
+      a[2] += t.N[k] * d[3 * i + 2];
+      a[3] += t.dN[k] * d[3 * i + 2];
+    }
+    const PointResponse r = reissnerPoint(sec, phi0, a, linear);
+    const double w = t.weight[g];
+    energy += w * r.W;
+    if (f) {  // f_int = integral of B^T g
+      double* fv = f;
+      for (int k = b; k < e; ++k) {
+        const int i = t.index[k];
+        fv[3 * i] += w * t.dN[k] * r.g[0];
+        fv[3 * i + 1] += w * t.dN[k] * r.g[1];
+        fv[3 * i + 2] += w * (t.N[k] * r.g[2] + t.dN[k] * r.g[3]);
+      }
+    }
+    if (K) {  // K = integral of B^T H B, node block (i, j) = b_i H b_j^T
+      for (int k = b; k < e; ++k) {
+        const double Ni = t.N[k], dNi = t.dN[k];
+        // rows of b_i H: (dN_i H_0., dN_i H_1., N_i H_2. + dN_i H_3.)
+        Eigen::Matrix<double, 3, 4> bH;
+        bH.row(0) = dNi * r.H.row(0);
+        bH.row(1) = dNi * r.H.row(1);
+        bH.row(2) = Ni * r.H.row(2) + dNi * r.H.row(3);
+        for (int l = b; l < e; ++l) {
+          const double Nj = t.N[l], dNj = t.dN[l];
+          const int ri = 3 * t.index[k], cj = 3 * t.index[l];
+          for (int row = 0; row < 3; ++row) {
+            const double ku = w * bH(row, 0) * dNj;
+            const double kv = w * bH(row, 1) * dNj;
+            const double kp = w * (bH(row, 2) * Nj + bH(row, 3) * dNj);
+            if (ku != 0.0) (*K)(ri + row, cj, ku);
+            if (kv != 0.0) (*K)(ri + row, cj + 1, kv);
+            if (kp != 0.0) (*K)(ri + row, cj + 2, kp);
+          }
+        }
+      }
+    }
+  }
+  return energy;
+}
+
+}  // namespace efgsim

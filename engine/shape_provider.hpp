@@ -1,0 +1,54 @@
+#pragma once
+// The interface between a beam and its interpolation: N(x) and N'(x) at a material coordinate.
+// EFG (plain MLS), modified EFG and FEM all implement it; the beam model never asks which.
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace efgsim {
+
+// Sparse values of all shape functions at one point: only nodes whose function is nonzero.
+// Indices are ascending and unique. The vectors keep their capacity between evaluations, so a
+// caller that reserves maxSupport() once evaluates without allocating.
+struct ShapeEval {
+  std::vector<int> index;   // node indices
+  std::vector<double> N;    // N_i(x) [-]
+  std::vector<double> dN;   // dN_i/dx [1/length]
+
+  void clear() {
+    index.clear();
+    N.clear();
+    dN.clear();
+  }
+  void reserve(std::size_t n) {
+    index.reserve(n);
+    N.reserve(n);
+    dN.reserve(n);
+  }
+  void push(int i, double n, double dn) {
+    index.push_back(i);
+    N.push_back(n);
+    dN.push_back(dn);
+  }
+  std::size_t size() const { return index.size(); }
+};
+
+class ShapeProvider {
+public:
+  virtual ~ShapeProvider() = default;
+  // Number of nodal parameters (the length of the vector N(x)).
+  virtual int nodeCount() const = 0;
+  // Material coordinate of node i [length].
+  virtual double nodePosition(int i) const = 0;
+  // The material coordinate at which parameter i is the physical value of the field, if it is
+  // one (FEM nodes; the points a modified shape function was built for), else nullopt.
+  virtual std::optional<double> physicalPoint(int i) const = 0;
+  // Upper bound on the number of nonzero functions at any point.
+  virtual std::size_t maxSupport() const = 0;
+  // Values and first derivatives of all nonzero shape functions at x in [0, L].
+  virtual void evaluate(double x, ShapeEval& out) const = 0;
+  // Short name for reports: "efg", "efg-modified", "fem".
+  virtual const char* kind() const = 0;
+};
+
+}  // namespace efgsim

@@ -1,0 +1,140 @@
+#include "engine/static_solver.hpp"
+
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <sstream>
+
+#include "engine/loads.hpp"
+#include "engine/strain_energy.hpp"
+
+namespace efgsim {
+namespace {
+
+// Unknowns z = [free parameters; Lagrange multipliers]. Residual and Jacobian of
+//   P^T (f_int(d) + sum_pen alpha g g^T d + G^T mu - lambda f_ext) = 0,   G d = 0.
+struct System {
+  const Model& m;
+  Eigen::VectorXd fext;
+  int nFree, nLag;
+
+  void residual(const Eigen::VectorXd& d, const Eigen::VectorXd& mu, double lambda,
+                Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) const {
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(m.fullSize);
+    std::vector<Eigen::Triplet<double>> trip;
+    strainEnergy(m, d, m.solver.linear, &f, J ? &trip : nullptr);
+    f -= lambda * fext;
+    std::vector<Eigen::Triplet<double>> out;
+    r = Eigen::VectorXd::Zero(nFree + nLag);
+    int lag = 0;
+    for (const ConstraintRow& c : m.constraints) {
+      double g = 0.0;
+      for (auto [i, v] : c.coeffs) g += v * d[i];
+      if (c.method == BoundaryMethod::Penalty) {
+        for (auto [i, v] : c.coeffs) {
+          f[i] += c.penalty * v * g;
+          if (J)
+            for (auto [j, w] : c.coeffs) trip.emplace_back(i, j, c.penalty * v * w);
+        }
+      } else {
+        const int row = nFree + lag;
+        for (auto [i, v] : c.coeffs) {
+          f[i] += v * mu[lag];
+          const int fi = m.freeIndex[i];
+          if (fi < 0) continue;
+          if (J) {
+            out.emplace_back(fi, row, v);
+            out.emplace_back(row, fi, v);
+          }
+        }
+        r[row] = g;
+        ++lag;
+      }
+    }
+    for (int i = 0; i < m.fullSize; ++i)
+      if (m.freeIndex[i] >= 0) r[m.freeIndex[i]] = f[i];
+    if (J) {
+      for (const auto& t : trip) {
+        const int a = m.freeIndex[t.row()], b = m.freeIndex[t.col()];
+        if (a >= 0 && b >= 0) out.emplace_back(a, b, t.value());
+      }
+      J->resize(nFree + nLag, nFree + nLag);
+      J->setFromTriplets(out.begin(), out.end());
+    }
+  }
+};
+
+}  // namespace
+
+StaticResult solveStatic(const Model& model) {
+  StaticResult res;
+  System sys{model, externalLoad(model), model.freeSize, model.lagrangeCount()};
+  res.d = Eigen::VectorXd::Zero(model.fullSize);
+  res.multipliers = Eigen::VectorXd::Zero(sys.nLag);
+  const bool linear = model.solver.linear;
+  const int steps = linear ? 1 : std::max(1, model.solver.loadSteps);
+  const int maxIt = linear ? 3 : std::max(1, model.solver.maxIterations);
+  const double tol = model.solver.tolerance;
+  Eigen::VectorXd r, dz;
+  Eigen::SparseMatrix<double> J;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  for (int step = 1; step <= steps; ++step) {
+    const double lambda = static_cast<double>(step) / steps;
+    // Residual scale: the applied load, or the internal force scale if no load is applied.
+    Eigen::VectorXd fref(sys.nFree + sys.nLag);
+    {
+      Eigen::VectorXd fl = lambda * sys.fext;
+      fref.setZero();
+      for (int i = 0; i < model.fullSize; ++i)
+        if (model.freeIndex[i] >= 0) fref[model.freeIndex[i]] = fl[i];
+    }
+    const double ref = std::max(fref.norm(), 1e-300);
+    bool ok = false;
+    for (int it = 0; it < maxIt; ++it) {
+      sys.residual(res.d, res.multipliers, lambda, r, &J);
+      res.residual = r.norm() / ref;
+      if (res.residual <= tol) {
+        ok = true;
+        break;
+      }
+      if (it == 0 || !linear) lu.compute(J);
+      if (lu.info() != Eigen::Success) {
+        res.message = "the tangent stiffness is singular (is the structure supported?)";
+        return res;
+      }
+      dz = lu.solve(-r);
+      ++res.iterations;
+      double dmax = 0.0, dnorm = 0.0;
+      for (int i = 0; i < model.fullSize; ++i)
+        if (model.freeIndex[i] >= 0) {
+          res.d[i] += dz[model.freeIndex[i]];
+          dmax = std::max(dmax, std::abs(dz[model.freeIndex[i]]));
+          dnorm = std::max(dnorm, std::abs(res.d[i]));
+        }
+      for (int k = 0; k < sys.nLag; ++k) res.multipliers[k] += dz[sys.nFree + k];
+      if (!std::isfinite(dmax)) break;
+      // An increment at round-off level also counts as converged (penalty rows make the
+      // residual itself stall at alpha * eps * |d|).
+      if (dmax <= 1e-13 * std::max(dnorm, 1e-300)) {
+        sys.residual(res.d, res.multipliers, lambda, r, nullptr);
+        res.residual = r.norm() / ref;
+        ok = true;
+        break;
+      }
+    }
+    if (!ok) {
+      sys.residual(res.d, res.multipliers, lambda, r, nullptr);
+      res.residual = r.norm() / ref;
+      std::ostringstream s;
+      s << "Newton did not converge in load step " << step << " of " << steps
+        << " (load factor " << lambda << ") after " << maxIt
+        << " iterations; relative residual " << res.residual << " > tolerance " << tol;
+      res.message = s.str();
+      return res;
+    }
+    res.loadStepsDone = step;
+  }
+  res.converged = true;
+  return res;
+}
+
+}  // namespace efgsim

@@ -1,0 +1,3 @@
+add_executable(efgsim efgsim.cpp output_files.cpp static_report.cpp)
+target_link_libraries(efgsim PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                                     efgsim_warnings)

@@ -1,0 +1,140 @@
+// efgsim: simulate planar flexible beams with the element free Galerkin method.
+// Exit status: 0 done, 1 an output could not be written, 2 bad input (scene, --set, command
+// line), 3 the solver failed (no output is written).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "tools/output_files.hpp"
+#include "tools/scene/scene_loader.hpp"
+#include "tools/static_report.hpp"
+
+namespace {
+
+using namespace efgsim;
+namespace fs = std::filesystem;
+
+constexpr int kExitOutput = 1, kExitInput = 2, kExitSolver = 3;
+
+const char* methodName(ShapeMethod m, BoundaryMethod b) {
+  if (m == ShapeMethod::Fem) return "FEM, 2-node linear elements";
+  switch (b) {
+    case BoundaryMethod::Modified: return "EFG, modified shape function N* (physical end values)";
+    case BoundaryMethod::Penalty: return "EFG, plain MLS shape functions, penalty method";
+    case BoundaryMethod::Lagrange: return "EFG, plain MLS shape functions, Lagrange multipliers";
+  }
+  return "";
+}
+
+void printModel(const Scene& scene, const Model& model) {
+  fmt::print("scene {}{}\n", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")");
+  const auto& s = model.solver;
+  if (s.kind == SolverKind::Static)
+    fmt::print("solver: static, {}\n",
+               s.linear ? "linear (linearised Timoshenko beam)"
+                        : fmt::format("geometrically nonlinear, Newton, {} load steps",
+                                      s.loadSteps));
+  else
+    fmt::print("solver: dynamic, dt = {}, t_end = {}\n", s.dt, s.tEnd);
+  for (std::size_t i = 0; i < model.beams.size(); ++i) {
+    const Beam& b = model.beams[i];
+    const auto& d = scene.spec.beams[i].disc;
+    fmt::print("beam '{}': L = {:g}, phi0 = {:g} rad, EA = {:g}, GA = {:g}, EI = {:g}\n", b.name,
+               b.length, b.phi0, b.section.EA, b.section.GA, b.section.EI);
+    fmt::print("  {}\n", methodName(d.method, b.boundary));
+    fmt::print("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear\n",
+               b.nodes(), b.bending->points(), d.gauss, b.membrane->points());
+    if (d.method == ShapeMethod::Efg)
+      fmt::print("  support radius r = {:g} (r/L = {:g}), at most {} nodes per point\n", d.support,
+                 d.support / b.length, b.shape->maxSupport());
+    if (b.boundary == BoundaryMethod::Penalty) fmt::print("  penalty factor {:g}\n", b.penalty);
+    fmt::print("  {} parameters (u, v, psi per node)\n", b.params());
+  }
+  int fixed = 0;
+  for (int f : model.freeIndex) fixed += f < 0;
+  fmt::print("unknowns: {} free parameters ({} fixed by elimination), {} Lagrange multipliers, {} "
+             "penalty constraints\n",
+             model.freeSize, fixed, model.lagrangeCount(),
+             static_cast<int>(model.constraints.size()) - model.lagrangeCount());
+  fmt::print("loads: {}\n", model.loads.size());
+}
+
+int runStatic(const Scene& scene, const Model& model, const fs::path& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StaticResult r = solveStatic(model);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.converged) {
+    fmt::print(stderr, "efgsim: {}: static solve failed: {}\n", scene.file, r.message);
+    return kExitSolver;
+  }
+  StagedOutput files(out);
+  files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2) + "\n");
+  files.add("deformed.csv", deformedCsv(model, r.d));
+  files.commit();
+  for (const Beam& b : model.beams) {
+    const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
+    fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1],
+               tip[2]);
+  }
+  fmt::print("wrote {} and {} ({:.3f} s)\n", (out / "summary.json").string(),
+             (out / "deformed.csv").string(), wall);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "efgsim: planar flexible beams by the element free Galerkin method (EFG) with the modified "
+      "shape function, FEM for comparison.\nExit status: 0 done, 1 output not written, 2 bad "
+      "input, 3 solver failure."};
+  app.require_subcommand(1);
+  std::string scenePath;
+  std::vector<std::string> sets;
+  std::string outDir;
+
+  auto* run = app.add_subcommand("run", "Run a scene: static (summary.json, deformed.csv)");
+  run->add_option("scene", scenePath, "Scene file (TOML, see docs/scene-format.md)")->required();
+  run->add_option("--set", sets,
+                  "Override a scene value, PATH=VALUE; entries of [[beam]], [[support]], [[load]] "
+                  "by name or index, e.g. beam.cantilever.discretization.support=500")
+      ->take_all();
+  run->add_option("--out", outDir, "Output directory (default: out/<scene name>)");
+
+  auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
+  check->add_option("scene", scenePath, "Scene file (TOML)")->required();
+  check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitInput;
+  }
+  try {
+    const Scene scene = loadScene(scenePath, sets);
+    const Model model = buildModel(scene);
+    if (*check) {
+      printModel(scene, model);
+      fmt::print("ok\n");
+      return 0;
+    }
+    const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
+    if (model.solver.kind == SolverKind::Dynamic) {
+      fmt::print(stderr, "efgsim: {}: dynamic scenes are not supported by this build yet\n",
+                 scene.file);
+      return kExitInput;
+    }
+    prepareOutputDir(out);
+    return runStatic(scene, model, out);
+  } catch (const SceneError& e) {
+    fmt::print(stderr, "efgsim: {}\n", e.what());
+    return kExitInput;
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "efgsim: {}\n", e.what());
+    return kExitOutput;
+  }
+}

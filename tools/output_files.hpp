@@ -1,0 +1,35 @@
+#pragma once
+// Output files that are complete or absent: every file of a result is first written under a
+// temporary name in its directory and renamed only when all of them are complete.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace efgsim {
+
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Creates `dir` if needed and checks that files can be created in it.
+void prepareOutputDir(const std::filesystem::path& dir);
+
+class StagedOutput {
+public:
+  explicit StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  ~StagedOutput();  // removes temporaries that were not committed
+  StagedOutput(const StagedOutput&) = delete;
+  StagedOutput& operator=(const StagedOutput&) = delete;
+
+  // Writes `content` to a temporary file for `name`; throws OutputError on any failure.
+  void add(const std::string& name, const std::string& content);
+  // Renames all temporaries to their final names.
+  void commit();
+
+private:
+  std::filesystem::path dir_;
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // tmp, final
+};
+
+}  // namespace efgsim

@@ -1,0 +1,281 @@
+#include "tools/scene/scene_loader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "tools/scene/set_override.hpp"
+
+namespace efgsim {
+namespace {
+
+// Regular subdivision of [0, L] into `count` points.
+std::vector<double> regular(long long count, double L) {
+  std::vector<double> x(static_cast<std::size_t>(count));
+  for (long long i = 0; i < count; ++i) x[i] = L * static_cast<double>(i) / static_cast<double>(count - 1);
+  x.back() = L;
+  return x;
+}
+
+// `nodes` or `cells`: an integer count (regular) or an explicit list of coordinates.
+std::vector<double> countOrList(TableReader& r, std::string_view key, long long countOffset,
+                                long long maxCount, double L, std::vector<double> def) {
+  const toml::node* n = r.get(key);
+  if (!n) return def;
+  if (n->is_integer()) {
+    const long long c = r.integer(key, 2 - countOffset, maxCount);
+    return regular(c + countOffset, L);
+  }
+  if (n->is_array()) {
+    const auto* a = n->as_array();
+    if (a->size() > static_cast<std::size_t>(maxCount + countOffset))
+      r.fail(key, "too many entries (at most " + std::to_string(maxCount + countOffset) + ")");
+    return r.numberList(key);
+  }
+  r.fail(key, "expected an integer count or an array of coordinates, got " + tomlTypeName(*n));
+}
+
+// `at`: "start", "end" or a material coordinate in [0, L].
+double readAt(TableReader& r, double L) {
+  const toml::node* n = r.get("at");
+  if (!n) r.fail("at", "required key 'at' is missing (\"start\", \"end\" or a coordinate)");
+  if (auto s = n->as_string()) {
+    if (s->get() == "start") return 0.0;
+    if (s->get() == "end") return L;
+    r.fail("at", "\"" + s->get() + "\" is not \"start\", \"end\" or a material coordinate");
+  }
+  const double x = r.number("at");
+  if (!(x >= 0.0 && x <= L))
+    r.fail("at", "material coordinate " + std::to_string(x) + " lies outside the beam [0, " +
+                     std::to_string(L) + "]");
+  return x;
+}
+
+// The entries of an array of tables such as [[beam]].
+std::vector<std::pair<const toml::table*, std::string>> entries(TableReader& root,
+                                                                std::string_view key) {
+  std::vector<std::pair<const toml::table*, std::string>> out;
+  const toml::array* a = root.array(key);
+  if (!a) return out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = a->get(i)->as_table();
+    if (!t)
+      root.failAt(a->get(i), root.keyPath(key),
+                  "entry " + std::to_string(i) + " must be a table ([[" + std::string(key) + "]])");
+    out.emplace_back(t, std::string(key) + "." + entryName(*t, i));
+  }
+  return out;
+}
+
+int findBeam(TableReader& r, const ModelSpec& spec) {
+  const std::string name = r.string("beam");
+  for (std::size_t i = 0; i < spec.beams.size(); ++i)
+    if (spec.beams[i].name == name) return static_cast<int>(i);
+  std::string names;
+  for (const auto& b : spec.beams) names += (names.empty() ? "'" : ", '") + b.name + "'";
+  r.fail("beam", "no beam named '" + name + "' (beams: " + names + ")");
+}
+
+double beamLength(const BeamSpec& b) { return (b.end - b.start).norm(); }
+
+struct Loader {
+  Scene& scene;
+
+  void solver(TableReader& root) {
+    SolverSpec& s = scene.spec.solver;
+    const toml::table* t = root.table("solver");
+    if (!t) return;
+    TableReader r(*t, "solver", scene.ctx);
+    s.kind = r.choice("kind", {"static", "dynamic"}, "static") == "static" ? SolverKind::Static
+                                                                          : SolverKind::Dynamic;
+    s.linear = r.boolean("linear", false);
+    s.loadSteps = static_cast<int>(r.integer("load_steps", 1, 100000, 10));
+    s.maxIterations = static_cast<int>(r.integer("max_iterations", 1, 10000, 30));
+    s.tolerance = r.number("tolerance", 1e-9);
+    if (!(s.tolerance > 0.0)) r.fail("tolerance", "must be positive");
+    s.dt = r.number("dt", 1e-3);
+    if (!(s.dt > 0.0)) r.fail("dt", "time step must be positive");
+    s.tEnd = r.number("t_end", 1.0);
+    if (!(s.tEnd > 0.0)) r.fail("t_end", "end time must be positive");
+    r.finish();
+  }
+
+  void discretization(TableReader& beam, BeamSpec& b) {
+    const double L = beamLength(b);
+    DiscretizationSpec& d = b.disc;
+    const toml::table* t = beam.table("discretization");
+    static const toml::table empty;
+    TableReader r(t ? *t : empty, beam.keyPath("discretization"), scene.ctx);
+    d.method = r.choice("method", {"efg", "fem"}, "efg") == "efg" ? ShapeMethod::Efg
+                                                                  : ShapeMethod::Fem;
+    d.nodes = countOrList(r, "nodes", 0, kMaxNodesPerBeam, L, regular(11, L));
+    const long long defaultCells = static_cast<long long>(d.nodes.size()) - 1;
+    d.cells = countOrList(r, "cells", 1, kMaxCellsPerBeam, L, regular(defaultCells + 1, L));
+    // FEM integrates element by element over its nodes; `cells` is for EFG background cells.
+    if (d.method == ShapeMethod::Fem) d.cells.clear();
+    double h = 0.0;
+    for (std::size_t i = 1; i < d.nodes.size(); ++i) h = std::max(h, d.nodes[i] - d.nodes[i - 1]);
+    d.support = r.number("support", 2.5 * h);
+    d.gauss = static_cast<int>(r.integer("gauss", 1, 7, 3));
+    d.reducedGauss =
+        r.has("reduced_gauss") ? static_cast<int>(r.integer("reduced_gauss", 1, 7)) : 0;
+    const std::string bm =
+        r.choice("boundary", {"modified", "penalty", "lagrange"}, std::string("modified"));
+    d.boundary = bm == "modified"  ? BoundaryMethod::Modified
+                 : bm == "penalty" ? BoundaryMethod::Penalty
+                                   : BoundaryMethod::Lagrange;
+    d.penalty = r.number("penalty", 0.0);
+    if (r.has("penalty") && !(d.penalty > 0.0)) r.fail("penalty", "must be positive");
+    r.finish();
+  }
+
+  void beams(TableReader& root) {
+    for (auto [t, key] : entries(root, "beam")) {
+      TableReader r(*t, key, scene.ctx);
+      BeamSpec b;
+      b.name = r.string("name");
+      if (b.name.empty() || b.name.find_first_of(". \t\"'") != std::string::npos)
+        r.fail("name", "a beam name must be non-empty, without dots, spaces or quotes");
+      for (const auto& other : scene.spec.beams)
+        if (other.name == b.name) r.fail("name", "another beam is named '" + b.name + "'");
+      const auto s = r.numbers("start", 2), e = r.numbers("end", 2);
+      b.start = {s[0], s[1]};
+      b.end = {e[0], e[1]};
+      if (!(beamLength(b) > 0.0)) r.fail("end", "start and end coincide: the beam has no length");
+      b.section.EA = r.number("EA");
+      b.section.GA = r.number("GA");
+      b.section.EI = r.number("EI");
+      for (const char* k : {"EA", "GA", "EI"})
+        if (!(r.number(k) > 0.0)) r.fail(k, std::string(k) + " must be positive");
+      b.rhoA = r.number("rhoA", 0.0);
+      b.rhoI = r.number("rhoI", 0.0);
+      for (const char* k : {"rhoA", "rhoI"})
+        if (r.number(k, 0.0) < 0.0) r.fail(k, std::string(k) + " must not be negative");
+      discretization(r, b);
+      r.finish();
+      scene.spec.beams.push_back(std::move(b));
+    }
+    if (scene.spec.beams.empty()) root.fail("beam", "a scene needs at least one [[beam]]");
+  }
+
+  void supports(TableReader& root) {
+    for (auto [t, key] : entries(root, "support")) {
+      TableReader r(*t, key, scene.ctx);
+      SupportSpec s;
+      s.key = key;
+      r.string("name", "");
+      s.beam = findBeam(r, scene.spec);
+      s.at = readAt(r, beamLength(scene.spec.beams[s.beam]));
+      const toml::array* fix = r.array("fix");
+      if (!fix) r.fail("fix", "required key 'fix' is missing (a list of \"u\", \"v\", \"phi\")");
+      if (fix->empty()) r.fail("fix", "fixes nothing: give some of \"u\", \"v\", \"phi\"");
+      for (std::size_t i = 0; i < fix->size(); ++i) {
+        const auto* str = fix->get(i)->as_string();
+        const std::string v = str ? str->get() : "";
+        const int c = v == "u" ? 0 : v == "v" ? 1 : v == "phi" ? 2 : -1;
+        if (c < 0)
+          r.failAt(fix->get(i), r.keyPath("fix"),
+                   "entry " + std::to_string(i) + " must be \"u\", \"v\" or \"phi\"");
+        if (s.fix[c]) r.failAt(fix->get(i), r.keyPath("fix"), "\"" + v + "\" is fixed twice");
+        s.fix[c] = true;
+      }
+      r.finish();
+      scene.spec.supports.push_back(s);
+    }
+  }
+
+  void loads(TableReader& root) {
+    for (auto [t, key] : entries(root, "load")) {
+      TableReader r(*t, key, scene.ctx);
+      LoadSpec l;
+      l.key = key;
+      r.string("name", "");
+      l.kind = r.choice("kind", {"point", "distributed"}, "point") == "point"
+                   ? LoadSpec::Kind::Point
+                   : LoadSpec::Kind::Distributed;
+      l.beam = findBeam(r, scene.spec);
+      if (l.kind == LoadSpec::Kind::Point) {
+        l.at = readAt(r, beamLength(scene.spec.beams[l.beam]));
+        if (r.has("force")) {
+          const auto f = r.numbers("force", 2);
+          l.force = {f[0], f[1]};
+        }
+        l.moment = r.number("moment", 0.0);
+      } else {
+        if (r.has("q")) {
+          const auto q = r.numbers("q", 2);
+          l.q = {q[0], q[1]};
+        }
+        l.m = r.number("m", 0.0);
+      }
+      r.finish();
+      scene.spec.loads.push_back(l);
+    }
+  }
+};
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& file,
+                 const std::vector<std::string>& sets) {
+  Scene scene;
+  scene.file = file;
+  scene.ctx.file = file;
+  if (text.size() > kMaxSceneBytes)
+    throw SceneError(file, "", "scene file larger than " + std::to_string(kMaxSceneBytes >> 20) +
+                                   " MiB");
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(file));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream where;
+    where << file << ":" << e.source().begin.line << ":" << e.source().begin.column;
+    throw SceneError(where.str(), "", "TOML syntax error: " + std::string(e.description()));
+  }
+  for (const auto& s : sets) applyOverride(root, s, scene.ctx);
+  TableReader r(root, "", scene.ctx);
+  Loader loader{scene};
+  scene.title = r.string("title", "");
+  r.string("description", "");
+  loader.solver(r);
+  loader.beams(r);
+  loader.supports(r);
+  loader.loads(r);
+  r.finish();
+  return scene;
+}
+
+Scene loadScene(const std::string& file, const std::vector<std::string>& sets) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneError(file, "", "cannot open the scene file");
+  std::ostringstream buf;
+  char chunk[65536];
+  std::size_t total = 0;
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    total += static_cast<std::size_t>(in.gcount());
+    if (total > kMaxSceneBytes)
+      throw SceneError(file, "", "scene file larger than " +
+                                     std::to_string(kMaxSceneBytes >> 20) + " MiB");
+    buf.write(chunk, in.gcount());
+  }
+  if (in.bad()) throw SceneError(file, "", "cannot read the scene file");
+  return parseScene(buf.str(), file, sets);
+}
+
+Model buildModel(const Scene& scene) {
+  try {
+    return Model::build(scene.spec);
+  } catch (const ModelError& e) {
+    // Locate the key, or the nearest enclosing key that was read.
+    std::string k = e.key;
+    while (!k.empty()) {
+      const std::string loc = scene.ctx.locate(k, nullptr);
+      if (loc != scene.file) throw SceneError(loc, e.key, e.what());
+      const auto dot = k.rfind('.');
+      k = dot == std::string::npos ? std::string() : k.substr(0, dot);
+    }
+    throw SceneError(scene.file, e.key, e.what());
+  }
+}
+
+}  // namespace efgsim

@@ -1,0 +1,36 @@
+#pragma once
+// Reads a TOML scene file (docs/scene-format.md), applies --set overrides, validates every key
+// and value, and builds the engine's Model. All errors are SceneError with file:line:column.
+#include <string>
+#include <vector>
+
+#include "engine/model.hpp"
+#include "engine/model_spec.hpp"
+#include "tools/scene/toml_reader.hpp"
+
+namespace efgsim {
+
+// Limits that refuse absurd sizes before anything is allocated.
+inline constexpr long long kMaxNodesPerBeam = 200000;
+inline constexpr long long kMaxCellsPerBeam = 1000000;
+inline constexpr std::size_t kMaxSceneBytes = 16u << 20;
+
+struct Scene {
+  std::string file;   // path as given
+  std::string title;  // optional `title`
+  ModelSpec spec;
+  SourceContext ctx;
+};
+
+// sets: "PATH=VALUE" strings; array-of-table entries are addressed by name or by index,
+// e.g. "beam.cantilever.discretization.support=500" or "solver.dt=5e-4".
+Scene loadScene(const std::string& file, const std::vector<std::string>& sets = {});
+
+// Parses a whole scene from text (the fuzzer and the tests use this); `file` names it.
+Scene parseScene(const std::string& text, const std::string& file,
+                 const std::vector<std::string>& sets = {});
+
+// Model::build, with its errors located in the scene.
+Model buildModel(const Scene& scene);
+
+}  // namespace efgsim

@@ -1,0 +1,102 @@
+#include "tools/scene/set_override.hpp"
+
+#include <charconv>
+#include <vector>
+
+namespace efgsim {
+namespace {
+
+std::vector<std::string> splitPath(const std::string& path) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', pos);
+    out.push_back(path.substr(pos, dot - pos));
+    if (dot == std::string::npos) break;
+    pos = dot + 1;
+  }
+  return out;
+}
+
+bool isArrayOfTables(const toml::node* n) {
+  const toml::array* a = n ? n->as_array() : nullptr;
+  return a && !a->empty() && a->is_array_of_tables();
+}
+
+}  // namespace
+
+std::string entryName(const toml::table& entry, std::size_t index) {
+  if (auto n = entry.get_as<std::string>("name"); n && !n->get().empty()) return n->get();
+  return std::to_string(index);
+}
+
+void applyOverride(toml::table& root, const std::string& assignment, SourceContext& ctx) {
+  const std::string where = "--set " + assignment;
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(where, "", "expected PATH=VALUE, e.g. solver.dt=5e-4");
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const std::vector<std::string> segs = splitPath(path);
+  for (const auto& s : segs)
+    if (s.empty()) throw SceneError(where, path, "empty segment in the key path");
+
+  toml::table* cur = &root;
+  std::string norm;
+  auto join = [&](const std::string& s) { norm = norm.empty() ? s : norm + "." + s; };
+  for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+    toml::node* child = cur->get(segs[i]);
+    if (isArrayOfTables(child)) {
+      // The next segment picks the entry by name or by index.
+      toml::array& arr = *child->as_array();
+      const std::string& sel = segs[++i];
+      toml::table* found = nullptr;
+      std::string names;
+      for (std::size_t k = 0; k < arr.size(); ++k) {
+        toml::table& e = *arr.get(k)->as_table();
+        const std::string nm = entryName(e, k);
+        names += (names.empty() ? "" : ", ") + nm;
+        std::size_t idx = 0;
+        const auto [p, ec] = std::from_chars(sel.data(), sel.data() + sel.size(), idx);
+        if (nm == sel || (ec == std::errc() && p == sel.data() + sel.size() && idx == k)) {
+          found = &e;
+          join(segs[i - 1]);
+          join(nm);
+          break;
+        }
+      }
+      if (!found)
+        throw SceneError(where, path,
+                         "no [[" + segs[i - 1] + "]] entry named '" + sel + "' (there are: " +
+                             names + ")");
+      if (i + 1 == segs.size())
+        throw SceneError(where, path, "a whole [[" + segs[i - 1] + "]] entry cannot be set");
+      cur = found;
+      continue;
+    }
+    if (child && !child->is_table())
+      throw SceneError(where, path, "'" + (norm.empty() ? segs[i] : norm + "." + segs[i]) +
+                                        "' is a value, not a table");
+    if (!child) {
+      if (segs[i] == "beam" || segs[i] == "support" || segs[i] == "load" || segs[i] == "joint")
+        throw SceneError(where, path, "the scene has no [[" + segs[i] + "]] entries");
+      child = cur->insert_or_assign(segs[i], toml::table{}).first->second.as_table();
+    }
+    join(segs[i]);
+    cur = child->as_table();
+  }
+  const std::string& last = segs.back();
+  if (isArrayOfTables(cur->get(last)) || (cur->get(last) && cur->get(last)->is_table()))
+    throw SceneError(where, path, "'" + last + "' is a table; set one of its keys");
+  join(last);
+  // Read VALUE as TOML; a bare word (fem, penalty) is taken as a string.
+  try {
+    toml::table parsed = toml::parse("v = " + value, std::string_view(where));
+    cur->insert_or_assign(last, *parsed.get("v"));
+  } catch (const toml::parse_error&) {
+    cur->insert_or_assign(last, value);
+  }
+  ctx.overrides[norm] = where;
+}
+
+}  // namespace efgsim

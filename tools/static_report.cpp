@@ -1,0 +1,63 @@
+#include "tools/static_report.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "engine/loads.hpp"
+#include "engine/strain_energy.hpp"
+
+namespace efgsim {
+
+nlohmann::json endProbes(const Model& model, const Eigen::VectorXd& d) {
+  nlohmann::json probes = nlohmann::json::object();
+  for (const Beam& b : model.beams) {
+    for (auto [label, x] : {std::pair{"start", 0.0}, std::pair{"end", b.length}}) {
+      const Eigen::Vector3d f = fieldAt(b, d, x);
+      probes[b.name + "." + label] = {{"u", f[0]}, {"v", f[1]}, {"phi", f[2]}};
+    }
+  }
+  return probes;
+}
+
+nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
+                             const StaticResult& r, double wallSeconds) {
+  nlohmann::json j;
+  j["scene"] = sceneFile;
+  j["kind"] = "static";
+  j["linear"] = model.solver.linear;
+  j["dofs"] = model.freeSize + model.lagrangeCount();
+  j["free_parameters"] = model.freeSize;
+  j["lagrange_multipliers"] = model.lagrangeCount();
+  j["load_steps"] = r.loadStepsDone;
+  j["newton_iterations"] = r.iterations;
+  j["relative_residual"] = r.residual;
+  j["wall_s"] = wallSeconds;
+  j["strain_energy"] = strainEnergy(model, r.d, model.solver.linear, nullptr, nullptr);
+  j["external_work"] = externalLoad(model).dot(r.d);
+  j["probes"] = endProbes(model, r.d);
+  nlohmann::json beams = nlohmann::json::array();
+  for (const Beam& b : model.beams)
+    beams.push_back({{"name", b.name},
+                     {"shape", b.shape->kind()},
+                     {"nodes", b.nodes()},
+                     {"length", b.length}});
+  j["beams"] = beams;
+  return j;
+}
+
+std::string deformedCsv(const Model& model, const Eigen::VectorXd& d) {
+  std::string out = "beam,s,x,y,u,v,phi\n";
+  for (const Beam& b : model.beams) {
+    const int samples = std::max(200, 20 * b.nodes());
+    for (int k = 0; k <= samples; ++k) {
+      const double s = b.length * k / samples;
+      const Eigen::Vector3d f = fieldAt(b, d, s);
+      const Eigen::Vector2d p = b.reference(s) + f.head<2>();
+      out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", b.name, s, p.x(),
+                         p.y(), f[0], f[1], f[2]);
+    }
+  }
+  return out;
+}
+
+}  // namespace efgsim

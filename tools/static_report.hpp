@@ -1,0 +1,22 @@
+#pragma once
+// What `efgsim run` writes for a static scene: summary.json (probes at the beam ends) and
+// deformed.csv (the deformed centerlines, sampled through the shape functions).
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/model.hpp"
+#include "engine/static_solver.hpp"
+
+namespace efgsim {
+
+// Displacements u, v (global X, Y) and rotation phi at both ends of every beam, keyed
+// "<beam>.start" and "<beam>.end".
+nlohmann::json endProbes(const Model& model, const Eigen::VectorXd& d);
+
+nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
+                             const StaticResult& result, double wallSeconds);
+
+// Columns: beam, s (material coordinate), x, y (deformed position), u, v, phi.
+std::string deformedCsv(const Model& model, const Eigen::VectorXd& d);
+
+}  // namespace efgsim
