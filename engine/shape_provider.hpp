@@ -43,6 +43,12 @@ public:
   // The material coordinate at which parameter i is the physical value of the field, if it is
   // one (FEM nodes; the points a modified shape function was built for), else nullopt.
   virtual std::optional<double> physicalPoint(int i) const = 0;
+  // The coordinate whose linear field value parameter i takes: its physical point if it has
+  // one, else its node position (linear reproduction: sum_i N_i(x) parameterPoint(i) = x).
+  double parameterPoint(int i) const {
+    const auto p = physicalPoint(i);
+    return p ? *p : nodePosition(i);
+  }
   // Upper bound on the number of nonzero functions at any point.
   virtual std::size_t maxSupport() const = 0;
   // Values and first derivatives of all nonzero shape functions at x in [0, L].

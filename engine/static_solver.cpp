@@ -72,7 +72,7 @@ StaticResult solveStatic(const Model& model) {
   res.multipliers = Eigen::VectorXd::Zero(sys.nLag);
   const bool linear = model.solver.linear;
   const int steps = linear ? 1 : std::max(1, model.solver.loadSteps);
-  const int maxIt = linear ? 3 : std::max(1, model.solver.maxIterations);
+  const int maxIt = linear ? 2 : std::max(1, model.solver.maxIterations);
   const double tol = model.solver.tolerance;
   Eigen::VectorXd r, dz;
   Eigen::SparseMatrix<double> J;
@@ -112,12 +112,13 @@ StaticResult solveStatic(const Model& model) {
         }
       for (int k = 0; k < sys.nLag; ++k) res.multipliers[k] += dz[sys.nFree + k];
       if (!std::isfinite(dmax)) break;
-      // An increment at round-off level also counts as converged (penalty rows make the
-      // residual itself stall at alpha * eps * |d|).
-      if (dmax <= 1e-13 * std::max(dnorm, 1e-300)) {
+      // A linear problem is solved by one factorisation (plus one step of iterative
+      // refinement); its residual then sits at round-off, which penalty rows scale by alpha.
+      // Newton also stops when the increment is far below the tolerance relative to d.
+      if ((linear && it == 1) || dmax <= 1e-2 * tol * std::max(dnorm, 1e-300)) {
         sys.residual(res.d, res.multipliers, lambda, r, nullptr);
         res.residual = r.norm() / ref;
-        ok = true;
+        ok = !linear || res.residual <= 1e-6;
         break;
       }
     }
@@ -125,6 +126,12 @@ StaticResult solveStatic(const Model& model) {
       sys.residual(res.d, res.multipliers, lambda, r, nullptr);
       res.residual = r.norm() / ref;
       std::ostringstream s;
+      if (linear) {
+        s << "the linear system is ill-conditioned: relative residual " << res.residual
+          << " after one step of iterative refinement";
+        res.message = s.str();
+        return res;
+      }
       s << "Newton did not converge in load step " << step << " of " << steps
         << " (load factor " << lambda << ") after " << maxIt
         << " iterations; relative residual " << res.residual << " > tolerance " << tol;
