@@ -17,21 +17,30 @@ struct System {
   Eigen::VectorXd fext;
   int nFree, nLag;
 
-  void residual(const Eigen::VectorXd& d, const Eigen::VectorXd& mu, double lambda,
-                Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) const {
+  // Returns the scale of the force terms that were summed (internal, penalty, external), the
+  // measure that round-off in the residual is relative to.
+  double residual(const Eigen::VectorXd& d, const Eigen::VectorXd& mu, double lambda,
+                  Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) const {
     Eigen::VectorXd f = Eigen::VectorXd::Zero(m.fullSize);
     std::vector<Eigen::Triplet<double>> trip;
     strainEnergy(m, d, m.solver.linear, &f, J ? &trip : nullptr);
+    double scale = std::max(f.norm(), lambda * fext.norm());
     f -= lambda * fext;
+    Eigen::VectorXd fpen = Eigen::VectorXd::Zero(m.fullSize);
     std::vector<Eigen::Triplet<double>> out;
     r = Eigen::VectorXd::Zero(nFree + nLag);
     int lag = 0;
     for (const ConstraintRow& c : m.constraints) {
-      double g = 0.0;
-      for (auto [i, v] : c.coeffs) g += v * d[i];
+      double g = 0.0, gabs = 0.0;
+      for (auto [i, v] : c.coeffs) {
+        g += v * d[i];
+        gabs += std::abs(v * d[i]);
+      }
       if (c.method == BoundaryMethod::Penalty) {
+        // g is computed with round-off eps * gabs, which the penalty amplifies.
+        scale = std::max(scale, c.penalty * gabs);
         for (auto [i, v] : c.coeffs) {
-          f[i] += c.penalty * v * g;
+          fpen[i] += c.penalty * v * g;
           if (J)
             for (auto [j, w] : c.coeffs) trip.emplace_back(i, j, c.penalty * v * w);
         }
@@ -50,6 +59,8 @@ struct System {
         ++lag;
       }
     }
+    scale = std::max(scale, fpen.norm());
+    f += fpen;
     for (int i = 0; i < m.fullSize; ++i)
       if (m.freeIndex[i] >= 0) r[m.freeIndex[i]] = f[i];
     if (J) {
@@ -60,6 +71,7 @@ struct System {
       J->resize(nFree + nLag, nFree + nLag);
       J->setFromTriplets(out.begin(), out.end());
     }
+    return scale;
   }
 };
 
@@ -79,20 +91,11 @@ StaticResult solveStatic(const Model& model) {
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   for (int step = 1; step <= steps; ++step) {
     const double lambda = static_cast<double>(step) / steps;
-    // Residual scale: the applied load, or the internal force scale if no load is applied.
-    Eigen::VectorXd fref(sys.nFree + sys.nLag);
-    {
-      Eigen::VectorXd fl = lambda * sys.fext;
-      fref.setZero();
-      for (int i = 0; i < model.fullSize; ++i)
-        if (model.freeIndex[i] >= 0) fref[model.freeIndex[i]] = fl[i];
-    }
-    const double ref = std::max(fref.norm(), 1e-300);
     bool ok = false;
     for (int it = 0; it < maxIt; ++it) {
-      sys.residual(res.d, res.multipliers, lambda, r, &J);
-      res.residual = r.norm() / ref;
-      if (res.residual <= tol) {
+      const double scale = sys.residual(res.d, res.multipliers, lambda, r, &J);
+      res.residual = r.norm() / std::max(scale, 1e-300);
+      if (res.residual <= tol && !linear) {
         ok = true;
         break;
       }
@@ -116,15 +119,15 @@ StaticResult solveStatic(const Model& model) {
       // refinement); its residual then sits at round-off, which penalty rows scale by alpha.
       // Newton also stops when the increment is far below the tolerance relative to d.
       if ((linear && it == 1) || dmax <= 1e-2 * tol * std::max(dnorm, 1e-300)) {
-        sys.residual(res.d, res.multipliers, lambda, r, nullptr);
-        res.residual = r.norm() / ref;
-        ok = !linear || res.residual <= 1e-6;
+        const double s2 = sys.residual(res.d, res.multipliers, lambda, r, nullptr);
+        res.residual = r.norm() / std::max(s2, 1e-300);
+        ok = !linear || res.residual <= 1e-8;
         break;
       }
     }
     if (!ok) {
-      sys.residual(res.d, res.multipliers, lambda, r, nullptr);
-      res.residual = r.norm() / ref;
+      const double scale = sys.residual(res.d, res.multipliers, lambda, r, nullptr);
+      res.residual = r.norm() / std::max(scale, 1e-300);
       std::ostringstream s;
       if (linear) {
         s << "the linear system is ill-conditioned: relative residual " << res.residual

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what efgsim needs to build, test and run on Debian 12, as root. Idempotent.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev          # engine: linear algebra
+  libtomlplusplus-dev    # scene files (TOML)
+  libcli11-dev           # command line
+  libfmt-dev             # formatting
+  nlohmann-json3-dev     # summary.json
+  libgtest-dev           # the test suite
+)
+if [[ $(id -u) -ne 0 ]]; then
+  echo "install-deps: run as root (apt-get install)" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+echo "install-deps: ${#packages[@]} packages present"
