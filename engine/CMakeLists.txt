@@ -1,15 +1,22 @@
 # The simulation engine: Eigen and the standard library only. It knows no file format and
 # nothing of rendering.
 add_library(efgsim_engine STATIC
+  banded_ldlt.cpp
   beam.cpp
+  dynamics.cpp
   fem_shape.cpp
+  load_history.cpp
   loads.cpp
+  mass_matrix.cpp
   mls_shape.cpp
   model.cpp
   modified_shape.cpp
+  observables.cpp
   quadrature.cpp
   reissner_beam.cpp
+  runge_kutta.cpp
   shape_table.cpp
+  simulator.cpp
   static_solver.cpp
   strain_energy.cpp
 )

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/load_history.hpp"
 #include "engine/reissner_beam.hpp"
 
 namespace efgsim {
@@ -59,6 +60,7 @@ struct LoadSpec {
   double moment = 0.0;                               // point moment, counter-clockwise [force length]
   Eigen::Vector2d q = Eigen::Vector2d::Zero();       // distributed force [force/length]
   double m = 0.0;                                    // distributed moment [force]
+  LoadHistory history;                               // time factor (dynamics)
   std::string key;
 };
 
@@ -68,8 +70,12 @@ struct SolverSpec {
   int loadSteps = 10;       // static nonlinear: equal load increments
   int maxIterations = 30;   // Newton iterations per load step
   double tolerance = 1e-9;  // relative residual for Newton convergence
-  double dt = 1e-3;         // dynamic: time step [time]
+  double dt = 1e-3;         // dynamic: time step [time] (initial step if adaptive)
   double tEnd = 1.0;        // dynamic: end time [time]
+  enum class Integrator { Rk4, DormandPrince54 } integrator = Integrator::Rk4;
+  double rtol = 1e-6;       // adaptive: relative tolerance
+  double atol = 1e-9;       // adaptive: absolute tolerance [length, rad and per time]
+  double outputDt = 0.0;    // history interval [time]; 0: every step up to 2000 rows
 };
 
 struct ModelSpec {

@@ -11,7 +11,8 @@ Strains reissnerStrains(double phi0, const LocalVars& a) {
   return {p * c + q * s - 1.0, q * c - p * s, a[3]};
 }
 
-PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a, bool linear) {
+PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a, bool linear,
+                            bool hessian) {
   const LocalVars at = linear ? LocalVars::Zero() : a;
   const double p = std::cos(phi0) + at[0], q = std::sin(phi0) + at[1];
   const double th = phi0 + at[2];
@@ -21,6 +22,14 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
   // First derivatives of the strains with respect to a.
   const Eigen::Vector4d de(c, s, gam, 0.0);
   const Eigen::Vector4d dg(-s, c, -(1.0 + eps), 0.0);
+  PointResponse r;
+  if (!linear && !hessian) {
+    const double kap = a[3];
+    r.g = sec.EA * eps * de + sec.GA * gam * dg;
+    r.g[3] += sec.EI * kap;
+    r.W = 0.5 * (sec.EA * eps * eps + sec.GA * gam * gam + sec.EI * kap * kap);
+    return r;
+  }
   // Second derivatives: only the (u', psi), (v', psi), (psi, psi) entries are nonzero.
   Eigen::Matrix4d d2e = Eigen::Matrix4d::Zero(), d2g = Eigen::Matrix4d::Zero();
   d2e(0, 2) = d2e(2, 0) = -s;
@@ -29,7 +38,6 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
   d2g(0, 2) = d2g(2, 0) = -c;
   d2g(1, 2) = d2g(2, 1) = -s;
   d2g(2, 2) = -gam;
-  PointResponse r;
   r.H = sec.EA * (de * de.transpose() + eps * d2e) + sec.GA * (dg * dg.transpose() + gam * d2g);
   r.H(3, 3) += sec.EI;
   if (linear) {
@@ -44,10 +52,32 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
   return r;
 }
 
+namespace {
+
+// Force-only kernel of Eq. 39/41 at a point: W and g = dW/da, with cos/sin phi0 given.
+inline double pointForce(const Section& sec, double c0, double s0, double phi0,
+                         const LocalVars& a, double g[4]) {
+  const double p = c0 + a[0], q = s0 + a[1];
+  const double th = phi0 + a[2];
+  const double c = std::cos(th), s = std::sin(th);
+  const double eps = p * c + q * s - 1.0;
+  const double gam = q * c - p * s;
+  const double ne = sec.EA * eps, ng = sec.GA * gam;  // axial and shear force
+  g[0] = ne * c - ng * s;
+  g[1] = ne * s + ng * c;
+  g[2] = ne * gam - ng * (1.0 + eps);
+  g[3] = sec.EI * a[3];
+  return 0.5 * (ne * eps + ng * gam + sec.EI * a[3] * a[3]);
+}
+
+}  // namespace
+
 double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
                        const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
                        double* f, const MatrixSink* K) {
   double energy = 0.0;
+  const double c0 = std::cos(phi0), s0 = std::sin(phi0);
+  const bool fast = !linear && !K;
   for (int g = 0; g < t.points(); ++g) {
     const int b = t.start[g], e = t.start[g + 1];
     // a = B d: u' = sum N_i' u_i, v' = sum N_i' v_i, psi = sum N_i psi_i, psi' = sum N_i' psi_i.
@@ -59,16 +89,22 @@ double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
       a[2] += t.N[k] * d[3 * i + 2];
       a[3] += t.dN[k] * d[3 * i + 2];
     }
-    const PointResponse r = reissnerPoint(sec, phi0, a, linear);
     const double w = t.weight[g];
-    energy += w * r.W;
+    double gv[4];
+    PointResponse r;
+    if (fast) {
+      energy += w * pointForce(sec, c0, s0, phi0, a, gv);
+    } else {
+      r = reissnerPoint(sec, phi0, a, linear, K != nullptr);
+      energy += w * r.W;
+      for (int k = 0; k < 4; ++k) gv[k] = r.g[k];
+    }
     if (f) {  // f_int = integral of B^T g
-      double* fv = f;
       for (int k = b; k < e; ++k) {
         const int i = t.index[k];
-        fv[3 * i] += w * t.dN[k] * r.g[0];
-        fv[3 * i + 1] += w * t.dN[k] * r.g[1];
-        fv[3 * i + 2] += w * (t.N[k] * r.g[2] + t.dN[k] * r.g[3]);
+        f[3 * i] += w * t.dN[k] * gv[0];
+        f[3 * i + 1] += w * t.dN[k] * gv[1];
+        f[3 * i + 2] += w * (t.N[k] * gv[2] + t.dN[k] * gv[3]);
       }
     }
     if (K) {  // K = integral of B^T H B, node block (i, j) = b_i H b_j^T

@@ -38,7 +38,9 @@ struct PointResponse {
   Eigen::Vector4d g = Eigen::Vector4d::Zero();
   Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
 };
-PointResponse reissnerPoint(const Section& s, double phi0, const LocalVars& a, bool linear);
+// `hessian` = false skips H (the force-only path of explicit dynamics).
+PointResponse reissnerPoint(const Section& s, double phi0, const LocalVars& a, bool linear,
+                            bool hessian = true);
 
 // Receives one entry of a tangent matrix in beam-local parameter numbering (3 per node).
 using MatrixSink = std::function<void(int row, int col, double value)>;

@@ -1,5 +1,7 @@
 #include "engine/strain_energy.hpp"
 
+#include <optional>
+
 namespace efgsim {
 
 double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear,
@@ -8,15 +10,19 @@ double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear,
   for (const Beam& b : model.beams) {
     const auto db = d.segment(b.offset, b.params());
     double* fb = f ? f->data() + b.offset : nullptr;
-    MatrixSink sink = [&](int r, int c, double v) {
-      K->emplace_back(b.offset + r, b.offset + c, v);
-    };
-    const MatrixSink* ks = K ? &sink : nullptr;
-    // Eq. 39 split by term so that axial and shear may use reduced integration.
-    const Section membrane{b.section.EA, b.section.GA, 0.0};
-    const Section bending{0.0, 0.0, b.section.EI};
-    energy += integrateStrain(membrane, b.phi0, *b.membrane, db, linear, fb, ks);
-    energy += integrateStrain(bending, b.phi0, *b.bending, db, linear, fb, ks);
+    // The sink exists only when a tangent is wanted: the force path allocates nothing.
+    std::optional<MatrixSink> sink;
+    if (K) sink = [&K, off = b.offset](int r, int c, double v) { K->emplace_back(off + r, off + c, v); };
+    const MatrixSink* ks = sink ? &*sink : nullptr;
+    // Eq. 39, split by term where axial and shear use reduced integration.
+    if (b.membrane == b.bending) {
+      energy += integrateStrain(b.section, b.phi0, *b.bending, db, linear, fb, ks);
+    } else {
+      const Section membrane{b.section.EA, b.section.GA, 0.0};
+      const Section bending{0.0, 0.0, b.section.EI};
+      energy += integrateStrain(membrane, b.phi0, *b.membrane, db, linear, fb, ks);
+      energy += integrateStrain(bending, b.phi0, *b.bending, db, linear, fb, ks);
+    }
   }
   return energy;
 }

@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -83,4 +85,70 @@ TEST(Cli, HelpIsCompleteForEachSubcommand) {
   EXPECT_NE(r.output.find("--set"), std::string::npos);
   EXPECT_NE(r.output.find("--out"), std::string::npos);
   EXPECT_EQ(runEfgsim("frobnicate").status, 2);
+}
+
+namespace {
+
+std::vector<std::vector<double>> readCsv(const fs::path& p, std::vector<std::string>& header) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(Cli, DynamicRunWritesHistoryAndSummary) {
+  const fs::path out = tempDir("dyn");
+  const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                    " --set solver.t_end=3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<std::string> header;
+  const auto rows = readCsv(out / "history.csv", header);
+  const std::vector<std::string> first{"t", "E_kin", "E_strain", "E_stop", "W_ext", "E_total",
+                                       "P_x", "P_y", "H_z", "spaghetti.cm_x", "spaghetti.cm_y",
+                                       "spaghetti.start.x"};
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(header.at(i), first[i]);
+  EXPECT_EQ(header.back(), "spaghetti.end.phi");
+  ASSERT_EQ(rows.size(), 1501u);  // t = 0 and every 2nd step of 3000 (thinned to <= 2000)
+  EXPECT_DOUBLE_EQ(rows.back()[0], 3.0);
+  for (const auto& row : rows) ASSERT_EQ(row.size(), header.size());
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["steps"], 3000);
+  EXPECT_EQ(j["rhs_evals"], 12000);
+  EXPECT_EQ(j["dofs"], 33);
+  EXPECT_GT(j["steps_per_s"].get<double>(), 0.0);
+  EXPECT_LT(j["max_energy_drift_no_load"].get<double>(), 1e-6);
+  fs::remove_all(out);
+}
+
+TEST(Cli, DynamicBlowUpExitsThreeAndKeepsAValidHistory) {
+  const fs::path out = tempDir("blow");
+  const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                    " --set solver.dt=0.05 --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("try solver.dt"), std::string::npos) << r.output;
+  std::vector<std::string> header;
+  const auto rows = readCsv(out / "history.csv", header);
+  ASSERT_GE(rows.size(), 1u);
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), header.size());
+    for (double v : row) EXPECT_TRUE(std::isfinite(v));
+  }
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_LT(j["failure"]["suggested_dt"].get<double>(), 0.05);
+  fs::remove_all(out);
 }

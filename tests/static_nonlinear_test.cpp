@@ -53,8 +53,9 @@ TEST(NonlinearStatics, TipMomentRollsTheBeamIntoACircle) {
       const StaticResult r = solveStatic(m);
       ASSERT_TRUE(r.converged) << r.message;
       const Eigen::Vector3d t = fieldAt(m.beams[0], r.d, p.L);
-      if (method == ShapeMethod::Fem)  // no locking: psi = M x / EI is linear, hence exact
+      if (method == ShapeMethod::Fem) {  // no locking: psi = M x / EI is linear, hence exact
         EXPECT_NEAR(t[2], exact[2], 1e-8);
+      }
       errors.push_back((t.head<2>() - exact.head<2>()).norm() / p.L);
     }
     for (std::size_t k = 1; k < errors.size(); ++k)

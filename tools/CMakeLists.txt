@@ -1,6 +1,15 @@
-add_executable(efgsim efgsim.cpp output_files.cpp static_report.cpp)
+add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp output_files.cpp
+                      progress_bar.cpp static_report.cpp)
 target_link_libraries(efgsim PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                      efgsim_warnings)
 
 add_executable(cantilever_study cantilever_study.cpp)
 target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)
+
+# Benchmarks (Google Benchmark, shipped with the machine image; not part of the tests).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(efgsim_bench bench_step.cpp)
+  target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
+  target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "tools/dynamic_run.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/static_report.hpp"
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::string outDir;
 
-  auto* run = app.add_subcommand("run", "Run a scene: static (summary.json, deformed.csv)");
+  auto* run = app.add_subcommand("run", "Run a scene: static (summary.json, deformed.csv) or dynamic (history.csv, summary.json)");
   run->add_option("scene", scenePath, "Scene file (TOML, see docs/scene-format.md)")->required();
   run->add_option("--set", sets,
                   "Override a scene value, PATH=VALUE; entries of [[beam]], [[support]], [[load]] "
@@ -123,11 +124,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
-    if (model.solver.kind == SolverKind::Dynamic) {
-      fmt::print(stderr, "efgsim: {}: dynamic scenes are not supported by this build yet\n",
-                 scene.file);
-      return kExitInput;
-    }
+    if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out);
     prepareOutputDir(out);
     return runStatic(scene, model, out);
   } catch (const SceneError& e) {

@@ -97,6 +97,16 @@ struct Loader {
     if (!(s.dt > 0.0)) r.fail("dt", "time step must be positive");
     s.tEnd = r.number("t_end", 1.0);
     if (!(s.tEnd > 0.0)) r.fail("t_end", "end time must be positive");
+    if (s.tEnd / s.dt > 1e10) r.fail("dt", "more than 1e10 steps to t_end");
+    s.integrator = r.choice("integrator", {"rk4", "dopri5"}, "rk4") == "rk4"
+                       ? SolverSpec::Integrator::Rk4
+                       : SolverSpec::Integrator::DormandPrince54;
+    s.rtol = r.number("rtol", 1e-6);
+    if (!(s.rtol > 0.0)) r.fail("rtol", "must be positive");
+    s.atol = r.number("atol", 1e-9);
+    if (!(s.atol > 0.0)) r.fail("atol", "must be positive");
+    s.outputDt = r.number("output_dt", 0.0);
+    if (s.outputDt < 0.0) r.fail("output_dt", "must not be negative");
     r.finish();
   }
 
@@ -184,6 +194,28 @@ struct Loader {
     }
   }
 
+  void history(const toml::table& t, const std::string& key, LoadHistory& h) {
+    TableReader r(t, key, scene.ctx);
+    const std::string kind = r.choice("kind", {"constant", "pulse", "table"});
+    if (kind == "constant") {
+      h.kind = LoadHistory::Kind::Constant;
+    } else if (kind == "pulse") {
+      h.kind = LoadHistory::Kind::Pulse;
+      h.start = r.number("start", 0.0);
+      h.end = r.number("end");
+      if (!(h.end > h.start)) r.fail("end", "the pulse must end after it starts");
+    } else {
+      h.kind = LoadHistory::Kind::Table;
+      h.t = r.numberList("t");
+      h.f = r.numberList("factor");
+      if (h.f.size() != h.t.size())
+        r.fail("factor", "needs as many entries as t (" + std::to_string(h.t.size()) + ")");
+      for (std::size_t i = 1; i < h.t.size(); ++i)
+        if (!(h.t[i] > h.t[i - 1])) r.fail("t", "times must be strictly increasing");
+    }
+    r.finish();
+  }
+
   void loads(TableReader& root) {
     for (auto [t, key] : entries(root, "load")) {
       TableReader r(*t, key, scene.ctx);
@@ -208,6 +240,7 @@ struct Loader {
         }
         l.m = r.number("m", 0.0);
       }
+      if (const toml::table* h = r.table("history")) history(*h, r.keyPath("history"), l.history);
       r.finish();
       scene.spec.loads.push_back(l);
     }
@@ -262,19 +295,22 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& sets) {
   return parseScene(buf.str(), file, sets);
 }
 
+SceneError locate(const Scene& scene, const ModelError& e) {
+  std::string k = e.key;
+  while (!k.empty()) {
+    const std::string loc = scene.ctx.locate(k, nullptr);
+    if (loc != scene.file) return SceneError(loc, e.key, e.what());
+    const auto dot = k.rfind('.');
+    k = dot == std::string::npos ? std::string() : k.substr(0, dot);
+  }
+  return SceneError(scene.file, e.key, e.what());
+}
+
 Model buildModel(const Scene& scene) {
   try {
     return Model::build(scene.spec);
   } catch (const ModelError& e) {
-    // Locate the key, or the nearest enclosing key that was read.
-    std::string k = e.key;
-    while (!k.empty()) {
-      const std::string loc = scene.ctx.locate(k, nullptr);
-      if (loc != scene.file) throw SceneError(loc, e.key, e.what());
-      const auto dot = k.rfind('.');
-      k = dot == std::string::npos ? std::string() : k.substr(0, dot);
-    }
-    throw SceneError(scene.file, e.key, e.what());
+    throw locate(scene, e);
   }
 }
 

@@ -33,4 +33,8 @@ Scene parseScene(const std::string& text, const std::string& file,
 // Model::build, with its errors located in the scene.
 Model buildModel(const Scene& scene);
 
+// A ModelError (from Model::build or a later stage such as Dynamics::build) located in the
+// scene: the key, or the nearest enclosing key that was read.
+SceneError locate(const Scene& scene, const ModelError& e);
+
 }  // namespace efgsim

@@ -1,0 +1,43 @@
+#include "engine/observables.hpp"
+
+namespace efgsim {
+
+Observables observe(const Dynamics& dyn, const State& s) {
+  const Model& m = dyn.model();
+  Observables o;
+  o.kinetic = dyn.kineticEnergy(s.qdot);
+  o.strain = dyn.potentialEnergy(s.q);
+  o.work = s.work;
+  Eigen::VectorXd d(m.fullSize), v(m.fullSize);
+  dyn.expand(s.q, d);
+  dyn.expand(s.qdot, v);
+  for (const Beam& b : m.beams) {
+    BeamObservables bo;
+    double mass = 0.0;
+    const ShapeTable& t = *b.bending;
+    // Momenta with the mass matrix's own quadrature, so that they are the discrete system's.
+    for (int g = 0; g < t.points(); ++g) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero(), ud = Eigen::Vector3d::Zero();
+      for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
+        u += t.N[k] * d.segment<3>(b.offset + 3 * t.index[k]);
+        ud += t.N[k] * v.segment<3>(b.offset + 3 * t.index[k]);
+      }
+      const Eigen::Vector2d r = b.reference(t.x[g]) + u.head<2>();
+      const double w = t.weight[g];
+      mass += w * b.rhoA;
+      bo.centreOfMass += w * b.rhoA * r;
+      o.momentum += w * b.rhoA * ud.head<2>();
+      o.angularMomentum += w * (b.rhoA * (r.x() * ud.y() - r.y() * ud.x()) + b.rhoI * ud[2]);
+    }
+    if (mass > 0.0) bo.centreOfMass /= mass;
+    for (auto [x, out] : {std::pair{0.0, &bo.start}, std::pair{b.length, &bo.end}}) {
+      const Eigen::Vector3d f = fieldAt(b, d, x);
+      out->head<2>() = b.reference(x) + f.head<2>();
+      (*out)[2] = f[2];
+    }
+    o.beams.push_back(bo);
+  }
+  return o;
+}
+
+}  // namespace efgsim

@@ -1,0 +1,30 @@
+#pragma once
+// What a history row records: energies, the energy balance, momenta, centres of mass and the
+// current position and rotation of every beam end.
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+
+namespace efgsim {
+
+struct BeamObservables {
+  Eigen::Vector2d centreOfMass = Eigen::Vector2d::Zero();  // [length]
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  // current x, y [length] and rotation psi [rad]
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();
+};
+
+struct Observables {
+  double kinetic = 0.0;  // E_kin = 1/2 qdot' M qdot (Eq. 38) [energy]
+  double strain = 0.0;   // E_strain, Eq. 39 (plus penalty constraint energy) [energy]
+  double stop = 0.0;     // E_stop, end-stop springs [energy]
+  double work = 0.0;     // W_ext [energy]
+  double total() const { return kinetic + strain + stop - work; }  // constant in exact motion
+  Eigen::Vector2d momentum = Eigen::Vector2d::Zero();  // P = integral rhoA rdot [mass length/time]
+  double angularMomentum = 0.0;  // H_z about the origin: integral rhoA r x rdot + rhoI psidot
+  std::vector<BeamObservables> beams;
+};
+
+Observables observe(const Dynamics& dyn, const State& s);
+
+}  // namespace efgsim

@@ -1,0 +1,51 @@
+#pragma once
+// Explicit Runge-Kutta methods as Butcher tables plus one generic loop for the second-order
+// system qdot = v, vdot = a(t, q, v), with the external work W as an extra component
+// (dW/dt = f_ext . v) so that the energy balance E_kin + E_strain - W_ext is integrated too.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+
+namespace efgsim {
+
+struct ButcherTable {
+  std::string name;
+  int stages = 0;
+  int order = 0;              // order of the propagated solution
+  std::vector<double> a;      // stages x stages, row-major, strictly lower
+  std::vector<double> b;      // weights of the propagated solution
+  std::vector<double> c;      // nodes
+  std::vector<double> e;      // b - b_hat of the embedded estimate (empty: none)
+  double aij(int i, int j) const { return a[i * stages + j]; }
+};
+
+const ButcherTable& classicalRk4();      // the paper's integrator
+const ButcherTable& dormandPrince54();   // 5th order with an embedded 4th-order estimate
+
+class RungeKutta {
+public:
+  RungeKutta(const ButcherTable& table, const Dynamics& dynamics);
+
+  // One step of size h from `s` in place: t, q, qdot, work advance; s.step is not touched.
+  // Returns the weighted RMS error estimate (0 without an embedded pair). No allocation.
+  double step(State& s, double h, double rtol = 0.0, double atol = 0.0);
+  // Undo the last step (the adaptive controller rejects steps).
+  void restore(State& s) const;
+
+  long rhsEvaluations() const { return rhsEvals_; }
+  const ButcherTable& table() const { return table_; }
+
+private:
+  const ButcherTable& table_;
+  const Dynamics& dyn_;
+  std::vector<Eigen::VectorXd> kq_, kv_;  // stage derivatives
+  std::vector<double> kw_;
+  Eigen::VectorXd q0_, v0_, qi_, vi_;
+  double t0_ = 0.0, w0_ = 0.0;
+  DynamicsWorkspace ws_;
+  long rhsEvals_ = 0;
+};
+
+}  // namespace efgsim

@@ -1,0 +1,79 @@
+// Benchmarks of the explicit step (not tests): RK4 steps per second for the flying spaghetti
+// at the paper's resolution, and the cost per step against the number of nodes at a fixed
+// support-to-spacing ratio (it must grow linearly). Each batch restarts from the same state.
+//   ./build/tools/efgsim_bench [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include "engine/simulator.hpp"
+#include "tools/scene/scene_loader.hpp"
+
+namespace {
+
+using namespace efgsim;
+
+std::string scenePath() { return std::string(EFGSIM_SOURCE_DIR) + "/scenes/flying_spaghetti.toml"; }
+
+// Advances the scene to t0 under load so that the benchmark steps a deformed, moving beam.
+void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double t0,
+              bool stableDt) {
+  Scene scene = loadScene(scenePath(), sets);
+  Model model = buildModel(scene);
+  const Dynamics dyn = Dynamics::build(model);
+  SolverSpec spec = model.solver;
+  if (stableDt) {
+    Simulator probe(dyn, spec);
+    spec.dt = 0.5 * probe.stableStep(dyn.initialState());
+  }
+  spec.tEnd = 1e9;
+  Simulator sim(dyn, spec);
+  State s = dyn.initialState();
+  while (s.t < t0)
+    if (!sim.advance(s)) bs.SkipWithError("the warm-up run failed");
+  const State start = s;
+  long steps = 0;
+  for (auto _ : bs) {
+    if (!sim.advance(s)) {
+      bs.SkipWithError("step failed");
+      break;
+    }
+    if (++steps % 1000 == 0) {  // restart from the same state, untimed
+      bs.PauseTiming();
+      s = start;
+      bs.ResumeTiming();
+    }
+  }
+  bs.SetItemsProcessed(bs.iterations());
+  bs.counters["dofs"] = dyn.size();
+  bs.counters["dt"] = spec.dt;
+}
+
+// The paper's resolution: EFG, 11 nodes, 10 cells, r = 5, 3-point Gauss, dt = 1e-3.
+void BM_SpaghettiRk4Step(benchmark::State& bs) { runSteps(bs, {}, 1.0, false); }
+BENCHMARK(BM_SpaghettiRk4Step);
+
+void BM_SpaghettiRk4StepFem(benchmark::State& bs) {
+  runSteps(bs, {"beam.spaghetti.discretization.method=fem"}, 1.0, false);
+}
+BENCHMARK(BM_SpaghettiRk4StepFem);
+
+// Cost per step against nodes, r = 5 h as in the paper's case (h = 1, r = 5), cells = nodes - 1.
+void BM_StepCostVsNodes(benchmark::State& bs) {
+  const int n = static_cast<int>(bs.range(0));
+  const double h = 10.0 / (n - 1);
+  runSteps(bs,
+           {"beam.spaghetti.discretization.nodes=" + std::to_string(n),
+            "beam.spaghetti.discretization.cells=" + std::to_string(n - 1),
+            "beam.spaghetti.discretization.support=" + std::to_string(5.0 * h)},
+           0.0, true);
+  bs.SetComplexityN(n);
+}
+BENCHMARK(BM_StepCostVsNodes)
+    ->Arg(11)->Arg(21)->Arg(41)->Arg(81)->Arg(161)->Arg(321)->Arg(641)->Arg(1281)
+    ->Complexity(benchmark::oN);
+
+}  // namespace
+
+BENCHMARK_MAIN();

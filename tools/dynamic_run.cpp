@@ -1,0 +1,153 @@
+#include "tools/dynamic_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/dynamics.hpp"
+#include "engine/observables.hpp"
+#include "engine/simulator.hpp"
+#include "tools/history_writer.hpp"
+#include "tools/output_files.hpp"
+#include "tools/progress_bar.hpp"
+
+namespace efgsim {
+namespace {
+
+constexpr long kDefaultRows = 2000;
+
+// When to write a history row: every output_dt, or every step up to 2000 rows, then every
+// k-th step so that about 2000 rows cover the run.
+struct OutputSchedule {
+  double every = 0.0;  // > 0: output interval [time]
+  long stride = 1;     // else: every stride-th step
+  double next = 0.0;
+
+  static OutputSchedule make(const SolverSpec& s) {
+    OutputSchedule o;
+    if (s.outputDt > 0.0) {
+      o.every = s.outputDt;
+    } else if (s.integrator == SolverSpec::Integrator::Rk4) {
+      const long steps = static_cast<long>(std::ceil(s.tEnd / s.dt - 1e-9));
+      o.stride = std::max(1L, (steps + kDefaultRows - 1) / kDefaultRows);
+    } else {
+      o.every = s.tEnd / kDefaultRows;
+    }
+    o.next = o.every;
+    return o;
+  }
+  bool due(const State& s, double dt) {
+    if (every <= 0.0) return s.step % stride == 0;
+    if (s.t < next - 1e-9 * dt) return false;
+    while (next <= s.t + 1e-9 * dt) next += every;
+    return true;
+  }
+};
+
+}  // namespace
+
+int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out) {
+  Dynamics dyn;
+  try {
+    dyn = Dynamics::build(model);
+  } catch (const ModelError& e) {
+    throw locate(scene, e);
+  }
+  const SolverSpec& spec = model.solver;
+  Simulator sim(dyn, spec);
+  State s = dyn.initialState();
+  const double stableDt = sim.stableStep(s);
+  if (spec.integrator == SolverSpec::Integrator::Rk4 && spec.dt > stableDt)
+    fmt::print(stderr,
+               "efgsim: warning: solver.dt = {:g} exceeds the RK4 stability limit {:.3g} of the "
+               "initial state (highest frequency {:.4g} rad/time)\n",
+               spec.dt, stableDt, 2.785 / stableDt);
+
+  prepareOutputDir(out);
+  HistoryWriter history(out, model);
+  OutputSchedule schedule = OutputSchedule::make(spec);
+  ProgressBar bar("efgsim run");
+
+  // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
+  double eRef = NAN, maxDrift = 0.0;
+  auto record = [&](const State& st) {
+    const Observables o = observe(dyn, st);
+    history.row(st, o);
+    if (!dyn.loadsActive(st.t)) {
+      const double mech = o.kinetic + o.strain + o.stop;
+      if (std::isnan(eRef)) eRef = mech;
+      if (std::abs(eRef) > 0.0) maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
+    } else {
+      eRef = NAN;
+    }
+    return o;
+  };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Observables last = record(s);
+  bool ok = true;
+  while (!sim.finished(s)) {
+    if (!sim.advance(s)) {
+      ok = false;
+      break;
+    }
+    const bool final = sim.finished(s);
+    if (schedule.due(s, spec.dt) || final) last = record(s);
+    bar.update(s.t / spec.tEnd, fmt::format("t = {:.4g}/{:g}, {} steps", s.t, spec.tEnd, s.step));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bar.done();
+  if (!ok) last = record(s);  // the last good state closes the history
+  history.finish();
+
+  nlohmann::json j;
+  j["scene"] = scene.file;
+  j["kind"] = "dynamic";
+  j["status"] = ok ? "completed" : "failed";
+  j["integrator"] = sim.table().name;
+  j["dt"] = spec.dt;
+  if (spec.integrator != SolverSpec::Integrator::Rk4) {
+    j["rtol"] = spec.rtol;
+    j["atol"] = spec.atol;
+    j["rejected_steps"] = sim.rejectedSteps();
+  }
+  j["dofs"] = dyn.size();
+  j["steps"] = s.step;
+  j["rhs_evals"] = sim.rhsEvaluations();
+  j["t_end"] = s.t;
+  j["wall_s"] = wall;
+  j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
+  j["stable_dt_rk4_at_start"] = stableDt;
+  j["history_rows"] = history.rows();
+  j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.strain}, {"E_stop", last.stop},
+                {"W_ext", last.work},     {"E_total", last.total()}};
+  j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
+  j["final"]["H_z"] = last.angularMomentum;
+  if (std::isnan(eRef))
+    j["max_energy_drift_no_load"] = nullptr;
+  else
+    j["max_energy_drift_no_load"] = maxDrift;
+  if (!ok) {
+    const StepFailure& f = sim.failure();
+    j["failure"] = {{"message", f.message}, {"t", f.t}, {"step", f.step},
+                    {"suggested_dt", std::isfinite(f.suggestedDt) ? nlohmann::json(f.suggestedDt)
+                                                                  : nlohmann::json(nullptr)}};
+  }
+  StagedOutput files(out);
+  files.add("summary.json", j.dump(2) + "\n");
+  files.commit();
+  if (!ok) {
+    fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
+    fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
+               (out / "history.csv").string());
+    return 3;
+  }
+  fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
+             scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
+             last.total());
+  fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
+  return 0;
+}
+
+}  // namespace efgsim
