@@ -13,3 +13,6 @@ if(benchmark_FOUND)
   target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
   target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+add_executable(history_compare history_compare.cpp)
+target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)

@@ -11,6 +11,9 @@
 #include "tools/history_writer.hpp"
 #include "tools/output_files.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/static_report.hpp"
+
+#include <algorithm>
 
 namespace efgsim {
 namespace {
@@ -47,7 +50,8 @@ struct OutputSchedule {
 
 }  // namespace
 
-int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out) {
+int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out,
+               std::vector<double> shapeTimes) {
   Dynamics dyn;
   try {
     dyn = Dynamics::build(model);
@@ -84,8 +88,21 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     return o;
   };
 
+  std::sort(shapeTimes.begin(), shapeTimes.end());
+  std::size_t nextShape = 0;
+  std::string shapes = "t,beam,s,x,y,u,v,phi\n";
+  auto shapeDue = [&](const State& st) {
+    Eigen::VectorXd full(model.fullSize);
+    while (nextShape < shapeTimes.size() && st.t >= shapeTimes[nextShape] - 1e-9 * spec.dt) {
+      dyn.expand(st.q, full);
+      shapes += deformedRows(model, full, fmt::format("{:.17g},", st.t));
+      ++nextShape;
+    }
+  };
+
   const auto t0 = std::chrono::steady_clock::now();
   Observables last = record(s);
+  shapeDue(s);
   bool ok = true;
   while (!sim.finished(s)) {
     if (!sim.advance(s)) {
@@ -93,6 +110,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
       break;
     }
     const bool final = sim.finished(s);
+    if (nextShape < shapeTimes.size()) shapeDue(s);
     if (schedule.due(s, spec.dt) || final) last = record(s);
     bar.update(s.t / spec.tEnd, fmt::format("t = {:.4g}/{:g}, {} steps", s.t, spec.tEnd, s.step));
   }
@@ -136,6 +154,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   }
   StagedOutput files(out);
   files.add("summary.json", j.dump(2) + "\n");
+  if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
   files.commit();
   if (!ok) {
     fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);

@@ -104,6 +104,11 @@ int main(int argc, char** argv) {
                   "by name or index, e.g. beam.cantilever.discretization.support=500")
       ->take_all();
   run->add_option("--out", outDir, "Output directory (default: out/<scene name>)");
+  std::vector<double> shapeTimes;
+  run->add_option("--shapes", shapeTimes,
+                  "Dynamic scenes: times T1,T2,... at which the deformed centerlines are written "
+                  "to shapes.csv")
+      ->delimiter(',');
 
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
@@ -124,7 +129,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
-    if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out);
+    if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out, shapeTimes);
     prepareOutputDir(out);
     return runStatic(scene, model, out);
   } catch (const SceneError& e) {

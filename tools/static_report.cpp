@@ -46,14 +46,18 @@ nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
 }
 
 std::string deformedCsv(const Model& model, const Eigen::VectorXd& d) {
-  std::string out = "beam,s,x,y,u,v,phi\n";
+  return "beam,s,x,y,u,v,phi\n" + deformedRows(model, d, "");
+}
+
+std::string deformedRows(const Model& model, const Eigen::VectorXd& d, const std::string& prefix) {
+  std::string out;
   for (const Beam& b : model.beams) {
     const int samples = std::max(200, 20 * b.nodes());
     for (int k = 0; k <= samples; ++k) {
       const double s = b.length * k / samples;
       const Eigen::Vector3d f = fieldAt(b, d, s);
       const Eigen::Vector2d p = b.reference(s) + f.head<2>();
-      out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", b.name, s, p.x(),
+      out += prefix + fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", b.name, s, p.x(),
                          p.y(), f[0], f[1], f[2]);
     }
   }

@@ -16,7 +16,10 @@ nlohmann::json endProbes(const Model& model, const Eigen::VectorXd& d);
 nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
                              const StaticResult& result, double wallSeconds);
 
-// Columns: beam, s (material coordinate), x, y (deformed position), u, v, phi.
+// Columns: beam, s (material coordinate), x, y (deformed position), u, v, phi; the centerline
+// sampled through the shape functions (at least 200 points or 20 per node per beam).
 std::string deformedCsv(const Model& model, const Eigen::VectorXd& d);
+// The same rows prefixed by a time column "t," and without the header.
+std::string deformedRows(const Model& model, const Eigen::VectorXd& d, const std::string& prefix);
 
 }  // namespace efgsim
