@@ -22,4 +22,9 @@ void FemShape::evaluate(double x, ShapeEval& out) const {
   out.push(k + 1, (x - nodes_[k]) / h, 1.0 / h);
 }
 
+void FemShape::evaluateSecond(double x, ShapeEval& out) const {
+  evaluate(x, out);
+  out.d2N.assign(out.size(), 0.0);
+}
+
 }  // namespace efgsim

@@ -18,6 +18,8 @@ public:
   std::size_t maxSupport() const override { return 2; }
   // At a node shared by two elements, the element to the right is used (the left one at x_n).
   void evaluate(double x, ShapeEval& out) const override;
+  // Piecewise linear: N'' = 0 inside elements (N' jumps at the nodes).
+  void evaluateSecond(double x, ShapeEval& out) const override;
   const char* kind() const override { return "fem"; }
 
   const std::vector<double>& nodes() const { return nodes_; }

@@ -71,13 +71,15 @@ std::optional<double> MlsShape::singularPoint(const std::vector<double>& nodes, 
 
 // Eq. 6-11 with the basis centred and scaled at the evaluation point, p(y) = [1, (y - x)/r]:
 // the linear basis spans the same space for any centre, so N is unchanged, and A stays
-// well-conditioned. With gamma = A^-1 p (so N_i = w_i gamma . p_i), the exact derivative is
+// well-conditioned. With gamma = A^-1 p (so N_i = w_i gamma . p_i), the exact derivatives are
 // gamma' = A^-1 (p' - A' gamma), i.e. (A^-1)' = -A^-1 A' A^-1, and
-// N_i' = w_i' gamma . p_i + w_i gamma' . p_i.
-void MlsShape::evaluate(double x, ShapeEval& out) const {
+// gamma'' = A^-1 (p'' - 2 A' gamma' - A'' gamma) with p'' = 0; then
+// N_i' = w_i' gamma . p_i + w_i gamma' . p_i and
+// N_i'' = w_i'' gamma . p_i + 2 w_i' gamma' . p_i + w_i gamma'' . p_i.
+void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   out.clear();
   const auto first = std::upper_bound(nodes_.begin(), nodes_.end(), x - r_);
-  double a00 = 0, a01 = 0, a11 = 0, d00 = 0, d01 = 0, d11 = 0;  // A and A' (symmetric)
+  double a00 = 0, a01 = 0, a11 = 0, d00 = 0, d01 = 0, d11 = 0, e00 = 0, e01 = 0, e11 = 0;
   for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
     const WeightValue w = quarticWeight(x, *it, r_);
     const double s = (*it - x) / r_;
@@ -87,23 +89,38 @@ void MlsShape::evaluate(double x, ShapeEval& out) const {
     d00 += w.dwdx;
     d01 += w.dwdx * s;
     d11 += w.dwdx * s * s;
+    e00 += w.d2wdx2;
+    e01 += w.d2wdx2 * s;
+    e11 += w.d2wdx2 * s * s;
   }
   const double det = a00 * a11 - a01 * a01;
   assert(det > 0.0 && "A(x) singular: MlsShape validated the support radius");
+  auto solve = [&](double b0, double b1, double& x0, double& x1) {
+    x0 = (a11 * b0 - a01 * b1) / det;
+    x1 = (-a01 * b0 + a00 * b1) / det;
+  };
   // gamma = A^-1 [1, 0]
-  const double g0 = a11 / det, g1 = -a01 / det;
-  // rhs = p' - A' gamma with p' = [0, 1/r]
-  const double r0 = -(d00 * g0 + d01 * g1);
-  const double r1 = 1.0 / r_ - (d01 * g0 + d11 * g1);
-  const double h0 = (a11 * r0 - a01 * r1) / det;
-  const double h1 = (-a01 * r0 + a00 * r1) / det;
+  double g0, g1;
+  solve(1.0, 0.0, g0, g1);
+  // gamma' = A^-1 (p' - A' gamma) with p' = [0, 1/r]
+  double h0, h1;
+  solve(-(d00 * g0 + d01 * g1), 1.0 / r_ - (d01 * g0 + d11 * g1), h0, h1);
+  double k0 = 0.0, k1 = 0.0;
+  if (second)  // gamma'' = A^-1 (-2 A' gamma' - A'' gamma)
+    solve(-2.0 * (d00 * h0 + d01 * h1) - (e00 * g0 + e01 * g1),
+          -2.0 * (d01 * h0 + d11 * h1) - (e01 * g0 + e11 * g1), k0, k1);
   for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
     const WeightValue w = quarticWeight(x, *it, r_);
-    if (w.w == 0.0 && w.dwdx == 0.0) continue;
+    if (w.w == 0.0 && w.dwdx == 0.0 && w.d2wdx2 == 0.0) continue;
     const double s = (*it - x) / r_;
     const double gp = g0 + g1 * s;
     const double hp = h0 + h1 * s;
-    out.push(static_cast<int>(it - nodes_.begin()), w.w * gp, w.dwdx * gp + w.w * hp);
+    const int i = static_cast<int>(it - nodes_.begin());
+    if (second)
+      out.push(i, w.w * gp, w.dwdx * gp + w.w * hp,
+               w.d2wdx2 * gp + 2.0 * w.dwdx * hp + w.w * (k0 + k1 * s));
+    else
+      out.push(i, w.w * gp, w.dwdx * gp + w.w * hp);
   }
 }
 

@@ -27,13 +27,15 @@ public:
   double nodePosition(int i) const override { return nodes_[i]; }
   std::optional<double> physicalPoint(int) const override { return std::nullopt; }
   std::size_t maxSupport() const override { return maxSupport_; }
-  void evaluate(double x, ShapeEval& out) const override;
+  void evaluate(double x, ShapeEval& out) const override { compute(x, out, false); }
+  void evaluateSecond(double x, ShapeEval& out) const override { compute(x, out, true); }
   const char* kind() const override { return "efg"; }
 
   double radius() const { return r_; }
   const std::vector<double>& nodes() const { return nodes_; }
 
 private:
+  void compute(double x, ShapeEval& out, bool second) const;
   std::vector<double> nodes_;  // material coordinates x_i [length]
   double r_;                   // support radius r [length]
   std::size_t maxSupport_ = 0;

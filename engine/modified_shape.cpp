@@ -9,18 +9,20 @@
 namespace efgsim {
 namespace {
 
-// Adds (n, dn) to entry `index` of a sorted sparse evaluation, inserting it if absent.
-void accumulate(ShapeEval& e, int index, double n, double dn) {
+// Adds (n, dn, d2n) to entry `index` of a sorted sparse evaluation, inserting it if absent.
+void accumulate(ShapeEval& e, int index, double n, double dn, double d2n, bool second) {
   auto it = std::lower_bound(e.index.begin(), e.index.end(), index);
   const auto k = it - e.index.begin();
   if (it != e.index.end() && *it == index) {
     e.N[k] += n;
     e.dN[k] += dn;
+    if (second) e.d2N[k] += d2n;
     return;
   }
   e.index.insert(it, index);
   e.N.insert(e.N.begin() + k, n);
   e.dN.insert(e.dN.begin() + k, dn);
+  if (second) e.d2N.insert(e.d2N.begin() + k, d2n);
 }
 
 }  // namespace
@@ -108,23 +110,33 @@ std::optional<double> ModifiedShape::physicalPoint(int i) const {
 
 // Eq. 17-18 in matrix form: N*_{s_p}(x) = sum_q N_{s_q}(x) (A_SS^-1)_{qp} and, for the other
 // nodes, N*_j(x) = N_j(x) - sum_q N_{s_q}(x) C_{qj}. With the two ends this is exactly Eq. 17.
-void ModifiedShape::evaluate(double x, ShapeEval& out) const {
+void ModifiedShape::compute(double x, ShapeEval& out, bool second) const {
   thread_local ShapeEval baseEval;
   baseEval.reserve(base_->maxSupport());
-  base_->evaluate(x, baseEval);
+  if (second)
+    base_->evaluateSecond(x, baseEval);
+  else
+    base_->evaluate(x, baseEval);
   out.clear();
   out.reserve(maxSupport_);
   const int m = static_cast<int>(points_.size());
   for (std::size_t k = 0; k < baseEval.size(); ++k)
-    if (slotOfNode_[baseEval.index[k]] < 0)
-      out.push(baseEval.index[k], baseEval.N[k], baseEval.dN[k]);
+    if (slotOfNode_[baseEval.index[k]] < 0) {
+      if (second)
+        out.push(baseEval.index[k], baseEval.N[k], baseEval.dN[k], baseEval.d2N[k]);
+      else
+        out.push(baseEval.index[k], baseEval.N[k], baseEval.dN[k]);
+    }
   for (std::size_t k = 0; k < baseEval.size(); ++k) {
     const int q = slotOfNode_[baseEval.index[k]];
     if (q < 0) continue;
     const double nq = baseEval.N[k], dnq = baseEval.dN[k];
-    for (int p = 0; p < m; ++p)
-      accumulate(out, points_[p].node, nq * ainv_[q * m + p], dnq * ainv_[q * m + p]);
-    for (auto [j, c] : c_[q]) accumulate(out, j, -nq * c, -dnq * c);
+    const double d2nq = second ? baseEval.d2N[k] : 0.0;
+    for (int p = 0; p < m; ++p) {
+      const double a = ainv_[q * m + p];
+      accumulate(out, points_[p].node, nq * a, dnq * a, d2nq * a, second);
+    }
+    for (auto [j, c] : c_[q]) accumulate(out, j, -nq * c, -dnq * c, -d2nq * c, second);
   }
 }
 

@@ -30,13 +30,15 @@ public:
   double nodePosition(int i) const override { return base_->nodePosition(i); }
   std::optional<double> physicalPoint(int i) const override;
   std::size_t maxSupport() const override { return maxSupport_; }
-  void evaluate(double x, ShapeEval& out) const override;
+  void evaluate(double x, ShapeEval& out) const override { compute(x, out, false); }
+  void evaluateSecond(double x, ShapeEval& out) const override { compute(x, out, true); }
   const char* kind() const override { return "efg-modified"; }
 
   const ShapeProvider& base() const { return *base_; }
   const std::vector<PhysicalPoint>& points() const { return points_; }
 
 private:
+  void compute(double x, ShapeEval& out, bool second) const;
   std::shared_ptr<const ShapeProvider> base_;
   std::vector<PhysicalPoint> points_;
   std::vector<int> slotOfNode_;   // node -> index p into points_, or -1

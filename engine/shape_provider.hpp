@@ -14,21 +14,28 @@ struct ShapeEval {
   std::vector<int> index;   // node indices
   std::vector<double> N;    // N_i(x) [-]
   std::vector<double> dN;   // dN_i/dx [1/length]
+  std::vector<double> d2N;  // d2N_i/dx2 [1/length^2], filled by evaluateSecond only
 
   void clear() {
     index.clear();
     N.clear();
     dN.clear();
+    d2N.clear();
   }
   void reserve(std::size_t n) {
     index.reserve(n);
     N.reserve(n);
     dN.reserve(n);
+    d2N.reserve(n);
   }
   void push(int i, double n, double dn) {
     index.push_back(i);
     N.push_back(n);
     dN.push_back(dn);
+  }
+  void push(int i, double n, double dn, double d2n) {
+    push(i, n, dn);
+    d2N.push_back(d2n);
   }
   std::size_t size() const { return index.size(); }
 };
@@ -53,6 +60,9 @@ public:
   virtual std::size_t maxSupport() const = 0;
   // Values and first derivatives of all nonzero shape functions at x in [0, L].
   virtual void evaluate(double x, ShapeEval& out) const = 0;
+  // The same with second derivatives in out.d2N (a sliding joint's velocity-quadratic terms
+  // need the curvature of the rail's axis).
+  virtual void evaluateSecond(double x, ShapeEval& out) const = 0;
   // Short name for reports: "efg", "efg-modified", "fem".
   virtual const char* kind() const = 0;
 };

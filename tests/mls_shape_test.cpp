@@ -124,3 +124,31 @@ TEST(MlsShape, SupportJustAboveSpacingStillReproducesLinear) {
     EXPECT_NEAR(m.n1, x, 1e-8);
   }
 }
+
+// Second derivatives (the rail curvature of a sliding joint) against differences of N'; the
+// sums reproduce d2/dx2 of 1 and x, i.e. zero.
+TEST(MlsShape, SecondDerivativesMatchFiniteDifferences) {
+  const MlsShape s(irregularNodes(9, 4.0, 5), 1.4);
+  const double h = 1e-5;
+  ShapeEval e, ep, em;
+  for (int k = 1; k < 60; ++k) {
+    const double x = 4.0 * k / 60 + 1e-3;
+    s.evaluateSecond(x, e);
+    s.evaluate(x + h, ep);
+    s.evaluate(x - h, em);
+    double sum0 = 0.0, sum1 = 0.0;
+    for (std::size_t j = 0; j < e.size(); ++j) {
+      auto deriv = [&](const ShapeEval& v) {
+        for (std::size_t q = 0; q < v.size(); ++q)
+          if (v.index[q] == e.index[j]) return v.dN[q];
+        return 0.0;
+      };
+      const double fd = (deriv(ep) - deriv(em)) / (2 * h);
+      EXPECT_NEAR(e.d2N[j], fd, 1e-5 * (1.0 + std::abs(fd))) << x << " node " << e.index[j];
+      sum0 += e.d2N[j];
+      sum1 += e.d2N[j] * s.nodePosition(e.index[j]);
+    }
+    EXPECT_NEAR(sum0, 0.0, 1e-11);
+    EXPECT_NEAR(sum1, 0.0, 1e-10);
+  }
+}

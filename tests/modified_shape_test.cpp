@@ -86,6 +86,21 @@ TEST(ModifiedShape, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(ModifiedShape, SecondDerivativesMatchFiniteDifferences) {
+  const auto s = ModifiedShape::atEnds(mls(9, 20.0, 10.0));
+  const double h = 1e-5;
+  for (int k = 1; k < 80; ++k) {
+    const double x = 20.0 * k / 80 + 1e-3;
+    ShapeEval e;
+    s->evaluateSecond(x, e);
+    const auto p = dense(*s, x + h, true), m = dense(*s, x - h, true);
+    for (std::size_t j = 0; j < e.size(); ++j) {
+      const int i = e.index[j];
+      EXPECT_NEAR(e.d2N[j], (p[i] - m[i]) / (2 * h), 1e-6 * (1 + std::abs(e.d2N[j]))) << x << " " << i;
+    }
+  }
+}
+
 // The last paragraph of Sec. 3: a physical value at an interior point x_k too.
 TEST(ModifiedShape, KroneckerAtAnInteriorPoint) {
   const auto base = mls(11, 10.0, 3.0);
