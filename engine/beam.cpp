@@ -13,7 +13,7 @@ namespace {
 
 std::string fmtNum(double v) {
   std::ostringstream s;
-  s.precision(6);
+  s.precision(10);
   s << v;
   return s.str();
 }
@@ -28,7 +28,7 @@ void checkCover(const std::vector<double>& v, double L, const std::string& key,
     if (!(v[i] > v[i - 1]))
       throw ModelError(key, std::string(what) + " must be strictly increasing (entry " +
                                 std::to_string(i) + ")");
-  const double tol = 1e-12 * L;
+  const double tol = 1e-9 * L;
   if (std::abs(v.front()) > tol || std::abs(v.back() - L) > tol)
     throw ModelError(key, std::string(what) + " must cover the beam from 0 to L = " + fmtNum(L) +
                               " (they span " + fmtNum(v.front()) + " .. " + fmtNum(v.back()) +
@@ -51,8 +51,9 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
   const Eigen::Vector2d axis = spec.end - spec.start;
   if (!spec.start.allFinite() || !spec.end.allFinite())
     throw ModelError(k + ".end", "start and end must be finite");
-  b.length = axis.norm();
+  b.length = std::hypot(axis.x(), axis.y());
   if (!(b.length > 0.0)) throw ModelError(k + ".end", "start and end coincide: zero length");
+  if (!std::isfinite(b.length)) throw ModelError(k + ".end", "the beam's length is not finite");
   b.phi0 = std::atan2(axis.y(), axis.x());
   checkPositive(spec.section.EA, k + ".EA", "stretch rigidity EA");
   checkPositive(spec.section.GA, k + ".GA", "shear rigidity GA");
@@ -107,14 +108,24 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
                            " <= node spacing " + fmtNum(h) + "; A(x) is singular at x = " +
                            fmtNum(*x) + " (fewer than 2 nodes inside the support)");
     }
+    // Beyond a few beam lengths the weights are flat to round-off and MLS degenerates to one
+    // global linear fit: the beam could no longer bend.
+    if (d.support > kMaxSupportRatio * b.length)
+      throw ModelError(kd + ".support", "support radius r = " + fmtNum(d.support) + " exceeds " +
+                                            fmtNum(kMaxSupportRatio) + " L = " +
+                                            fmtNum(kMaxSupportRatio * b.length) +
+                                            "; the MLS weights become flat and the approximation "
+                                            "degenerates to a single linear fit");
     auto mls = std::make_shared<MlsShape>(nodes, d.support);
     if (d.boundary == BoundaryMethod::Modified) {
       std::vector<PhysicalPoint> pts{{0, 0.0}, {mls->nodeCount() - 1, b.length}};
-      for (double x : physicalPoints) ModifiedShape::addPoint(*mls, pts, x);
       try {
+        for (double x : physicalPoints) ModifiedShape::addPoint(*mls, pts, x);
         b.shape = std::make_shared<ModifiedShape>(mls, pts);
       } catch (const std::invalid_argument& e) {
-        throw ModelError(kd + ".support", e.what());
+        throw ModelError(kd + ".nodes", std::string(e.what()) +
+                                            " (supports and joints need physical values at "
+                                            "distinct points, one node each)");
       }
     } else {
       b.shape = mls;
@@ -130,7 +141,27 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
   const double scale = std::max({b.section.EA, b.section.GA, b.section.EI / (h * h)}) / h;
   b.penalty = d.penalty > 0.0 ? d.penalty : 1e7 * scale;
 
+  // Memory of the tabulated shape functions and of a tangent assembly, refused before it is
+  // allocated: points x (nonzero functions per point)^2 x 9 entries.
+  const double points = static_cast<double>(cells.size() - 1) * std::max(d.gauss, reduced);
+  const double perPoint = static_cast<double>(std::min<std::size_t>(b.shape->maxSupport(), nodes.size()));
+  if (points * perPoint * perPoint * 9.0 > kMaxTangentEntries)
+    throw ModelError(kd + ".cells", "too large: " + fmtNum(points) + " Gauss points with up to " +
+                                        fmtNum(perPoint) + " nodes each need " +
+                                        fmtNum(points * perPoint * perPoint * 9.0 * 16.0 / 1e9) +
+                                        " GB for the stiffness; reduce cells, gauss or support");
   b.bending = std::make_shared<ShapeTable>(ShapeTable::build(*b.shape, cells, d.gauss));
+  // Every node must be seen by some Gauss point, or its parameters have no stiffness or mass.
+  {
+    std::vector<char> seen(nodes.size(), 0);
+    for (int i : b.bending->index) seen[i] = 1;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (!seen[i])
+        throw ModelError(kd + ".cells", "node " + std::to_string(i) + " at x = " +
+                                            fmtNum(nodes[i]) +
+                                            " has no Gauss point inside its support; use more "
+                                            "cells or a larger support radius");
+  }
   b.membrane = reduced == d.gauss
                    ? b.bending
                    : std::make_shared<ShapeTable>(ShapeTable::build(*b.shape, cells, reduced));

@@ -11,6 +11,11 @@
 
 namespace efgsim {
 
+// Largest support radius as a multiple of the beam length.
+inline constexpr double kMaxSupportRatio = 4.0;
+// Largest number of tangent stiffness entries a scene may need (about 3 GB).
+inline constexpr double kMaxTangentEntries = 2e8;
+
 struct Beam {
   std::string name;
   Eigen::Vector2d start;  // undeformed start point [length]

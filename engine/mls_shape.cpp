@@ -12,17 +12,17 @@ namespace efgsim {
 namespace {
 
 // Number of nodes with |x - x_i| < r (strictly inside the support).
+// Number of nodes with x - r < x_i < x + r (strictly inside the support), O(log n).
 std::size_t countInside(const std::vector<double>& nodes, double x, double r) {
-  std::size_t count = 0;
-  auto it = std::upper_bound(nodes.begin(), nodes.end(), x - r);
-  for (; it != nodes.end() && *it < x + r; ++it)
-    if (std::abs(x - *it) < r) ++count;
-  return count;
+  const auto lo = std::upper_bound(nodes.begin(), nodes.end(), x - r);
+  const auto hi = std::lower_bound(nodes.begin(), nodes.end(), x + r);
+  return hi > lo ? static_cast<std::size_t>(hi - lo) : 0;
 }
 
 }  // namespace
 
 MlsShape::MlsShape(std::vector<double> nodes, double r) : nodes_(std::move(nodes)), r_(r) {
+  if (nodes_.size() >= 2) scale_ = std::min(r_, nodes_.back() - nodes_.front());
   if (nodes_.size() < 2) throw std::invalid_argument("MLS needs at least 2 nodes");
   for (std::size_t i = 1; i < nodes_.size(); ++i)
     if (!(nodes_[i] > nodes_[i - 1]))
@@ -69,7 +69,8 @@ std::optional<double> MlsShape::singularPoint(const std::vector<double>& nodes, 
   return std::nullopt;
 }
 
-// Eq. 6-11 with the basis centred and scaled at the evaluation point, p(y) = [1, (y - x)/r]:
+// Eq. 6-11 with the basis centred at the evaluation point and scaled by rho = min(r, x_n - x_1),
+// p(y) = [1, (y - x)/rho]:
 // the linear basis spans the same space for any centre, so N is unchanged, and A stays
 // well-conditioned. With gamma = A^-1 p (so N_i = w_i gamma . p_i), the exact derivatives are
 // gamma' = A^-1 (p' - A' gamma), i.e. (A^-1)' = -A^-1 A' A^-1, and
@@ -82,7 +83,7 @@ void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   double a00 = 0, a01 = 0, a11 = 0, d00 = 0, d01 = 0, d11 = 0, e00 = 0, e01 = 0, e11 = 0;
   for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
     const WeightValue w = quarticWeight(x, *it, r_);
-    const double s = (*it - x) / r_;
+    const double s = (*it - x) / scale_;
     a00 += w.w;
     a01 += w.w * s;
     a11 += w.w * s * s;
@@ -104,7 +105,7 @@ void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   solve(1.0, 0.0, g0, g1);
   // gamma' = A^-1 (p' - A' gamma) with p' = [0, 1/r]
   double h0, h1;
-  solve(-(d00 * g0 + d01 * g1), 1.0 / r_ - (d01 * g0 + d11 * g1), h0, h1);
+  solve(-(d00 * g0 + d01 * g1), 1.0 / scale_ - (d01 * g0 + d11 * g1), h0, h1);
   double k0 = 0.0, k1 = 0.0;
   if (second)  // gamma'' = A^-1 (-2 A' gamma' - A'' gamma)
     solve(-2.0 * (d00 * h0 + d01 * h1) - (e00 * g0 + e01 * g1),
@@ -112,7 +113,7 @@ void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
     const WeightValue w = quarticWeight(x, *it, r_);
     if (w.w == 0.0 && w.dwdx == 0.0 && w.d2wdx2 == 0.0) continue;
-    const double s = (*it - x) / r_;
+    const double s = (*it - x) / scale_;
     const double gp = g0 + g1 * s;
     const double hp = h0 + h1 * s;
     const int i = static_cast<int>(it - nodes_.begin());

@@ -38,6 +38,7 @@ private:
   void compute(double x, ShapeEval& out, bool second) const;
   std::vector<double> nodes_;  // material coordinates x_i [length]
   double r_;                   // support radius r [length]
+  double scale_ = 1.0;         // basis scale min(r, span), for a well-conditioned A [length]
   std::size_t maxSupport_ = 0;
 };
 

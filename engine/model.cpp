@@ -1,8 +1,84 @@
 #include "engine/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace efgsim {
+
+namespace {
+
+// Eq. 26-35 set up: the slider point must lie on the rail's axis at t = 0; its u, v become
+// dependent parameters and xi a generalized coordinate.
+void buildJoint(Model& m, const JointSpec& js) {
+  Joint j;
+  j.name = js.name;
+  j.key = js.key;
+  j.slider = js.slider;
+  j.rail = js.rail;
+  j.sliderX = js.sliderAt;
+  const Beam& M = m.beams[js.slider];
+  const Beam& N = m.beams[js.rail];
+  for (const Joint& other : m.joints) {
+    if (other.slider == js.slider)
+      throw ModelError(js.key + ".slider.beam", "beam '" + M.name + "' already slides in joint '" +
+                                                    other.name + "'");
+    if (other.slider == js.rail || other.rail == js.slider)
+      throw ModelError(js.key + ".rail", "a beam cannot be both a slider and a rail");
+  }
+  if (N.shape->kind() == std::string("fem"))
+    throw ModelError("beam." + N.name + ".discretization.method",
+                     "a rail needs a smooth axis (continuous N'), use method = \"efg\"; with FEM "
+                     "the sliding point's velocity jumps at every node");
+  if (M.boundary != BoundaryMethod::Modified)
+    throw ModelError("beam." + M.name + ".discretization.boundary",
+                     "the slider beam needs physical values at the slider point: "
+                     "boundary = \"modified\" (or FEM)");
+  int node = -1;
+  for (int i = 0; i < M.nodes() && node < 0; ++i) {
+    const auto p = M.shape->physicalPoint(i);
+    if (p && std::abs(*p - j.sliderX) <= 1e-12 * M.length) node = i;
+  }
+  if (node < 0) throw ModelError(js.key + ".slider.at", "no physical parameter at the slider point");
+  j.sliderNode = node;
+  // The point's position on the rail: project onto N's axis.
+  const Eigen::Vector2d P = M.reference(j.sliderX);
+  const Eigen::Vector2d e(std::cos(N.phi0), std::sin(N.phi0));
+  j.railX0 = (P - N.start).dot(e);
+  const double off = std::abs((P - N.start).x() * e.y() - (P - N.start).y() * e.x());
+  if (off > 1e-9 * std::max(N.length, M.length))
+    throw ModelError(js.key + ".slider", "the slider point (" + std::to_string(P.x()) + ", " +
+                                             std::to_string(P.y()) + ") is " +
+                                             std::to_string(off) + " off the rail's axis");
+  if (j.railX0 < -1e-12 * N.length || j.railX0 > N.length * (1 + 1e-12))
+    throw ModelError(js.key + ".slider", "the slider point lies outside its rail (at x = " +
+                                             std::to_string(j.railX0) + " of [0, " +
+                                             std::to_string(N.length) + "])");
+  j.railX0 = std::clamp(j.railX0, 0.0, N.length);
+  if (js.hasAlpha) {  // Eq. 29: alpha is implied by the geometry; a different value is a mistake
+    const double implied = std::remainder(M.phi0 - N.phi0, 2.0 * std::acos(-1.0));
+    if (std::abs(std::remainder(js.alpha - implied, 2.0 * std::acos(-1.0))) > 1e-9)
+      throw ModelError(js.key + ".alpha", "alpha = " + std::to_string(js.alpha) +
+                                              " but the beams' axes make " +
+                                              std::to_string(implied) + " rad");
+  }
+  j.uFull = M.offset + 3 * node;
+  j.vFull = j.uFull + 1;
+  if (m.freeIndex[j.uFull] == -1 || m.freeIndex[j.vFull] == -1)
+    throw ModelError(js.key + ".slider", "a support fixes the slider point, which must move with the rail");
+  if (m.freeIndex[j.uFull] == -2 || m.freeIndex[j.vFull] == -2)
+    throw ModelError(js.key + ".slider", "the slider point is already used by a joint");
+  m.freeIndex[j.uFull] = m.freeIndex[j.vFull] = -2;
+  j.stop = js.stop.enabled;
+  if (!std::isfinite(js.stop.stiffness) || !(js.stop.stiffness > 0.0))
+    throw ModelError(js.key + ".end_stop.stiffness", "must be positive and finite");
+  if (!std::isfinite(js.stop.gap) || js.stop.gap < 0.0 || js.stop.gap >= 0.5 * N.length)
+    throw ModelError(js.key + ".end_stop.gap", "must be between 0 and half the rail length");
+  j.stopStiffness = js.stop.stiffness;
+  j.stopGap = js.stop.gap > 0.0 ? js.stop.gap : N.length / 20000.0;
+  m.joints.push_back(j);
+}
+
+}  // namespace
 
 Model Model::build(const ModelSpec& spec) {
   Model m;
@@ -21,10 +97,21 @@ Model Model::build(const ModelSpec& spec) {
   std::vector<std::vector<double>> interior(spec.beams.size());
   for (const SupportSpec& s : spec.supports) {
     checkBeam(s.beam, s.key + ".beam");
-    const double L = (spec.beams[s.beam].end - spec.beams[s.beam].start).norm();
+    const Eigen::Vector2d ax = spec.beams[s.beam].end - spec.beams[s.beam].start;
+    const double L = std::hypot(ax.x(), ax.y());
     if (!(s.at >= 0.0 && s.at <= L))
       throw ModelError(s.key + ".at", "support lies outside its beam [0, L]");
     if (s.at > 0.0 && s.at < L) interior[s.beam].push_back(s.at);
+  }
+  for (const JointSpec& j : spec.joints) {
+    checkBeam(j.slider, j.key + ".slider.beam");
+    checkBeam(j.rail, j.key + ".rail");
+    if (j.slider == j.rail) throw ModelError(j.key + ".rail", "a beam cannot slide along itself");
+    const Eigen::Vector2d ax = spec.beams[j.slider].end - spec.beams[j.slider].start;
+    const double L = std::hypot(ax.x(), ax.y());
+    if (!(j.sliderAt >= 0.0 && j.sliderAt <= L))
+      throw ModelError(j.key + ".slider.at", "the slider point lies outside its beam [0, L]");
+    if (j.sliderAt > 0.0 && j.sliderAt < L) interior[j.slider].push_back(j.sliderAt);
   }
   for (std::size_t i = 0; i < spec.beams.size(); ++i) {
     m.beams.push_back(buildBeam(spec.beams[i], interior[i]));
@@ -59,8 +146,10 @@ Model Model::build(const ModelSpec& spec) {
       }
     }
   }
+  for (const JointSpec& js : spec.joints) buildJoint(m, js);
   for (int& f : m.freeIndex)
     if (f >= 0) f = m.freeSize++;
+  for (Joint& j : m.joints) j.xi = m.freeSize++;
   for (const LoadSpec& l : spec.loads) {
     checkBeam(l.beam, l.key + ".beam");
     const double L = m.beams[l.beam].length;

@@ -64,6 +64,26 @@ struct LoadSpec {
   std::string key;
 };
 
+// A spring that stops a slider at the ends of its rail (paper Sec. 6.3).
+struct EndStopSpec {
+  bool enabled = false;
+  double stiffness = 1e9;  // k [force/length]
+  double gap = 0.0;        // engages within this distance of a rail end [length]; 0: L_N/20000
+};
+
+// Translational joint (paper Sec. 4): a point of beam `slider` (M) slides without friction
+// along the deformed axis of beam `rail` (N); the rotation of M there is free.
+struct JointSpec {
+  std::string name;
+  int slider = 0;            // beam M
+  double sliderAt = 0.0;     // material coordinate of the slider point on M [length]
+  int rail = 0;              // beam N
+  bool hasAlpha = false;
+  double alpha = 0.0;        // initial angle from N's axis to M's axis (Eq. 29) [rad]
+  EndStopSpec stop;
+  std::string key;
+};
+
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
   bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
@@ -76,12 +96,16 @@ struct SolverSpec {
   double rtol = 1e-6;       // adaptive: relative tolerance
   double atol = 1e-9;       // adaptive: absolute tolerance [length, rad and per time]
   double outputDt = 0.0;    // history interval [time]; 0: every step up to 2000 rows
+  // Mass matrix of a scene with joints: the exact M(q) = J^T M_full J with its
+  // velocity-quadratic terms, or the paper's constant M (M(q0), no quadratic terms).
+  enum class JointMass { Exact, Constant } jointMass = JointMass::Exact;
 };
 
 struct ModelSpec {
   std::vector<BeamSpec> beams;
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
+  std::vector<JointSpec> joints;
   SolverSpec solver;
 };
 

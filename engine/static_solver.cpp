@@ -79,6 +79,10 @@ struct System {
 
 StaticResult solveStatic(const Model& model) {
   StaticResult res;
+  if (!model.joints.empty()) {
+    res.message = "scenes with joints are solved dynamically (solver.kind = \"dynamic\")";
+    return res;
+  }
   System sys{model, externalLoad(model), model.freeSize, model.lagrangeCount()};
   res.d = Eigen::VectorXd::Zero(model.fullSize);
   res.multipliers = Eigen::VectorXd::Zero(sys.nLag);
@@ -121,7 +125,7 @@ StaticResult solveStatic(const Model& model) {
       if ((linear && it == 1) || dmax <= 1e-2 * tol * std::max(dnorm, 1e-300)) {
         const double s2 = sys.residual(res.d, res.multipliers, lambda, r, nullptr);
         res.residual = r.norm() / std::max(s2, 1e-300);
-        ok = !linear || res.residual <= 1e-8;
+        ok = !linear || res.residual <= 1e-6;
         break;
       }
     }

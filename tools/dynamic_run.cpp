@@ -153,7 +153,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
                                                                   : nlohmann::json(nullptr)}};
   }
   StagedOutput files(out);
-  files.add("summary.json", j.dump(2) + "\n");
+  files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
   files.commit();
   if (!ok) {

@@ -63,16 +63,17 @@ void printModel(const Scene& scene, const Model& model) {
   fmt::print("loads: {}\n", model.loads.size());
 }
 
-int runStatic(const Scene& scene, const Model& model, const fs::path& out) {
+int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool createdOut) {
   const auto t0 = std::chrono::steady_clock::now();
   const StaticResult r = solveStatic(model);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.converged) {
     fmt::print(stderr, "efgsim: {}: static solve failed: {}\n", scene.file, r.message);
+    if (createdOut) removeIfEmpty(out);
     return kExitSolver;
   }
   StagedOutput files(out);
-  files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2) + "\n");
+  files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   files.add("deformed.csv", deformedCsv(model, r.d));
   files.commit();
   for (const Beam& b : model.beams) {
@@ -130,13 +131,21 @@ int main(int argc, char** argv) {
     }
     const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
     if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out, shapeTimes);
-    prepareOutputDir(out);
-    return runStatic(scene, model, out);
+    const bool created = prepareOutputDir(out);
+    return runStatic(scene, model, out, created);
   } catch (const SceneError& e) {
     fmt::print(stderr, "efgsim: {}\n", e.what());
     return kExitInput;
   } catch (const OutputError& e) {
     fmt::print(stderr, "efgsim: {}\n", e.what());
+    return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "efgsim: {}: out of memory; the scene is too large for this machine\n",
+               scenePath);
+    return kExitOutput;
+  } catch (const std::exception& e) {
+    // Not expected: every input error is a SceneError. Say so instead of aborting.
+    fmt::print(stderr, "efgsim: {}: internal error: {}\n", scenePath, e.what());
     return kExitOutput;
   }
 }

@@ -8,8 +8,14 @@
 namespace efgsim {
 namespace fs = std::filesystem;
 
-void prepareOutputDir(const fs::path& dir) {
+void removeIfEmpty(const fs::path& dir) {
   std::error_code ec;
+  if (fs::is_directory(dir, ec) && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+}
+
+bool prepareOutputDir(const fs::path& dir) {
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
   fs::create_directories(dir, ec);
   if (ec) throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
   const fs::path probe = dir / (".efgsim-probe-" + std::to_string(::getpid()));
@@ -19,6 +25,7 @@ void prepareOutputDir(const fs::path& dir) {
                       std::strerror(errno));
   std::fclose(f);
   fs::remove(probe, ec);
+  return !existed;
 }
 
 StagedOutput::~StagedOutput() {
@@ -40,10 +47,15 @@ void StagedOutput::add(const std::string& name, const std::string& content) {
 }
 
 void StagedOutput::commit() {
-  for (const auto& [tmp, fin] : staged_) {
+  // All or nothing: if one rename fails, the files already renamed are removed again.
+  for (std::size_t k = 0; k < staged_.size(); ++k) {
     std::error_code ec;
-    fs::rename(tmp, fin, ec);
-    if (ec) throw OutputError("cannot rename to '" + fin.string() + "': " + ec.message());
+    fs::rename(staged_[k].first, staged_[k].second, ec);
+    if (ec) {
+      std::error_code ignore;
+      for (std::size_t j = 0; j < k; ++j) fs::remove(staged_[j].second, ignore);
+      throw OutputError("cannot rename to '" + staged_[k].second.string() + "': " + ec.message());
+    }
   }
   staged_.clear();
 }

@@ -12,8 +12,11 @@ struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Creates `dir` if needed and checks that files can be created in it.
-void prepareOutputDir(const std::filesystem::path& dir);
+// Creates `dir` if needed and checks that files can be created in it. Returns true if it
+// created the directory (so that a run that writes nothing can remove it again).
+bool prepareOutputDir(const std::filesystem::path& dir);
+// Removes `dir` if it is empty (after a failed run that created it).
+void removeIfEmpty(const std::filesystem::path& dir);
 
 class StagedOutput {
 public:

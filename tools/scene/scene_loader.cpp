@@ -1,5 +1,6 @@
 #include "tools/scene/scene_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -57,11 +58,22 @@ std::vector<std::pair<const toml::table*, std::string>> entries(TableReader& roo
   std::vector<std::pair<const toml::table*, std::string>> out;
   const toml::array* a = root.array(key);
   if (!a) return out;
+  std::vector<std::string> names;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = a->get(i)->as_table();
     if (!t)
       root.failAt(a->get(i), root.keyPath(key),
                   "entry " + std::to_string(i) + " must be a table ([[" + std::string(key) + "]])");
+    // Names address entries in --set paths and outputs: unique, and not a bare index.
+    if (const auto* n = t->get_as<std::string>("name"); n && !n->get().empty()) {
+      const std::string& nm = n->get();
+      const std::string kp = std::string(key) + "." + std::to_string(i) + ".name";
+      if (nm.find_first_not_of("0123456789") == std::string::npos)
+        root.failAt(n, kp, "a name must not be a number (it would hide an index in --set paths)");
+      if (std::find(names.begin(), names.end(), nm) != names.end())
+        root.failAt(n, kp, "another [[" + std::string(key) + "]] is named '" + nm + "'");
+      names.push_back(nm);
+    }
     out.emplace_back(t, std::string(key) + "." + entryName(*t, i));
   }
   return out;
@@ -76,7 +88,7 @@ int findBeam(TableReader& r, const ModelSpec& spec) {
   r.fail("beam", "no beam named '" + name + "' (beams: " + names + ")");
 }
 
-double beamLength(const BeamSpec& b) { return (b.end - b.start).norm(); }
+double beamLength(const BeamSpec& b) { return std::hypot(b.end.x() - b.start.x(), b.end.y() - b.start.y()); }
 
 struct Loader {
   Scene& scene;
@@ -92,7 +104,7 @@ struct Loader {
     s.loadSteps = static_cast<int>(r.integer("load_steps", 1, 100000, 10));
     s.maxIterations = static_cast<int>(r.integer("max_iterations", 1, 10000, 30));
     s.tolerance = r.number("tolerance", 1e-9);
-    if (!(s.tolerance > 0.0)) r.fail("tolerance", "must be positive");
+    if (!(s.tolerance > 0.0 && s.tolerance <= 1e-2)) r.fail("tolerance", "must be in (0, 1e-2]");
     s.dt = r.number("dt", 1e-3);
     if (!(s.dt > 0.0)) r.fail("dt", "time step must be positive");
     s.tEnd = r.number("t_end", 1.0);
@@ -102,7 +114,7 @@ struct Loader {
                        ? SolverSpec::Integrator::Rk4
                        : SolverSpec::Integrator::DormandPrince54;
     s.rtol = r.number("rtol", 1e-6);
-    if (!(s.rtol > 0.0)) r.fail("rtol", "must be positive");
+    if (!(s.rtol > 0.0 && s.rtol <= 0.1)) r.fail("rtol", "must be in (0, 0.1]");
     s.atol = r.number("atol", 1e-9);
     if (!(s.atol > 0.0)) r.fail("atol", "must be positive");
     s.outputDt = r.number("output_dt", 0.0);

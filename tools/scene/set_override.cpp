@@ -1,5 +1,6 @@
 #include "tools/scene/set_override.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <vector>
 
@@ -42,8 +43,11 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
     if (s.empty()) throw SceneError(where, path, "empty segment in the key path");
 
   toml::table* cur = &root;
-  std::string norm;
-  auto join = [&](const std::string& s) { norm = norm.empty() ? s : norm + "." + s; };
+  std::string norm, normIdx;  // the key path with entries by name, and by index
+  auto join = [&](const std::string& s) {
+    norm = norm.empty() ? s : norm + "." + s;
+    normIdx = normIdx.empty() ? s : normIdx + "." + s;
+  };
   for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
     toml::node* child = cur->get(segs[i]);
     if (isArrayOfTables(child)) {
@@ -61,7 +65,8 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
         if (nm == sel || (ec == std::errc() && p == sel.data() + sel.size() && idx == k)) {
           found = &e;
           join(segs[i - 1]);
-          join(nm);
+          norm += "." + nm;
+          normIdx += "." + std::to_string(k);
           break;
         }
       }
@@ -81,6 +86,8 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
       if (segs[i] == "beam" || segs[i] == "support" || segs[i] == "load" || segs[i] == "joint")
         throw SceneError(where, path, "the scene has no [[" + segs[i] + "]] entries");
       child = cur->insert_or_assign(segs[i], toml::table{}).first->second.as_table();
+      ctx.overrides[norm.empty() ? segs[i] : norm + "." + segs[i]] = where;  // made by the --set
+      ctx.overrides[normIdx.empty() ? segs[i] : normIdx + "." + segs[i]] = where;
     }
     join(segs[i]);
     cur = child->as_table();
@@ -89,14 +96,28 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
   if (isArrayOfTables(cur->get(last)) || (cur->get(last) && cur->get(last)->is_table()))
     throw SceneError(where, path, "'" + last + "' is a table; set one of its keys");
   join(last);
-  // Read VALUE as TOML; a bare word (fem, penalty) is taken as a string.
+  // Read VALUE as TOML; a bare word (fem, penalty) is taken as a string. Something that looks
+  // like a number, array, table or quoted string but does not parse is an error, not a string.
   try {
     toml::table parsed = toml::parse("v = " + value, std::string_view(where));
     cur->insert_or_assign(last, *parsed.get("v"));
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error& e) {
+    const bool bareWord = !value.empty() && value.find_first_of("[]{}\"'=,#") == std::string::npos &&
+                          !(std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '-' ||
+                            value[0] == '+' || value[0] == '.');
+    if (!bareWord)
+      throw SceneError(where, path, "the value is not valid TOML: " + std::string(e.description()));
     cur->insert_or_assign(last, value);
   }
   ctx.overrides[norm] = where;
+  ctx.overrides[normIdx] = where;
+  // A renamed entry is addressed by its new name from here on.
+  if (last == "name" && segs.size() >= 3) {
+    const auto* nv = cur->get_as<std::string>("name");
+    const std::string parent = norm.substr(0, norm.rfind('.'));
+    const std::string arrayKey = parent.substr(0, parent.rfind('.'));
+    if (nv) ctx.overrides[arrayKey + "." + nv->get()] = where;
+  }
 }
 
 }  // namespace efgsim
