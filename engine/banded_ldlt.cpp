@@ -47,20 +47,22 @@ bool BandedLdlt::factor(const Eigen::SparseMatrix<double>& A) {
   return true;
 }
 
-void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
+void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const { solveInPlace(x, 0, n_); }
+
+void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x, int lo, int hi) const {
   // L y = b
-  for (int i = 0; i < n_; ++i) {
+  for (int i = lo; i < hi; ++i) {
     double s = x[i];
     const double* l = band_.data() + static_cast<std::ptrdiff_t>(i) * (b_ + 1) + b_ - i;
-    for (int k = std::max(0, i - b_); k < i; ++k) s -= l[k] * x[k];
+    for (int k = std::max(lo, i - b_); k < i; ++k) s -= l[k] * x[k];
     x[i] = s;
   }
   // D z = y
-  for (int i = 0; i < n_; ++i) x[i] /= d_[i];
+  for (int i = lo; i < hi; ++i) x[i] /= d_[i];
   // L^T x = z
-  for (int i = n_ - 1; i >= 0; --i) {
+  for (int i = hi - 1; i >= lo; --i) {
     double s = x[i];
-    const int kEnd = std::min(n_ - 1, i + b_);
+    const int kEnd = std::min(hi - 1, i + b_);
     const double* u = upper_.data() + static_cast<std::ptrdiff_t>(i) * (b_ + 1);
     for (int k = i + 1; k <= kEnd; ++k) s -= u[k - i] * x[k];
     x[i] = s;

@@ -16,6 +16,10 @@ public:
 
   // x = A^-1 b, in place; no allocation.
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const;
+  // The same for b zero outside [lo, hi) when A has no coupling between [lo, hi) and the rest
+  // (a block of a block-diagonal matrix): the solution is zero outside too, and only the
+  // block is touched.
+  void solveInPlace(Eigen::Ref<Eigen::VectorXd> x, int lo, int hi) const;
 
   int size() const { return n_; }
   int halfBandwidth() const { return b_; }

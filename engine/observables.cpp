@@ -5,12 +5,13 @@ namespace efgsim {
 Observables observe(const Dynamics& dyn, const State& s) {
   const Model& m = dyn.model();
   Observables o;
-  o.kinetic = dyn.kineticEnergy(s.qdot);
+  o.kinetic = dyn.kineticEnergy(s.q, s.qdot);
   o.strain = dyn.potentialEnergy(s.q);
+  o.stop = dyn.stopEnergy(s.q);
   o.work = s.work;
-  Eigen::VectorXd d(m.fullSize), v(m.fullSize);
+  Eigen::VectorXd d(m.fullSize);
   dyn.expand(s.q, d);
-  dyn.expand(s.qdot, v);
+  const Eigen::VectorXd v = dyn.fullVelocity(s.q, s.qdot);
   for (const Beam& b : m.beams) {
     BeamObservables bo;
     double mass = 0.0;
@@ -36,6 +37,14 @@ Observables observe(const Dynamics& dyn, const State& s) {
       (*out)[2] = f[2];
     }
     o.beams.push_back(bo);
+  }
+  for (std::size_t k = 0; k < m.joints.size(); ++k) {
+    JointObservables jo;
+    jo.xi = s.q[m.joints[k].xi];
+    jo.xiDot = s.qdot[m.joints[k].xi];
+    jo.residual = dyn.jointResidual(static_cast<int>(k), s.q);
+    jo.stopForce = dyn.stopForce(static_cast<int>(k), s.q);
+    o.joints.push_back(jo);
   }
   return o;
 }

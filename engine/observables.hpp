@@ -14,6 +14,13 @@ struct BeamObservables {
   Eigen::Vector3d end = Eigen::Vector3d::Zero();
 };
 
+struct JointObservables {
+  double xi = 0.0;         // sliding coordinate [length]
+  double xiDot = 0.0;      // [length/time]
+  double residual = 0.0;   // |r_M(x_B^M) - r_N(x_B^N + xi)| [length]
+  double stopForce = 0.0;  // end-stop force on xi [force]
+};
+
 struct Observables {
   double kinetic = 0.0;  // E_kin = 1/2 qdot' M qdot (Eq. 38) [energy]
   double strain = 0.0;   // E_strain, Eq. 39 (plus penalty constraint energy) [energy]
@@ -23,6 +30,7 @@ struct Observables {
   Eigen::Vector2d momentum = Eigen::Vector2d::Zero();  // P = integral rhoA rdot [mass length/time]
   double angularMomentum = 0.0;  // H_z about the origin: integral rhoA r x rdot + rhoI psidot
   std::vector<BeamObservables> beams;
+  std::vector<JointObservables> joints;
 };
 
 Observables observe(const Dynamics& dyn, const State& s);

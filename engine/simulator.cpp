@@ -1,6 +1,7 @@
 #include "engine/simulator.hpp"
 
 #include <algorithm>
+#include <vector>
 #include <cmath>
 #include <sstream>
 
@@ -18,7 +19,67 @@ Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
   for (const Beam& b : dyn_.model().beams)
     size = std::max({size, b.length, b.start.norm(), b.reference(b.length).norm()});
   blowUp_ = 1e3 * std::max(size, 1e-300);
-  last_ = dyn_.initialState();
+  last_ = prev_ = dyn_.initialState();
+  ws_ = dyn_.workspace();
+  contacts_.reserve(1024);
+  open_.assign(dyn_.model().joints.size(), -1);
+}
+
+// The slider will reach a stop within this step if its clearance is below what it travels.
+bool Simulator::stopsNear(const State& s, double h) const {
+  const auto& joints = dyn_.model().joints;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (!joints[k].stop) continue;
+    const double c = dyn_.stopClearance(static_cast<int>(k), s.q);
+    if (c < 2.0 * std::abs(s.qdot[joints[k].xi]) * h) return true;
+  }
+  return false;
+}
+
+void Simulator::trackContacts(const State& before, const State& after) {
+  const auto& joints = dyn_.model().joints;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (!joints[k].stop) continue;
+    const int j = static_cast<int>(k);
+    const int sideBefore = dyn_.stopSide(j, before.q), sideAfter = dyn_.stopSide(j, after.q);
+    // Where the clearance crossed zero inside the step, by linear interpolation.
+    const double c0 = dyn_.stopClearance(j, before.q), c1 = dyn_.stopClearance(j, after.q);
+    const double crossing =
+        c0 != c1 ? before.t + (after.t - before.t) * c0 / (c0 - c1) : after.t;
+    if (sideBefore != sideAfter && open_[k] >= 0) {
+      contacts_[open_[k]].tEnd = crossing;
+      open_[k] = -1;
+    }
+    if (sideAfter != 0 && open_[k] < 0) {
+      contacts_.push_back({j, sideAfter, crossing, -1.0, 0.0});
+      open_[k] = static_cast<int>(contacts_.size()) - 1;
+    }
+    if (open_[k] >= 0) {
+      Contact& c = contacts_[open_[k]];
+      c.peakForce = std::max(c.peakForce, std::abs(dyn_.stopForce(j, after.q)));
+    }
+  }
+}
+
+void Simulator::rk4To(State& s, double target, int pieces) {
+  const double t0 = s.t, h = (target - t0) / pieces;
+  const bool track = !dyn_.model().joints.empty();
+  for (int p = 1; p <= pieces; ++p) {
+    const double end = p == pieces ? target : t0 + p * h;
+    double bp = nextBreakpoint(s.t);
+    while (bp < end) {
+      if (track) prev_.q = s.q, prev_.t = s.t;
+      rk_.step(s, bp - s.t);
+      s.t = bp;
+      if (track) trackContacts(prev_, s);
+      bp = nextBreakpoint(s.t);
+    }
+    if (track) prev_.q = s.q, prev_.t = s.t;
+    rk_.step(s, end - s.t);
+    s.t = end;
+    if (track) trackContacts(prev_, s);
+    if (pieces > 1) ++substeps_;
+  }
 }
 
 double Simulator::nextBreakpoint(double t) const {
@@ -65,23 +126,47 @@ bool Simulator::advance(State& s) {
     // Step n ends at (n + 1) dt exactly (no accumulated round-off in t); a load jump inside
     // the step splits it so that the impulse is integrated exactly.
     const double target = std::min(tEnd_, static_cast<double>(s.step + 1) * spec_.dt);
-    double bp = nextBreakpoint(s.t);
-    while (bp < target) {
-      rk_.step(s, bp - s.t);
-      s.t = bp;
-      bp = nextBreakpoint(s.t);
+    // An engaged (or imminent) end stop is integrated in sub-steps sized from its frequency;
+    // a step that ends engaged without them is redone with them (docs/joint-dynamics.md).
+    auto pieces = [&] {
+      const double omega = dyn_.stopFrequency(s.q, ws_);
+      return static_cast<int>(std::clamp(std::ceil((target - s.t) * omega / kStopStepFactor), 1.0, 1e6));
+    };
+    const auto& joints = dyn_.model().joints;
+    if (stopsNear(s, target - s.t)) {
+      rk4To(s, target, pieces());
+    } else {
+      const std::size_t contactsBefore = contacts_.size();
+      rk4To(s, target, 1);
+      bool engaged = false;
+      for (std::size_t k = 0; k < joints.size(); ++k)
+        engaged = engaged || (joints[k].stop && dyn_.stopSide(static_cast<int>(k), s.q) != 0);
+      if (engaged) {
+        s.t = last_.t;
+        s.q = last_.q;
+        s.qdot = last_.qdot;
+        s.work = last_.work;
+        contacts_.resize(contactsBefore);
+        std::fill(open_.begin(), open_.end(), -1);
+        for (std::size_t k = 0; k < joints.size(); ++k)
+          for (std::size_t c = 0; c < contacts_.size(); ++c)
+            if (contacts_[c].joint == static_cast<int>(k) && contacts_[c].tEnd < 0.0)
+              open_[k] = static_cast<int>(c);
+        rk4To(s, target, pieces());
+      }
     }
-    rk_.step(s, target - s.t);
-    s.t = target;
   } else {
     // Adaptive: standard controller h_new = h * clamp(0.9 err^(-1/5), 0.2, 5).
     while (true) {
       double h = std::min({h_, tEnd_ - s.t, nextBreakpoint(s.t) - s.t});
+      prev_.q = s.q;
+      prev_.t = s.t;
       const double err = rk_.step(s, h, spec_.rtol, spec_.atol);
       const double factor = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
       if (err <= 1.0 && finite(s)) {
         if (std::abs(s.t - tEnd_) <= 1e-12 * std::max(1.0, tEnd_)) s.t = tEnd_;
         h_ = h * factor;
+        if (!dyn_.model().joints.empty()) trackContacts(prev_, s);
         break;
       }
       rk_.restore(s);

@@ -3,6 +3,7 @@
 // embedded pair, never stepping across a load discontinuity, and checking every step for NaN or
 // blow-up. The step allocates nothing.
 #include <string>
+#include <vector>
 
 #include "engine/dynamics.hpp"
 #include "engine/runge_kutta.hpp"
@@ -14,6 +15,15 @@ struct StepFailure {
   long step = 0;             // steps completed before the failure
   double suggestedDt = 0.0;  // from the RK4 stability limit at the last good state
   std::string message;
+};
+
+// One engagement of an end stop.
+struct Contact {
+  int joint = 0;
+  int side = 0;           // +1 the rail's end, -1 its start
+  double tStart = 0.0;    // when the slider entered the gap (interpolated within the step)
+  double tEnd = -1.0;     // when it left; < 0 while still engaged
+  double peakForce = 0.0; // largest |stop force| [force]
 };
 
 class Simulator {
@@ -34,8 +44,16 @@ public:
   // Largest stable RK4 step at state s: 2.785 / omega_max (the real-axis limit, the smaller).
   double stableStep(const State& s) const;
 
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  long substeps() const { return substeps_; }
+  // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
+  static constexpr double kStopStepFactor = 0.1;
+
 private:
   bool finite(const State& s) const;
+  void rk4To(State& s, double target, int pieces);  // `pieces` equal sub-steps, split at jumps
+  bool stopsNear(const State& s, double h) const;
+  void trackContacts(const State& before, const State& after);
   bool fail(State& s, const std::string& why);
   double nextBreakpoint(double t) const;
 
@@ -46,7 +64,12 @@ private:
   double h_;              // adaptive: current step proposal
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
   long rejected_ = 0;
+  long substeps_ = 0;
   State last_;            // last good state (preallocated)
+  State prev_;            // state before the latest sub-step (preallocated)
+  DynamicsWorkspace ws_;  // for stop-frequency queries during a step
+  std::vector<Contact> contacts_;
+  std::vector<int> open_;  // per joint: index of its open contact, or -1
   StepFailure failure_;
 };
 

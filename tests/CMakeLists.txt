@@ -13,6 +13,7 @@ add_executable(efgsim_tests
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
   test_support.cpp
+  translational_joint_test.cpp
 )
 target_link_libraries(efgsim_tests PRIVATE efgsim_scene GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE

@@ -136,7 +136,7 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
     const int i = m.freeIndex[t.row()], j = m.freeIndex[t.col()];
     if (i >= 0 && j >= 0) K(i, j) += t.value();
   }
-  const Eigen::MatrixXd M(dyn.mass());
+  const Eigen::MatrixXd M = dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize));
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
   const int mode = m.freeSize - 3;  // a high mode, so that the decay is measurable
   const double w = std::sqrt(eig.eigenvalues()[mode]);
@@ -146,10 +146,10 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
   Simulator sim(dyn, spec.solver);
   State s = dyn.initialState();
   s.q = 1e-7 * eig.eigenvectors().col(mode);  // tiny: the nonlinear terms are O(1e-14)
-  const double E0 = dyn.kineticEnergy(s.qdot) + dyn.potentialEnergy(s.q);
+  const double E0 = dyn.kineticEnergy(s.q, s.qdot) + dyn.potentialEnergy(s.q);
   const int steps = 400;
   for (int k = 0; k < steps; ++k) ASSERT_TRUE(sim.advance(s));
-  const double E = dyn.kineticEnergy(s.qdot) + dyn.potentialEnergy(s.q);
+  const double E = dyn.kineticEnergy(s.q, s.qdot) + dyn.potentialEnergy(s.q);
   const std::complex<double> z(0.0, w * dt);
   const double R2 = std::norm(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0);
   EXPECT_NEAR(E / E0, std::pow(R2, steps), 1e-6) << "predicted " << std::pow(R2, steps);

@@ -14,12 +14,15 @@ namespace {
 
 using namespace efgsim;
 
-std::string scenePath() { return std::string(EFGSIM_SOURCE_DIR) + "/scenes/flying_spaghetti.toml"; }
+std::string scenePath(const char* name = "flying_spaghetti.toml") {
+  return std::string(EFGSIM_SOURCE_DIR) + "/scenes/" + name;
+}
 
-// Advances the scene to t0 under load so that the benchmark steps a deformed, moving beam.
+// Advances the scene to t0 under load so that the benchmark steps a deformed, moving beam;
+// every `batch` steps it restarts from that state (untimed).
 void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double t0,
-              bool stableDt) {
-  Scene scene = loadScene(scenePath(), sets);
+              bool stableDt, const char* sceneName = "flying_spaghetti.toml", long batch = 1000) {
+  Scene scene = loadScene(scenePath(sceneName), sets);
   Model model = buildModel(scene);
   const Dynamics dyn = Dynamics::build(model);
   SolverSpec spec = model.solver;
@@ -39,7 +42,7 @@ void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double
       bs.SkipWithError("step failed");
       break;
     }
-    if (++steps % 1000 == 0) {  // restart from the same state, untimed
+    if (++steps % batch == 0) {  // restart from the same state, untimed
       bs.PauseTiming();
       s = start;
       bs.ResumeTiming();
@@ -48,6 +51,8 @@ void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double
   bs.SetItemsProcessed(bs.iterations());
   bs.counters["dofs"] = dyn.size();
   bs.counters["dt"] = spec.dt;
+  bs.counters["substeps_per_step"] =
+      benchmark::Counter(static_cast<double>(sim.substeps()) / static_cast<double>(steps));
 }
 
 // The paper's resolution: EFG, 11 nodes, 10 cells, r = 5, 3-point Gauss, dt = 1e-3.
@@ -58,6 +63,24 @@ void BM_SpaghettiRk4StepFem(benchmark::State& bs) {
   runSteps(bs, {"beam.spaghetti.discretization.method=fem"}, 1.0, false);
 }
 BENCHMARK(BM_SpaghettiRk4StepFem);
+
+// The translational joint at the paper's resolution (43 generalized coordinates): steps with
+// the stop free (t = 0.2 .. 0.7), and steps across the first contact (t = 1.30 .. 1.34), where
+// the engaged stop is sub-stepped.
+void BM_JointStepFree(benchmark::State& bs) {
+  runSteps(bs, {}, 0.2, false, "translational_joint.toml", 500);
+}
+BENCHMARK(BM_JointStepFree);
+
+void BM_JointStepAcrossContact(benchmark::State& bs) {
+  runSteps(bs, {}, 1.30, false, "translational_joint.toml", 40);
+}
+BENCHMARK(BM_JointStepAcrossContact);
+
+void BM_JointStepFreeConstantMass(benchmark::State& bs) {
+  runSteps(bs, {"solver.joint_mass=constant"}, 0.2, false, "translational_joint.toml", 500);
+}
+BENCHMARK(BM_JointStepFreeConstantMass);
 
 // Cost per step against nodes, r = 5 h as in the paper's case (h = 1, r = 5), cells = nodes - 1.
 void BM_StepCostVsNodes(benchmark::State& bs) {

@@ -75,8 +75,11 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
 
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
+  std::vector<double> maxResidual(model.joints.size(), 0.0);
   auto record = [&](const State& st) {
     const Observables o = observe(dyn, st);
+    for (std::size_t k = 0; k < o.joints.size(); ++k)
+      maxResidual[k] = std::max(maxResidual[k], o.joints[k].residual);
     history.row(st, o);
     if (!dyn.loadsActive(st.t)) {
       const double mech = o.kinetic + o.strain + o.stop;
@@ -146,6 +149,21 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     j["max_energy_drift_no_load"] = nullptr;
   else
     j["max_energy_drift_no_load"] = maxDrift;
+  j["substeps"] = sim.substeps();
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const Contact& c : sim.contacts())
+    contacts.push_back({{"joint", model.joints[c.joint].name},
+                        {"end", c.side > 0 ? "end" : "start"},
+                        {"start_time", c.tStart},
+                        {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
+                        {"peak_force", c.peakForce}});
+  if (!model.joints.empty()) {
+    j["contacts"] = contacts;
+    double worst = 0.0;
+    for (std::size_t k = 0; k < model.joints.size(); ++k)
+      worst = std::max(worst, maxResidual[k]);
+    j["max_joint_residual"] = worst;
+  }
   if (!ok) {
     const StepFailure& f = sim.failure();
     j["failure"] = {{"message", f.message}, {"t", f.t}, {"step", f.step},
@@ -165,6 +183,11 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
              scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
              last.total());
+  for (const Contact& c : sim.contacts())
+    fmt::print("contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}\n",
+               model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
+               c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
+               c.peakForce);
   fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
   return 0;
 }

@@ -19,6 +19,8 @@ std::vector<std::string> HistoryWriter::columns(const Model& model) {
   for (const Beam& b : model.beams)
     for (const char* end : {"start", "end"})
       for (const char* q : {"x", "y", "phi"}) c.push_back(b.name + "." + end + "." + q);
+  for (const Joint& j : model.joints)
+    for (const char* q : {"xi", "xi_dot", "residual", "stop_force"}) c.push_back(j.name + "." + q);
   return c;
 }
 
@@ -51,6 +53,8 @@ void HistoryWriter::row(const State& s, const Observables& o) {
   for (const auto& b : o.beams)
     line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.start[0], b.start[1],
                         b.start[2], b.end[0], b.end[1], b.end[2]);
+  for (const auto& j : o.joints)
+    line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", j.xi, j.xiDot, j.residual, j.stopForce);
   line += "\n";
   if (std::fputs(line.c_str(), f_) < 0)
     throw OutputError("cannot write '" + final_.string() + "': " + std::strerror(errno));

@@ -117,6 +117,9 @@ struct Loader {
     if (!(s.rtol > 0.0 && s.rtol <= 0.1)) r.fail("rtol", "must be in (0, 0.1]");
     s.atol = r.number("atol", 1e-9);
     if (!(s.atol > 0.0)) r.fail("atol", "must be positive");
+    s.jointMass = r.choice("joint_mass", {"exact", "constant"}, "exact") == "exact"
+                      ? SolverSpec::JointMass::Exact
+                      : SolverSpec::JointMass::Constant;
     s.outputDt = r.number("output_dt", 0.0);
     if (s.outputDt < 0.0) r.fail("output_dt", "must not be negative");
     r.finish();
@@ -228,6 +231,47 @@ struct Loader {
     r.finish();
   }
 
+  int beamByName(TableReader& r, std::string_view key) {
+    const std::string name = r.string(key);
+    for (std::size_t i = 0; i < scene.spec.beams.size(); ++i)
+      if (scene.spec.beams[i].name == name) return static_cast<int>(i);
+    r.fail(key, "no beam named '" + name + "'");
+  }
+
+  void joints(TableReader& root) {
+    for (auto [t, key] : entries(root, "joint")) {
+      TableReader r(*t, key, scene.ctx);
+      JointSpec j;
+      j.key = key;
+      j.name = r.string("name");
+      if (j.name.empty() || j.name.find_first_of(". \t\"'") != std::string::npos)
+        r.fail("name", "a joint name must be non-empty, without dots, spaces or quotes");
+      r.choice("kind", {"translational"});
+      const toml::table* sl = r.table("slider");
+      if (!sl) r.fail("slider", "required key 'slider' is missing, e.g. { beam = \"M\", at = \"end\" }");
+      TableReader sr(*sl, r.keyPath("slider"), scene.ctx);
+      j.slider = beamByName(sr, "beam");
+      j.sliderAt = readAt(sr, beamLength(scene.spec.beams[j.slider]));
+      sr.finish();
+      j.rail = beamByName(r, "rail");
+      if (r.has("alpha")) {
+        j.hasAlpha = true;
+        j.alpha = r.number("alpha");
+      }
+      if (const toml::table* st = r.table("end_stop")) {
+        TableReader er(*st, r.keyPath("end_stop"), scene.ctx);
+        j.stop.enabled = er.boolean("enabled", true);
+        j.stop.stiffness = er.number("stiffness", 1e9);
+        if (!(j.stop.stiffness > 0.0)) er.fail("stiffness", "must be positive");
+        j.stop.gap = er.number("gap", 0.0);
+        if (er.has("gap") && !(j.stop.gap > 0.0)) er.fail("gap", "must be positive");
+        er.finish();
+      }
+      r.finish();
+      scene.spec.joints.push_back(j);
+    }
+  }
+
   void loads(TableReader& root) {
     for (auto [t, key] : entries(root, "load")) {
       TableReader r(*t, key, scene.ctx);
@@ -286,6 +330,7 @@ Scene parseScene(const std::string& text, const std::string& file,
   loader.beams(r);
   loader.supports(r);
   loader.loads(r);
+  loader.joints(r);
   r.finish();
   return scene;
 }
