@@ -243,7 +243,14 @@ TEST(TranslationalJoint, StiffLimitMatchesRigidSliderCrank) {
   sets.push_back("beam.M.EI=1e6");
   sets.push_back("beam.N.EI=1e6");
   const auto b = build(sets);
-  const RigidSliderCrank rigid;
+  RigidSliderCrank rigid;  // the same lengths, densities and torque as the scene
+  rigid.a = b->model.beams[0].length;
+  rigid.l = b->model.beams[1].length;
+  rigid.rhoA = b->model.beams[0].rhoA;
+  rigid.rhoI = b->model.beams[0].rhoI;
+  rigid.torque = b->model.loads[0].moment;
+  ASSERT_EQ(b->model.beams[1].rhoA, rigid.rhoA);
+  ASSERT_EQ(b->model.beams[1].rhoI, rigid.rhoI);
   Eigen::Vector4d y(0.0, 4.0, 0.0, 0.0);
   const double dtR = 1e-4;
   double tR = 0.0, worstTheta = 0.0, worstS = 0.0;
