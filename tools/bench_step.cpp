@@ -65,7 +65,7 @@ void BM_SpaghettiRk4StepFem(benchmark::State& bs) {
 BENCHMARK(BM_SpaghettiRk4StepFem);
 
 // The translational joint at the paper's resolution (43 generalized coordinates): steps with
-// the stop free (t = 0.2 .. 0.7), and steps across the first contact (t = 1.30 .. 1.34), where
+// the stop free (t = 0.2 .. 0.7), and steps across the first contacts (t = 1.345 .. 1.375), where
 // the engaged stop is sub-stepped.
 void BM_JointStepFree(benchmark::State& bs) {
   runSteps(bs, {}, 0.2, false, "translational_joint.toml", 500);
@@ -73,7 +73,7 @@ void BM_JointStepFree(benchmark::State& bs) {
 BENCHMARK(BM_JointStepFree);
 
 void BM_JointStepAcrossContact(benchmark::State& bs) {
-  runSteps(bs, {}, 1.30, false, "translational_joint.toml", 40);
+  runSteps(bs, {}, 1.345, false, "translational_joint.toml", 30);
 }
 BENCHMARK(BM_JointStepAcrossContact);
 

@@ -19,5 +19,5 @@ for k in 1e8 1e10 1e11; do run "k$k" --set joint.B.end_stop.stiffness=$k; done
 echo
 echo "Slider point B (the end of beam M) against the exact run at dt = 5e-4:"
 "$build/tools/history_compare" "$out"/{dt5e-4,exact,constant-mass,k1e8,k1e10,k1e11}/history.csv \
-  --labels "exact, dt = 5e-4 (reference),exact (the scene),paper's constant M,k = 1e8,k = 1e10,k = 1e11" \
+  --labels "exact at dt = 5e-4 (reference),exact at dt = 1e-3 (the scene),constant M (the paper),k = 1e8,k = 1e10,k = 1e11" \
   --x M.end.x --y M.end.y --at 1,1.35,2,3
