@@ -330,3 +330,26 @@ TEST(TranslationalJoint, SceneErrorsAreLocated) {
   EXPECT_EQ(keyOf({"joint.B.rail=\"M\""}), "joint.B.rail");
   EXPECT_EQ(keyOf({"joint.B.end_stop.stiffness=-1"}), "joint.B.end_stop.stiffness");
 }
+
+// The slider may be an interior point of M (the modified shape function then carries a
+// physical value at x_k, the last paragraph of Sec. 3): here x = 3 of 4, so M overhangs the
+// rail by 1.
+TEST(TranslationalJoint, InteriorSliderPointHoldsToRoundoff) {
+  const auto b = build({"joint.B.slider.at=3.0", "joint.B.end_stop.enabled=false"});
+  const Joint& j = b->model.joints[0];
+  EXPECT_DOUBLE_EQ(j.sliderX, 3.0);
+  EXPECT_DOUBLE_EQ(j.railX0, 3.0);
+  ASSERT_TRUE(b->model.beams[0].shape->physicalPoint(j.sliderNode).has_value());
+  double worst = 0.0, moved = 0.0, work = 0.0, balance = 0.0;
+  run(*b, 0.8, [&](const State& s) {
+    if (s.step % 20 != 0) return;
+    worst = std::max(worst, b->dyn.jointResidual(0, s.q));
+    moved = std::max(moved, std::abs(s.q[j.xi]));
+    const Observables o = observe(b->dyn, s);
+    work = std::max(work, std::abs(o.work));
+    balance = std::max(balance, std::abs(o.total()));
+  });
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_GT(moved, 0.01);
+  EXPECT_LT(balance, 5e-3 * work);
+}
