@@ -380,9 +380,24 @@ double Dynamics::stopEnergy(const Eigen::VectorXd& q) const {
   return e;
 }
 
+std::pair<double, double> Dynamics::stopBounds(int k) const {
+  const Joint& j = model_->joints[k];
+  const double L = model_->beams[j.rail].length;
+  return {j.stopGap - j.railX0, L - j.stopGap - j.railX0};
+}
+
+void Dynamics::stopDirection(int k, const Eigen::VectorXd& q, Eigen::VectorXd& z,
+                             DynamicsWorkspace& ws) const {
+  expand(q, ws.full, ws);
+  if (exact_) fillWoodbury(ws);
+  z.setZero();
+  z[model_->joints[k].xi] = 1.0;
+  solveMass(z, ws, !exact_);
+}
+
 double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
                               const Eigen::VectorXd& qdot, Eigen::VectorXd& qdd,
-                              DynamicsWorkspace& ws) const {
+                              DynamicsWorkspace& ws, bool withStops) const {
   const Model& m = *model_;
   expand(q, ws.full, ws);
   expandVelocity(qdot, ws.fullVel, ws);
@@ -409,8 +424,9 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
     }
   ws.rhs.setZero();
   applyJT(ws.y, ws.rhs, ws);
-  for (std::size_t k = 0; k < m.joints.size(); ++k)
-    ws.rhs[m.joints[k].xi] += stopForce(static_cast<int>(k), q);
+  if (withStops)
+    for (std::size_t k = 0; k < m.joints.size(); ++k)
+      ws.rhs[m.joints[k].xi] += stopForce(static_cast<int>(k), q);
   qdd = ws.rhs;
   if (exact_ && !m.joints.empty()) fillWoodbury(ws);
   solveMass(qdd, ws, !exact_);

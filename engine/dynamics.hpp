@@ -57,7 +57,13 @@ public:
   // qdd from (t, q, qdot); returns the external power f_ext(t) . ddot. `side` resolves load
   // jumps at exactly t (see LoadHistory::factor). Allocates nothing.
   double acceleration(double t, int side, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                      Eigen::VectorXd& qdd, DynamicsWorkspace& ws) const;
+                      Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true) const;
+
+  // z = M(q)^-1 e_xi for joint k (the direction in which the stop force accelerates q).
+  void stopDirection(int joint, const Eigen::VectorXd& q, Eigen::VectorXd& z,
+                     DynamicsWorkspace& ws) const;
+  // Engagement boundaries of joint k's stops in terms of xi: engaged below lo or above hi.
+  std::pair<double, double> stopBounds(int joint) const;
 
   // d(q), with the slider points on their rails; fills ws.joints. Allocates nothing.
   void expand(const Eigen::VectorXd& q, Eigen::VectorXd& full, DynamicsWorkspace& ws) const;

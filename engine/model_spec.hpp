@@ -99,6 +99,10 @@ struct SolverSpec {
   // Mass matrix of a scene with joints: the exact M(q) = J^T M_full J with its
   // velocity-quadratic terms, or the paper's constant M (M(q0), no quadratic terms).
   enum class JointMass { Exact, Constant } jointMass = JointMass::Exact;
+  // How a base step with an engaged end stop is integrated: RK4 sub-steps resolving the
+  // stop's frequency, or an impulse (multirate) split: slow forces as half kicks around the
+  // exact flow of the stop spring (docs/joint-dynamics.md).
+  enum class StopIntegration { Substeps, Impulse } stopIntegration = StopIntegration::Substeps;
 };
 
 struct ModelSpec {

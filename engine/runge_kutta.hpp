@@ -35,6 +35,7 @@ public:
   void restore(State& s) const;
 
   long rhsEvaluations() const { return rhsEvals_; }
+  void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
   const ButcherTable& table() const { return table_; }
 
 private:

@@ -23,6 +23,107 @@ Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
   ws_ = dyn_.workspace();
   contacts_.reserve(1024);
   open_.assign(dyn_.model().joints.size(), -1);
+  a_ = z_ = Eigen::VectorXd::Zero(dyn_.size());
+  d0_ = d1_ = f0_ = f1_ = Eigen::VectorXd::Zero(dyn_.model().fullSize);
+}
+
+// The stop spring alone on xi: xi'' = -omega^2 (xi - lo) below lo, -omega^2 (xi - hi) above
+// hi, free in between. Solved exactly piece by piece (harmonic inside the gap, straight lines
+// outside), with the entry and exit times of each engagement.
+bool Simulator::stopFlow(int k, double t0, double h, double omega, double& xi, double& u,
+                         bool record) {
+  bool engaged = false;
+  const auto [lo, hi] = dyn_.stopBounds(k);
+  const double K = dyn_.model().joints[k].stopStiffness;
+  const double twoPi = 2.0 * std::acos(-1.0), pi = 0.5 * twoPi;
+  double t = 0.0;
+  for (int guard = 0; guard < 64 && t < h; ++guard) {
+    const double rest = h - t;
+    const bool low = xi < lo || (xi == lo && u < 0.0);
+    const bool high = xi > hi || (xi == hi && u > 0.0);
+    if (low || high) {
+      engaged = true;
+      if (!record) return true;
+      const double c = low ? lo : hi;
+      const double y = xi - c, w = u / omega;
+      const double A = std::hypot(y, w);
+      double phi = std::atan2(y, w);  // y = A sin(omega tau + phi)
+      // engaged while sin < 0 (low, phase in (pi, 2 pi]) or sin > 0 (high, phase in [0, pi))
+      if (low && phi <= 0.0) phi += twoPi;
+      if (high && phi < 0.0) phi += twoPi;
+      const double exitPhase = low ? twoPi : pi;
+      const double tExit = (exitPhase - phi) / omega;
+      if (open_[k] < 0) {
+        contacts_.push_back({k, low ? -1 : +1, t0 + t, -1.0, 0.0});
+        open_[k] = static_cast<int>(contacts_.size()) - 1;
+      }
+      const double peakPhase = low ? 1.5 * pi : 0.5 * pi;
+      const double tau = std::min(rest, tExit);
+      const double endPhase = phi + omega * tau;
+      double pen = std::max(std::abs(y), std::abs(A * std::sin(endPhase)));
+      if (peakPhase >= phi && peakPhase <= endPhase) pen = A;
+      Contact& ct = contacts_[open_[k]];
+      ct.peakForce = std::max(ct.peakForce, K * pen);
+      xi = c + A * std::sin(endPhase);
+      u = A * omega * std::cos(endPhase);
+      t += tau;
+      if (tExit <= rest) {  // leaves the gap inside the step
+        xi = c;
+        u = (low ? 1.0 : -1.0) * A * omega;
+        ct.tEnd = t0 + t;
+        open_[k] = -1;
+      }
+    } else {
+      // Free flight to the next boundary, if reached in time.
+      double tHit = INFINITY, target = 0.0;
+      if (u < 0.0) tHit = (xi - lo) / -u, target = lo;
+      if (u > 0.0) tHit = (hi - xi) / u, target = hi;
+      if (tHit >= rest) {
+        xi += u * rest;
+        t = h;
+      } else {
+        xi = target;
+        t += tHit;
+      }
+    }
+  }
+  return engaged;
+}
+
+// The impulse (multirate) method for a step with an engaged stop: half a kick of the slow
+// forces (everything but the stop), the exact flow of the stop spring along
+// z = M(q)^-1 e_xi (frozen over the step), half a kick. Second order, and the stiff spring is
+// integrated exactly whatever its stiffness (docs/joint-dynamics.md).
+bool Simulator::impulseStep(State& s, double target, int k) {
+  const double t0 = s.t, h = target - t0;
+  dyn_.expand(s.q, d0_, ws_);
+  dyn_.externalForce(t0, +1, f0_);
+  dyn_.acceleration(t0, +1, s.q, s.qdot, a_, ws_, false);
+  rk_.countEvaluations(1);
+  s.qdot.noalias() += (0.5 * h) * a_;
+  // Fast flow: every coordinate follows xi along z / z_xi.
+  dyn_.stopDirection(k, s.q, z_, ws_);
+  const int ix = dyn_.model().joints[k].xi;
+  const double zx = z_[ix];
+  const double omega = std::sqrt(dyn_.model().joints[k].stopStiffness * zx);
+  double xi = s.q[ix], u = s.qdot[ix];
+  const double xi0 = xi, u0 = u;
+  stopFlow(k, t0, h, omega, xi, u, true);
+  s.q.noalias() += h * s.qdot;
+  s.q.noalias() += ((xi - xi0 - u0 * h) / zx) * z_;
+  s.qdot.noalias() += ((u - u0) / zx) * z_;
+  s.q[ix] = xi;
+  s.qdot[ix] = u;
+  dyn_.acceleration(target, -1, s.q, s.qdot, a_, ws_, false);
+  rk_.countEvaluations(1);
+  s.qdot.noalias() += (0.5 * h) * a_;
+  // External work by the trapezoidal rule on the displacement increment.
+  dyn_.expand(s.q, d1_, ws_);
+  dyn_.externalForce(target, -1, f1_);
+  s.work += 0.5 * (f0_ + f1_).dot(d1_ - d0_);
+  s.t = target;
+  ++substeps_;
+  return true;
 }
 
 // The slider will reach a stop within this step if its clearance is below what it travels.
@@ -133,8 +234,24 @@ bool Simulator::advance(State& s) {
       return static_cast<int>(std::clamp(std::ceil((target - s.t) * omega / kStopStepFactor), 1.0, 1e6));
     };
     const auto& joints = dyn_.model().joints;
+    // The impulse split handles one joint near its stop and no load jump inside the step.
+    auto integrateEngaged = [&] {
+      int near = -1, count = 0;
+      for (std::size_t k = 0; k < joints.size(); ++k)
+        if (joints[k].stop && dyn_.stopClearance(static_cast<int>(k), s.q) <
+                                  2.0 * std::abs(s.qdot[joints[k].xi]) * (target - s.t) + 1e-300) {
+          near = static_cast<int>(k);
+          ++count;
+        }
+      if (spec_.stopIntegration == SolverSpec::StopIntegration::Impulse && count == 1 &&
+          !(nextBreakpoint(s.t) < target)) {
+        impulseStep(s, target, near);
+      } else {
+        rk4To(s, target, pieces());
+      }
+    };
     if (stopsNear(s, target - s.t)) {
-      rk4To(s, target, pieces());
+      integrateEngaged();
     } else {
       const std::size_t contactsBefore = contacts_.size();
       rk4To(s, target, 1);
@@ -152,7 +269,7 @@ bool Simulator::advance(State& s) {
           for (std::size_t c = 0; c < contacts_.size(); ++c)
             if (contacts_[c].joint == static_cast<int>(k) && contacts_[c].tEnd < 0.0)
               open_[k] = static_cast<int>(c);
-        rk4To(s, target, pieces());
+        integrateEngaged();
       }
     }
   } else {

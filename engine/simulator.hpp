@@ -52,6 +52,11 @@ public:
 private:
   bool finite(const State& s) const;
   void rk4To(State& s, double target, int pieces);  // `pieces` equal sub-steps, split at jumps
+  // Kick (slow forces, h/2) - exact flow of joint k's stop spring (h) - kick (h/2).
+  bool impulseStep(State& s, double target, int joint);
+  // Exact motion of xi under the stop spring alone for time h from (xi, u); records contacts
+  // if `record`. Returns whether the stop is engaged at any time in the step.
+  bool stopFlow(int joint, double t0, double h, double omega, double& xi, double& u, bool record);
   bool stopsNear(const State& s, double h) const;
   void trackContacts(const State& before, const State& after);
   bool fail(State& s, const std::string& why);
@@ -70,6 +75,7 @@ private:
   DynamicsWorkspace ws_;  // for stop-frequency queries during a step
   std::vector<Contact> contacts_;
   std::vector<int> open_;  // per joint: index of its open contact, or -1
+  Eigen::VectorXd a_, z_, d0_, d1_, f0_, f1_;  // impulse-step buffers
   StepFailure failure_;
 };
 

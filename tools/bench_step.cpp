@@ -77,6 +77,11 @@ void BM_JointStepAcrossContact(benchmark::State& bs) {
 }
 BENCHMARK(BM_JointStepAcrossContact);
 
+void BM_JointStepAcrossContactImpulse(benchmark::State& bs) {
+  runSteps(bs, {"solver.end_stop_integration=impulse"}, 1.345, false, "translational_joint.toml", 30);
+}
+BENCHMARK(BM_JointStepAcrossContactImpulse);
+
 void BM_JointStepFreeConstantMass(benchmark::State& bs) {
   runSteps(bs, {"solver.joint_mass=constant"}, 0.2, false, "translational_joint.toml", 500);
 }

@@ -120,6 +120,10 @@ struct Loader {
     s.jointMass = r.choice("joint_mass", {"exact", "constant"}, "exact") == "exact"
                       ? SolverSpec::JointMass::Exact
                       : SolverSpec::JointMass::Constant;
+    s.stopIntegration = r.choice("end_stop_integration", {"substeps", "impulse"}, "substeps") ==
+                                "impulse"
+                            ? SolverSpec::StopIntegration::Impulse
+                            : SolverSpec::StopIntegration::Substeps;
     s.outputDt = r.number("output_dt", 0.0);
     if (s.outputDt < 0.0) r.fail("output_dt", "must not be negative");
     r.finish();
