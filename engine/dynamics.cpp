@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/loads.hpp"
 #include "engine/mass_matrix.hpp"
 #include "engine/shape_table.hpp"
 #include "engine/strain_energy.hpp"
@@ -112,31 +113,8 @@ Dynamics Dynamics::build(const Model& model) {
   dyn.constZ_ = dyn.constU_;
   for (int c = 0; c < dyn.constZ_.cols(); ++c) dyn.massFactor_.solveInPlace(dyn.constZ_.col(c));
   // External loads as full vectors with a unit factor.
-  ShapeEval e;
   for (const LoadSpec& l : model.loads) {
-    Eigen::VectorXd full = Eigen::VectorXd::Zero(model.fullSize);
-    const Beam& b = model.beams[l.beam];
-    if (l.kind == LoadSpec::Kind::Point) {
-      e.reserve(b.shape->maxSupport());
-      b.shape->evaluate(l.at, e);
-      for (std::size_t k = 0; k < e.size(); ++k) {
-        const int i = b.offset + 3 * e.index[k];
-        full[i] += e.N[k] * l.force.x();
-        full[i + 1] += e.N[k] * l.force.y();
-        full[i + 2] += e.N[k] * l.moment;
-      }
-    } else {
-      const ShapeTable& t = *b.bending;
-      for (int g = 0; g < t.points(); ++g)
-        for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
-          const int i = b.offset + 3 * t.index[k];
-          const double wN = t.weight[g] * t.N[k];
-          full[i] += wN * l.q.x();
-          full[i + 1] += wN * l.q.y();
-          full[i + 2] += wN * l.m;
-        }
-    }
-    dyn.loadVectors_.push_back(std::move(full));
+    dyn.loadVectors_.push_back(loadVector(model, l));
     dyn.histories_.push_back(&l.history);
     for (double t : l.history.breakpoints()) dyn.breakpoints_.push_back(t);
   }

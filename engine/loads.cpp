@@ -2,32 +2,36 @@
 
 namespace efgsim {
 
+Eigen::VectorXd loadVector(const Model& model, const LoadSpec& l) {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.fullSize);
+  const Beam& b = model.beams[l.beam];
+  if (l.kind == LoadSpec::Kind::Point) {
+    ShapeEval e;
+    e.reserve(b.shape->maxSupport());
+    b.shape->evaluate(l.at, e);
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      const int i = b.offset + 3 * e.index[k];
+      f[i] += e.N[k] * l.force.x();
+      f[i + 1] += e.N[k] * l.force.y();
+      f[i + 2] += e.N[k] * l.moment;
+    }
+  } else {
+    const ShapeTable& t = *b.bending;
+    for (int g = 0; g < t.points(); ++g)
+      for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
+        const int i = b.offset + 3 * t.index[k];
+        const double wN = t.weight[g] * t.N[k];
+        f[i] += wN * l.q.x();
+        f[i + 1] += wN * l.q.y();
+        f[i + 2] += wN * l.m;
+      }
+  }
+  return f;
+}
+
 Eigen::VectorXd externalLoad(const Model& model) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(model.fullSize);
-  ShapeEval e;
-  for (const LoadSpec& l : model.loads) {
-    const Beam& b = model.beams[l.beam];
-    if (l.kind == LoadSpec::Kind::Point) {
-      e.reserve(b.shape->maxSupport());
-      b.shape->evaluate(l.at, e);
-      for (std::size_t k = 0; k < e.size(); ++k) {
-        const int i = b.offset + 3 * e.index[k];
-        f[i] += e.N[k] * l.force.x();
-        f[i + 1] += e.N[k] * l.force.y();
-        f[i + 2] += e.N[k] * l.moment;
-      }
-    } else {
-      const ShapeTable& t = *b.bending;
-      for (int g = 0; g < t.points(); ++g)
-        for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
-          const int i = b.offset + 3 * t.index[k];
-          const double wN = t.weight[g] * t.N[k];
-          f[i] += wN * l.q.x();
-          f[i + 1] += wN * l.q.y();
-          f[i + 2] += wN * l.m;
-        }
-    }
-  }
+  for (const LoadSpec& l : model.loads) f += loadVector(model, l);
   return f;
 }
 
