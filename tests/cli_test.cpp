@@ -152,3 +152,22 @@ TEST(Cli, DynamicBlowUpExitsThreeAndKeepsAValidHistory) {
   EXPECT_LT(j["failure"]["suggested_dt"].get<double>(), 0.05);
   fs::remove_all(out);
 }
+
+// The same scene and binary give a bit-identical history.
+TEST(Cli, HistoryIsBitIdenticalRunToRun) {
+  std::string first;
+  for (int run = 0; run < 2; ++run) {
+    const fs::path out = tempDir("det" + std::to_string(run));
+    const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("translational_joint.toml") +
+                                      " --set solver.t_end=1.5 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(out / "history.csv", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1000u);
+    if (run == 0)
+      first = bytes;
+    else
+      EXPECT_TRUE(bytes == first) << "history.csv differs between two runs";
+    fs::remove_all(out);
+  }
+}
