@@ -73,6 +73,7 @@ TEST(Cli, CheckPrintsTheModel) {
   const CommandResult r = runEfgsim("check " + efgsim::test::scenepath("cantilever.toml"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("30 free parameters"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 parameters fixed by supports"), std::string::npos) << r.output;
 }
 
 TEST(Cli, HelpIsCompleteForEachSubcommand) {

@@ -39,7 +39,9 @@ void printModel(const Scene& scene, const Model& model) {
                         : fmt::format("geometrically nonlinear, Newton, {} load steps",
                                       s.loadSteps));
   else
-    fmt::print("solver: dynamic, dt = {}, t_end = {}\n", s.dt, s.tEnd);
+    fmt::print("solver: dynamic, {}, dt = {}, t_end = {}\n",
+               s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)", s.dt,
+               s.tEnd);
   for (std::size_t i = 0; i < model.beams.size(); ++i) {
     const Beam& b = model.beams[i];
     const auto& d = scene.spec.beams[i].disc;
@@ -54,12 +56,32 @@ void printModel(const Scene& scene, const Model& model) {
     if (b.boundary == BoundaryMethod::Penalty) fmt::print("  penalty factor {:g}\n", b.penalty);
     fmt::print("  {} parameters (u, v, psi per node)\n", b.params());
   }
-  int fixed = 0;
-  for (int f : model.freeIndex) fixed += f < 0;
-  fmt::print("unknowns: {} free parameters ({} fixed by elimination), {} Lagrange multipliers, {} "
-             "penalty constraints\n",
-             model.freeSize, fixed, model.lagrangeCount(),
-             static_cast<int>(model.constraints.size()) - model.lagrangeCount());
+  int fixed = 0, dependent = 0;
+  for (int f : model.freeIndex) {
+    fixed += f == -1;
+    dependent += f == -2;
+  }
+  const int xis = static_cast<int>(model.joints.size());
+  fmt::print("unknowns: {} ({} free parameters, {} sliding coordinates); {} parameters fixed by "
+             "supports, {} dependent (slider points); {} Lagrange multipliers, {} penalty "
+             "constraints\n",
+             model.freeSize + model.lagrangeCount(), model.freeSize - xis, xis, fixed, dependent,
+             model.lagrangeCount(), static_cast<int>(model.constraints.size()) - model.lagrangeCount());
+  for (const Joint& j : model.joints) {
+    const Beam& M = model.beams[j.slider];
+    const Beam& N = model.beams[j.rail];
+    fmt::print("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' from x = {:g}; "
+               "its u, v are eliminated and xi is an unknown\n",
+               j.name, j.sliderX, M.name, N.name, j.railX0);
+    if (j.stop)
+      fmt::print("  end stops: k = {:g} within {:g} of either end of '{}' ({})\n", j.stopStiffness,
+                 j.stopGap, N.name,
+                 s.stopIntegration == SolverSpec::StopIntegration::Substeps ? "RK4 sub-steps"
+                                                                            : "impulse split");
+    fmt::print("  mass matrix: {}\n", s.jointMass == SolverSpec::JointMass::Exact
+                                           ? "exact M(q) = J' M J with velocity-quadratic terms"
+                                           : "the paper's constant M(q0)");
+  }
   fmt::print("loads: {}\n", model.loads.size());
 }
 
