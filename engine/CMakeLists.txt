@@ -17,6 +17,7 @@ add_library(efgsim_engine STATIC
   runge_kutta.cpp
   shape_table.cpp
   simulator.cpp
+  snapshot.cpp
   static_solver.cpp
   strain_energy.cpp
 )

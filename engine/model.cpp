@@ -119,6 +119,7 @@ Model Model::build(const ModelSpec& spec) {
     m.fullSize += m.beams.back().params();
   }
   m.freeIndex.assign(m.fullSize, 0);
+  m.supports = spec.supports;
   ShapeEval e;
   for (const SupportSpec& s : spec.supports) {
     const Beam& b = m.beams[s.beam];

@@ -47,6 +47,7 @@ public:
   SolverSpec solver;
   int fullSize = 0;             // number of parameters of all beams (3 per node)
   std::vector<Joint> joints;
+  std::vector<SupportSpec> supports;       // as given (the snapshot draws them)
   // full parameter -> generalized coordinate; -1 fixed by elimination, -2 dependent (a slider
   // point, given by its joint)
   std::vector<int> freeIndex;

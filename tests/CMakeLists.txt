@@ -10,6 +10,7 @@ add_executable(efgsim_tests
   quadrature_test.cpp
   reissner_beam_test.cpp
   scene_loader_test.cpp
+  snapshot_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
   test_support.cpp
