@@ -15,7 +15,9 @@
 
 using namespace efgsim;
 
-// Counting allocations: the step must allocate nothing.
+// Counting allocations: the step must allocate nothing. (GCC cannot see that this operator
+// new and delete are a malloc/free pair.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> gAllocations{0};
 std::atomic<bool> gCounting{false};
