@@ -41,6 +41,7 @@ endif()
 if(EFGSIM_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   find_package(fmt REQUIRED)
+  add_subdirectory(render)
   add_subdirectory(tools)
 endif()
 

@@ -172,3 +172,23 @@ TEST(Cli, HistoryIsBitIdenticalRunToRun) {
     fs::remove_all(out);
   }
 }
+
+// efgsim render writes one frame per 1/(fps * speed) of simulated time (files and frame
+// counts only: the suite never asserts on pixels).
+TEST(Cli, RenderWritesOneFramePerInterval) {
+  const fs::path out = tempDir("render");
+  const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
+                                    " --set solver.t_end=0.5 --fps 10 --size 320x180 --png -o " +
+                                    out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().extension(), ".png") << e.path();
+    ++frames;
+  }
+  EXPECT_EQ(frames, 6);  // t = 0, 0.1, ..., 0.5
+  fs::remove_all(out);
+  const CommandResult bad = runEfgsim("render " + efgsim::test::scenepath("cantilever.toml") +
+                                      " -o " + out.string() + " --png");
+  EXPECT_EQ(bad.status, 2) << bad.output;  // a static scene cannot be rendered as a motion
+}

@@ -1,7 +1,7 @@
 add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp output_files.cpp
-                      progress_bar.cpp static_report.cpp)
-target_link_libraries(efgsim PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-                                     efgsim_warnings)
+                      progress_bar.cpp render_command.cpp static_report.cpp)
+target_link_libraries(efgsim PRIVATE efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
+                                     nlohmann_json::nlohmann_json efgsim_warnings)
 
 add_executable(cantilever_study cantilever_study.cpp)
 target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)

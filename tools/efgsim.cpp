@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "render/offscreen_gl.hpp"
 #include "tools/dynamic_run.hpp"
+#include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/static_report.hpp"
@@ -133,6 +135,20 @@ int main(int argc, char** argv) {
                   "to shapes.csv")
       ->delimiter(',');
 
+  RenderOptions ro;
+  std::string sizeText = "1280x720";
+  bool noOverlay = false;
+  auto* render = app.add_subcommand(
+      "render", "Simulate a dynamic scene and render it headlessly to an MP4 movie (ffmpeg) or PNG frames");
+  render->add_option("scene", scenePath, "Scene file (TOML)")->required();
+  render->add_option("-o,--output", ro.out, "OUT.mp4, or a directory for frame_000000.png ...")->required();
+  render->add_flag("--png", ro.png, "Write a PNG sequence into OUT even if it ends in .mp4");
+  render->add_option("--fps", ro.fps, "Frames per second of the movie")->capture_default_str();
+  render->add_option("--speed", ro.speed, "Simulated time per second of movie")->capture_default_str();
+  render->add_option("--size", sizeText, "Image size WxH")->capture_default_str();
+  render->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
+  render->add_flag("--no-overlay", noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
+
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
@@ -151,6 +167,12 @@ int main(int argc, char** argv) {
       fmt::print("ok\n");
       return 0;
     }
+    if (*render) {
+      ro.overlay = !noOverlay;
+      if (std::sscanf(sizeText.c_str(), "%dx%d", &ro.width, &ro.height) != 2)
+        throw SceneError("--size " + sizeText, "", "expected WxH, e.g. 1280x720");
+      return runRender(scene, model, ro);
+    }
     const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
     if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out, shapeTimes);
     const bool created = prepareOutputDir(out);
@@ -160,6 +182,9 @@ int main(int argc, char** argv) {
     return kExitInput;
   } catch (const OutputError& e) {
     fmt::print(stderr, "efgsim: {}\n", e.what());
+    return kExitOutput;
+  } catch (const render::RenderError& e) {
+    fmt::print(stderr, "efgsim: render: {}\n", e.what());
     return kExitOutput;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "efgsim: {}: out of memory; the scene is too large for this machine\n",

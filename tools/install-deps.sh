@@ -9,6 +9,11 @@ packages=(
   libfmt-dev             # formatting
   nlohmann-json3-dev     # summary.json
   libgtest-dev           # the test suite
+  libosmesa6-dev         # render: headless OpenGL (Mesa llvmpipe)
+  libimgui-dev           # render: Dear ImGui overlay
+  libpng-dev             # render: PNG frames
+  fonts-dejavu-core      # render: the overlay's font
+  ffmpeg                 # render: MP4 movies (the ffmpeg command line)
 )
 if [[ $(id -u) -ne 0 ]]; then
   echo "install-deps: run as root (apt-get install)" >&2

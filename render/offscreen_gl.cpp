@@ -1,0 +1,91 @@
+#define GL_GLEXT_PROTOTYPES 1
+#include "render/offscreen_gl.hpp"
+
+#include <GL/osmesa.h>
+#include <string>
+
+namespace efgsim::render {
+namespace {
+
+unsigned renderbuffer(int samples, GLenum format, int w, int h) {
+  GLuint rb = 0;
+  glGenRenderbuffers(1, &rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, rb);
+  if (samples > 0)
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+  else
+    glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+  return rb;
+}
+
+unsigned framebuffer(unsigned color, unsigned depth) {
+  GLuint fb = 0;
+  glGenFramebuffers(1, &fb);
+  glBindFramebuffer(GL_FRAMEBUFFER, fb);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  if (depth) glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError("an offscreen framebuffer is incomplete");
+  return fb;
+}
+
+}  // namespace
+
+OffscreenGl::OffscreenGl(int width, int height) : w_(width), h_(height) {
+  if (w_ < 16 || h_ < 16 || w_ > 8192 || h_ > 8192)
+    throw RenderError("image size must be between 16x16 and 8192x8192");
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
+                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!ctx) throw RenderError("OSMesa could not create an OpenGL 3.3 context");
+  ctx_ = ctx;
+  buffer_.assign(static_cast<std::size_t>(w_) * h_ * 4, 0);
+  if (!OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, w_, h_)) {
+    OSMesaDestroyContext(ctx);
+    throw RenderError("OSMesa could not make the context current");
+  }
+  // 4x is llvmpipe's maximum (GL_MAX_SAMPLES); lines are anti-aliased by coverage.
+  msColor_ = renderbuffer(4, GL_RGBA8, w_, h_);
+  msDepth_ = renderbuffer(4, GL_DEPTH24_STENCIL8, w_, h_);
+  ms_ = framebuffer(msColor_, msDepth_);
+  rsColor_ = renderbuffer(0, GL_RGBA8, w_, h_);
+  rs_ = framebuffer(rsColor_, 0);
+  flipColor_ = renderbuffer(0, GL_RGBA8, w_, h_);
+  flip_ = framebuffer(flipColor_, 0);
+}
+
+OffscreenGl::~OffscreenGl() {
+  if (!ctx_) return;
+  glDeleteFramebuffers(1, &ms_);
+  glDeleteFramebuffers(1, &rs_);
+  glDeleteFramebuffers(1, &flip_);
+  const GLuint rbs[] = {msColor_, msDepth_, rsColor_, flipColor_};
+  glDeleteRenderbuffers(4, rbs);
+  OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
+}
+
+void OffscreenGl::begin(float r, float g, float b) {
+  glBindFramebuffer(GL_FRAMEBUFFER, ms_);
+  glViewport(0, 0, w_, h_);
+  glClearColor(r, g, b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+}
+
+void OffscreenGl::read(std::vector<std::uint8_t>& rgba) {
+  // Resolve, then a mirrored blit so that rows come top first (the spec forbids mirroring in
+  // the resolve itself).
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, rs_);
+  glBlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, rs_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, flip_);
+  glBlitFramebuffer(0, 0, w_, h_, 0, h_, w_, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, flip_);
+  rgba.resize(static_cast<std::size_t>(w_) * h_ * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  if (glGetError() != GL_NO_ERROR) throw RenderError("reading the frame back failed");
+}
+
+}  // namespace efgsim::render

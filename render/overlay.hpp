@@ -1,0 +1,36 @@
+#pragma once
+// The Dear ImGui overlay, rendered offscreen into the current frame (no window, no platform
+// backend: display size, delta time and fonts are set here): time label, legend, a state table
+// and a small plot of the energy history.
+#include <string>
+#include <vector>
+
+#include "render/painter.hpp"
+
+namespace efgsim::render {
+
+struct OverlayData {
+  double t = 0.0;
+  long step = 0;
+  double kinetic = 0, strain = 0, stop = 0, work = 0, total = 0;
+  double drift = 0;                     // E_total relative to the largest energy so far
+  std::vector<std::string> jointLines;  // "B: xi = ..., residual = ..., free/engaged"
+  std::vector<float> energyHistory;     // E_kin + E_strain + E_stop per frame so far
+  std::vector<std::pair<std::string, Color>> legend;
+  std::string caption;                  // e.g. the command that made the frame
+};
+
+class Overlay {
+public:
+  Overlay(int width, int height, float fps);  // needs a current GL 3.3 context; throws RenderError
+  ~Overlay();
+  Overlay(const Overlay&) = delete;
+  Overlay& operator=(const Overlay&) = delete;
+  void draw(const OverlayData& d, bool panel);
+
+private:
+  int w_, h_;
+  float dt_;
+};
+
+}  // namespace efgsim::render

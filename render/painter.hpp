@@ -1,0 +1,43 @@
+#pragma once
+// Filled triangles in pixel coordinates (x right, y down) with one small shader: thick
+// polylines with round joins and caps (no gaps or dashes at the joints; colours are opaque so
+// overlap at the joins cannot show), discs, polygons, arrows and arcs. Anti-aliasing comes from
+// the 4x multisampled framebuffer.
+#include <array>
+#include <vector>
+
+namespace efgsim::render {
+
+struct Color {
+  float r, g, b, a = 1.0f;
+};
+struct Point {
+  float x, y;
+};
+
+class Painter {
+public:
+  Painter();  // needs a current GL 3.3 context
+  ~Painter();
+  Painter(const Painter&) = delete;
+  Painter& operator=(const Painter&) = delete;
+
+  void polyline(const std::vector<Point>& pts, float width, Color c);
+  void disc(Point c, float radius, Color col);
+  void polygon(const std::vector<Point>& convex, Color c);
+  void arrow(Point from, Point to, float width, Color c);
+  // Arc of radius r around c from angle a0 to a1 (radians, counter-clockwise on screen when
+  // a1 > a0 with y up), with an arrow head at a1.
+  void arcArrow(Point c, float r, float a0, float a1, float width, Color col);
+
+  // Draws everything queued into the bound framebuffer of size w x h, then clears the queue.
+  void flush(int w, int h);
+
+private:
+  void tri(Point a, Point b, Point c, Color col);
+  std::vector<float> v_;  // x, y, r, g, b, a per vertex
+  unsigned program_ = 0, vao_ = 0, vbo_ = 0;
+  int scaleLoc_ = -1;
+};
+
+}  // namespace efgsim::render

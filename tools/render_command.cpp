@@ -1,0 +1,141 @@
+#include "tools/render_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "engine/observables.hpp"
+#include "engine/simulator.hpp"
+#include "engine/snapshot.hpp"
+#include "render/image_output.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/overlay.hpp"
+#include "render/scene_drawer.hpp"
+#include "tools/output_files.hpp"
+#include "tools/progress_bar.hpp"
+
+namespace efgsim {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Frame {
+  Snapshot snap;
+  render::OverlayData data;
+};
+
+}  // namespace
+
+int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
+  if (model.solver.kind != SolverKind::Dynamic)
+    throw SceneError(scene.file, "solver.kind", "render needs a dynamic scene");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw SceneError("--fps", "", "must be in (0, 240]");
+  if (!(o.speed > 0.0)) throw SceneError("--speed", "", "must be positive");
+  const bool mp4 = !o.png && fs::path(o.out).extension() == ".mp4";
+  // Check the output before simulating.
+  if (mp4) {
+    if (render::findOnPath("ffmpeg").empty())
+      throw OutputError("ffmpeg is not on PATH; install it (apt-get install ffmpeg) or use --png");
+    prepareOutputDir(fs::absolute(o.out).parent_path());
+  } else {
+    prepareOutputDir(o.out);
+  }
+  Dynamics dyn;
+  try {
+    dyn = Dynamics::build(model);
+  } catch (const ModelError& e) {
+    throw locate(scene, e);
+  }
+  Simulator sim(dyn, model.solver);
+  State s = dyn.initialState();
+  // Simulate first, keeping a snapshot at every frame time (the first step at or after it),
+  // so that the view can frame the whole motion and stay fixed.
+  const double frameDt = 1.0 / (o.fps * o.speed);
+  const long nFrames = static_cast<long>(std::floor(model.solver.tEnd / frameDt + 1e-9)) + 1;
+  std::vector<Frame> frames;
+  frames.reserve(static_cast<std::size_t>(nFrames));
+  std::vector<float> energy;
+  double scale = 0.0;
+  auto capture = [&] {
+    Frame f;
+    f.snap = makeSnapshot(dyn, s, 240);
+    const Observables ob = observe(dyn, s);
+    auto& d = f.data;
+    d.t = s.t;
+    d.step = s.step;
+    d.kinetic = ob.kinetic;
+    d.strain = ob.strain;
+    d.stop = ob.stop;
+    d.work = ob.work;
+    d.total = ob.total();
+    scale = std::max({scale, std::abs(ob.work), ob.kinetic + ob.strain + ob.stop});
+    d.drift = scale > 0.0 ? d.total / scale : 0.0;
+    for (std::size_t k = 0; k < ob.joints.size(); ++k)
+      d.jointLines.push_back(fmt::format("{}: xi = {:.4f}, residual {:.1e}, {}", model.joints[k].name,
+                                         ob.joints[k].xi, ob.joints[k].residual,
+                                         ob.joints[k].stopForce != 0.0 ? "STOP ENGAGED" : "free"));
+    energy.push_back(static_cast<float>(ob.kinetic + ob.strain + ob.stop));
+    d.energyHistory = energy;
+    for (std::size_t i = 0; i < model.beams.size(); ++i)
+      d.legend.emplace_back(model.beams[i].name, render::beamColor(i));
+    frames.push_back(std::move(f));
+  };
+  ProgressBar bar("efgsim render");
+  capture();
+  bool ok = true;
+  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames) {
+    if (!sim.advance(s)) {
+      ok = false;
+      break;
+    }
+    if (s.t >= static_cast<double>(frames.size()) * frameDt - 1e-9 * model.solver.dt) capture();
+    bar.update(0.5 * s.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", s.t));
+  }
+  if (!ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
+  // The view: the bounding box of the whole run (centerlines and supports), with a margin.
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (const Frame& f : frames) {
+    lo = lo.cwiseMin(f.snap.lower());
+    hi = hi.cwiseMax(f.snap.upper());
+    for (const auto& sp : f.snap.supports) {
+      lo = lo.cwiseMin(sp.position);
+      hi = hi.cwiseMax(sp.position);
+    }
+  }
+  // The view leaves the band of the overlay's panel (about 290 of 720 pixels) free.
+  const render::View view = render::View::frame(
+      lo, hi, o.width, o.height, 0.06, o.overlay ? static_cast<int>(0.40 * o.height) : static_cast<int>(0.12 * o.height));
+  render::OffscreenGl gl(o.width, o.height);
+  render::Painter painter;
+  std::unique_ptr<render::Overlay> overlay;
+  if (o.overlay) overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
+  std::unique_ptr<render::Mp4Writer> movie;
+  if (mp4) movie = std::make_unique<render::Mp4Writer>(o.out, o.width, o.height, o.fps);
+  std::vector<std::uint8_t> rgba;
+  render::DrawOptions draw;
+  draw.lineWidth = 5.0f * static_cast<float>(o.height) / 720.0f;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    gl.begin(1.0f, 1.0f, 1.0f);
+    render::drawSnapshot(painter, frames[k].snap, view, draw);
+    painter.flush(o.width, o.height);
+    if (overlay) overlay->draw(frames[k].data, true);
+    gl.read(rgba);
+    if (movie)
+      movie->write(rgba);
+    else
+      render::writePng(fs::path(o.out) / fmt::format("frame_{:06d}.png", k), o.width, o.height, rgba);
+    bar.update(0.5 + 0.5 * static_cast<double>(k + 1) / static_cast<double>(frames.size()),
+               fmt::format("frame {}/{}", k + 1, frames.size()));
+  }
+  if (movie) movie->finish();
+  bar.done();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
+             scene.file, frames.size(), o.width, o.height, o.fps, s.t, wall,
+             static_cast<double>(frames.size()) / std::max(wall, 1e-9), o.out);
+  return ok ? 0 : 3;
+}
+
+}  // namespace efgsim

@@ -1,0 +1,23 @@
+#pragma once
+// `efgsim render`: simulate a dynamic scene and draw frames at fixed intervals of simulated
+// time into an MP4 (ffmpeg) or a PNG sequence.
+#include <string>
+#include <vector>
+
+#include "tools/scene/scene_loader.hpp"
+
+namespace efgsim {
+
+struct RenderOptions {
+  std::string out;         // *.mp4, or a directory for PNG frames
+  bool png = false;        // force a PNG sequence
+  double fps = 30.0;
+  double speed = 1.0;      // simulated time per second of movie
+  int width = 1280, height = 720;
+  bool overlay = true;
+};
+
+// Returns the exit status (0, 1 output, 3 solver). Throws SceneError for bad input.
+int runRender(const Scene& scene, const Model& model, const RenderOptions& o);
+
+}  // namespace efgsim
