@@ -14,7 +14,9 @@ target_compile_definitions(efgsim_imgui_gl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUS
 target_compile_options(efgsim_imgui_gl3 PRIVATE -include GL/gl.h)
 target_link_libraries(efgsim_imgui_gl3 PUBLIC PkgConfig::IMGUI PkgConfig::OSMESA)
 
+find_package(Threads REQUIRED)
 add_library(efgsim_render STATIC
+  async_writer.cpp
   image_output.cpp
   offscreen_gl.cpp
   overlay.cpp
@@ -23,6 +25,6 @@ add_library(efgsim_render STATIC
   view.cpp
 )
 target_link_libraries(efgsim_render PUBLIC efgsim_engine efgsim_imgui_gl3 PkgConfig::OSMESA
-                                    PNG::PNG PRIVATE efgsim_warnings)
+                                    PNG::PNG Threads::Threads PRIVATE efgsim_warnings)
 # Float pixel geometry from integer sizes and counts throughout: narrowing is intended.
 target_compile_options(efgsim_render PRIVATE -Wno-conversion)

@@ -61,7 +61,9 @@ Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out) 
   tmp_ = out.parent_path() / ("." + out.stem().string() + ".partial.mp4");
   log_ = out.parent_path() / ("." + out.stem().string() + ".ffmpeg.log");
   std::ostringstream cmd;
-  cmd << "'" << ffmpeg << "' -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgba -s " << w
+  // ffmpeg runs in a session of its own (setsid): Ctrl-C in the terminal reaches efgsim, which
+  // then closes the pipe so that ffmpeg finishes a playable movie with the frames so far.
+  cmd << "exec setsid -w '" << ffmpeg << "' -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgba -s " << w
       << "x" << h << " -r " << fps << " -i - -c:v libx264 -preset veryfast -crf 20"
       << " -pix_fmt yuv420p -movflags +faststart '" << tmp_.string() << "' 2> '" << log_.string() << "'";
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is an error here, not a signal

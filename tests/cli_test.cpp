@@ -188,6 +188,19 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
   }
   EXPECT_EQ(frames, 6);  // t = 0, 0.1, ..., 0.5
   fs::remove_all(out);
+  // The MP4 holds the same frames, at the requested size and duration (ffprobe's count).
+  const fs::path movie = tempDir("movie.mp4");
+  const CommandResult m = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                    " --set solver.t_end=1 --fps 20 --size 320x180 -o " + movie.string());
+  ASSERT_EQ(m.status, 0) << m.output;
+  FILE* p = popen(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                   "stream=nb_read_frames,width,height -of csv=p=0 '" + movie.string() + "'").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char line[256] = {0};
+  ASSERT_NE(std::fgets(line, sizeof line, p), nullptr);
+  pclose(p);
+  EXPECT_EQ(std::string(line).substr(0, 10), "320,180,21") << line;  // t = 0 .. 1 at 20 fps
+  fs::remove(movie);
   const CommandResult bad = runEfgsim("render " + efgsim::test::scenepath("cantilever.toml") +
                                       " -o " + out.string() + " --png");
   EXPECT_EQ(bad.status, 2) << bad.output;  // a static scene cannot be rendered as a motion

@@ -148,6 +148,8 @@ int main(int argc, char** argv) {
   render->add_option("--size", sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
   render->add_flag("--no-overlay", noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
+  bool noNodes = false;
+  render->add_flag("--no-nodes", noNodes, "No node markers on the beams");
 
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
@@ -169,6 +171,7 @@ int main(int argc, char** argv) {
     }
     if (*render) {
       ro.overlay = !noOverlay;
+      ro.nodes = !noNodes;
       if (std::sscanf(sizeText.c_str(), "%dx%d", &ro.width, &ro.height) != 2)
         throw SceneError("--size " + sizeText, "", "expected WxH, e.g. 1280x720");
       return runRender(scene, model, ro);

@@ -1,6 +1,7 @@
 #include "tools/render_command.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
+#include "render/async_writer.hpp"
 #include "render/image_output.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
@@ -19,6 +21,22 @@ namespace efgsim {
 namespace fs = std::filesystem;
 
 namespace {
+
+volatile std::sig_atomic_t gInterrupted = 0;
+extern "C" void onInterrupt(int) { gInterrupted = 1; }
+
+// SIGINT and SIGTERM set a flag for the duration of a render; the previous handlers return.
+struct InterruptGuard {
+  using Handler = void (*)(int);
+  Handler oldInt, oldTerm;
+  InterruptGuard() : oldInt(std::signal(SIGINT, onInterrupt)), oldTerm(std::signal(SIGTERM, onInterrupt)) {
+    gInterrupted = 0;
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, oldInt);
+    std::signal(SIGTERM, oldTerm);
+  }
+};
 
 struct Frame {
   Snapshot snap;
@@ -81,10 +99,11 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
       d.legend.emplace_back(model.beams[i].name, render::beamColor(i));
     frames.push_back(std::move(f));
   };
+  InterruptGuard guard;
   ProgressBar bar("efgsim render");
   capture();
   bool ok = true;
-  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames) {
+  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames && !gInterrupted) {
     if (!sim.advance(s)) {
       ok = false;
       break;
@@ -104,37 +123,50 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     }
   }
   // The view leaves the band of the overlay's panel (about 290 of 720 pixels) free.
-  const render::View view = render::View::frame(
-      lo, hi, o.width, o.height, 0.06, o.overlay ? static_cast<int>(0.40 * o.height) : static_cast<int>(0.12 * o.height));
+  const render::View view =
+      scene.view.given
+          ? render::View::given(scene.view.centre, scene.view.width, o.width, o.height)
+          : render::View::frame(lo, hi, o.width, o.height, 0.06,
+                                static_cast<int>((o.overlay ? 0.40 : 0.12) * o.height));
   render::OffscreenGl gl(o.width, o.height);
   render::Painter painter;
   std::unique_ptr<render::Overlay> overlay;
   if (o.overlay) overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
   std::unique_ptr<render::Mp4Writer> movie;
   if (mp4) movie = std::make_unique<render::Mp4Writer>(o.out, o.width, o.height, o.fps);
+  // Encoding (ffmpeg's pipe, or libpng) runs on a worker while the next frame is drawn.
+  render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
+    if (movie)
+      movie->write(f);
+    else
+      render::writePng(fs::path(o.out) / fmt::format("frame_{:06d}.png", k), o.width, o.height, f);
+  });
   std::vector<std::uint8_t> rgba;
+  std::size_t drawn = 0;
   render::DrawOptions draw;
+  draw.nodes = o.nodes;
   draw.lineWidth = 5.0f * static_cast<float>(o.height) / 720.0f;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  for (std::size_t k = 0; k < frames.size() && !gInterrupted; ++k, ++drawn) {
     gl.begin(1.0f, 1.0f, 1.0f);
     render::drawSnapshot(painter, frames[k].snap, view, draw);
     painter.flush(o.width, o.height);
     if (overlay) overlay->draw(frames[k].data, true);
     gl.read(rgba);
-    if (movie)
-      movie->write(rgba);
-    else
-      render::writePng(fs::path(o.out) / fmt::format("frame_{:06d}.png", k), o.width, o.height, rgba);
+    writer.push(rgba);
     bar.update(0.5 + 0.5 * static_cast<double>(k + 1) / static_cast<double>(frames.size()),
                fmt::format("frame {}/{}", k + 1, frames.size()));
   }
+  writer.finish();
   if (movie) movie->finish();
   bar.done();
+  if (gInterrupted)
+    fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
-             scene.file, frames.size(), o.width, o.height, o.fps, s.t, wall,
-             static_cast<double>(frames.size()) / std::max(wall, 1e-9), o.out);
+             scene.file, drawn, o.width, o.height, o.fps, s.t, wall,
+             static_cast<double>(drawn) / std::max(wall, 1e-9), o.out);
+  if (gInterrupted) return 130;
   return ok ? 0 : 3;
 }
 

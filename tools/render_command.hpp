@@ -15,6 +15,7 @@ struct RenderOptions {
   double speed = 1.0;      // simulated time per second of movie
   int width = 1280, height = 720;
   bool overlay = true;
+  bool nodes = true;       // node markers
 };
 
 // Returns the exit status (0, 1 output, 3 solver). Throws SceneError for bad input.

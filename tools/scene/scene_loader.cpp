@@ -335,6 +335,15 @@ Scene parseScene(const std::string& text, const std::string& file,
   loader.supports(r);
   loader.loads(r);
   loader.joints(r);
+  if (const toml::table* v = r.table("view")) {
+    TableReader vr(*v, "view", scene.ctx);
+    const auto c = vr.numbers("centre", 2);
+    scene.view.given = true;
+    scene.view.centre = {c[0], c[1]};
+    scene.view.width = vr.number("width");
+    if (!(scene.view.width > 0.0)) vr.fail("width", "must be positive");
+    vr.finish();
+  }
   r.finish();
   return scene;
 }

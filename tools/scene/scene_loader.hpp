@@ -15,9 +15,17 @@ inline constexpr long long kMaxNodesPerBeam = 200000;
 inline constexpr long long kMaxCellsPerBeam = 1000000;
 inline constexpr std::size_t kMaxSceneBytes = 16u << 20;
 
+// `[view]`: what a rendered movie shows (renderers only; the engine never sees it).
+struct ViewSpec {
+  bool given = false;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // world point at the image centre
+  double width = 0.0;                                // world width of the image
+};
+
 struct Scene {
   std::string file;   // path as given
   std::string title;  // optional `title`
+  ViewSpec view;
   ModelSpec spec;
   SourceContext ctx;
 };
