@@ -189,7 +189,7 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
   EXPECT_EQ(frames, 6);  // t = 0, 0.1, ..., 0.5
   fs::remove_all(out);
   // The MP4 holds the same frames, at the requested size and duration (ffprobe's count).
-  const fs::path movie = tempDir("movie.mp4");
+  const fs::path movie = fs::temp_directory_path() / ("efgsim-cli-" + std::to_string(::getpid()) + ".mp4");
   const CommandResult m = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
                                     " --set solver.t_end=1 --fps 20 --size 320x180 -o " + movie.string());
   ASSERT_EQ(m.status, 0) << m.output;
