@@ -32,7 +32,7 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
                PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int y = 0; y < h; ++y)
+  for (int y = h - 1; y >= 0; --y)  // top row first in the file
     png_write_row(png, const_cast<png_bytep>(rgba.data() + static_cast<std::size_t>(y) * w * 4));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
@@ -55,7 +55,7 @@ std::string findOnPath(const std::string& name) {
   return {};
 }
 
-Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out) {
+Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out), w_(w), h_(h) {
   const std::string ffmpeg = findOnPath("ffmpeg");
   if (ffmpeg.empty()) throw RenderError("ffmpeg is not on PATH (apt-get install ffmpeg)");
   tmp_ = out.parent_path() / ("." + out.stem().string() + ".partial.mp4");
@@ -81,7 +81,12 @@ void Mp4Writer::fail(const std::string& what) {
 }
 
 void Mp4Writer::write(const std::vector<std::uint8_t>& rgba) {
-  if (std::fwrite(rgba.data(), 1, rgba.size(), pipe_) != rgba.size()) {
+  // Top row first for ffmpeg: the rows are written in reverse (no copy, no filter).
+  const std::size_t row = static_cast<std::size_t>(w_) * 4;
+  bool ok = rgba.size() == row * static_cast<std::size_t>(h_);
+  for (int y = h_ - 1; ok && y >= 0; --y)
+    ok = std::fwrite(rgba.data() + static_cast<std::size_t>(y) * row, 1, row, pipe_) == row;
+  if (!ok) {
     ::pclose(pipe_);
     pipe_ = nullptr;
     fail("ffmpeg stopped reading frames");

@@ -10,7 +10,8 @@
 
 namespace efgsim::render {
 
-// Writes an RGBA image (top row first) to path via a temporary file; throws RenderError.
+// Writes an RGBA image (bottom row first, as OpenGL reads it) to path via a temporary file;
+// throws RenderError.
 void writePng(const std::filesystem::path& path, int w, int h, const std::vector<std::uint8_t>& rgba,
               int level = 2);
 
@@ -23,7 +24,8 @@ public:
   ~Mp4Writer();  // without finish(): kills ffmpeg and removes the partial file
   Mp4Writer(const Mp4Writer&) = delete;
   Mp4Writer& operator=(const Mp4Writer&) = delete;
-  void write(const std::vector<std::uint8_t>& rgba);  // throws RenderError (ffmpeg failed)
+  // One RGBA frame, bottom row first; throws RenderError (ffmpeg failed).
+  void write(const std::vector<std::uint8_t>& rgba);
   void finish();                                       // waits, checks, renames
   long frames() const { return frames_; }
 
@@ -32,6 +34,7 @@ private:
   std::filesystem::path out_, tmp_, log_;
   std::FILE* pipe_ = nullptr;
   long frames_ = 0;
+  int w_ = 0, h_ = 0;
 };
 
 }  // namespace efgsim::render

@@ -16,3 +16,7 @@ endif()
 
 add_executable(history_compare history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
+
+add_executable(efgsim_bench_render bench_render.cpp)
+target_link_libraries(efgsim_bench_render PRIVATE efgsim_scene efgsim_render fmt::fmt efgsim_warnings)
+target_compile_definitions(efgsim_bench_render PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
