@@ -64,7 +64,9 @@ Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out),
   // ffmpeg runs in a session of its own (setsid): Ctrl-C in the terminal reaches efgsim, which
   // then closes the pipe so that ffmpeg finishes a playable movie with the frames so far.
   cmd << "exec setsid -w '" << ffmpeg << "' -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgba -s " << w
-      << "x" << h << " -r " << fps << " -i - -c:v libx264 -preset veryfast -crf 20"
+      // One encoding thread: the other core draws the next frames (measured: the pipeline's
+      // throughput is the same with two, see docs/results/performance.md).
+      << "x" << h << " -r " << fps << " -i - -c:v libx264 -preset veryfast -crf 20 -threads 1"
       << " -pix_fmt yuv420p -movflags +faststart '" << tmp_.string() << "' 2> '" << log_.string() << "'";
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is an error here, not a signal
   pipe_ = ::popen(cmd.str().c_str(), "w");
