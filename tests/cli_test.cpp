@@ -205,3 +205,24 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
                                       " -o " + out.string() + " --png");
   EXPECT_EQ(bad.status, 2) << bad.output;  // a static scene cannot be rendered as a motion
 }
+
+// Missing tools and unwritable outputs are found before simulating, said clearly, and leave
+// no file behind.
+TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
+  const fs::path movie = fs::temp_directory_path() / ("efgsim-noff-" + std::to_string(::getpid()) + ".mp4");
+  const std::string cmd = std::string("env PATH=/nonexistent ") + EFGSIM_BINARY + " render " +
+                          efgsim::test::scenepath("flying_spaghetti.toml") + " -o " + movie.string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(st), 1) << out;
+  EXPECT_NE(out.find("ffmpeg is not on PATH"), std::string::npos) << out;
+  fs::remove(movie);
+  const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                    " -o /proc/efgsim-cannot-write/frames --png");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot create output directory"), std::string::npos) << r.output;
+}
