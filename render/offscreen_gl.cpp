@@ -46,17 +46,17 @@ OffscreenGl::OffscreenGl(int width, int height) : w_(width), h_(height) {
     throw RenderError("OSMesa could not make the context current");
   }
   // 4x is llvmpipe's maximum (GL_MAX_SAMPLES); lines are anti-aliased by coverage.
-  // 2D drawing in painter's order needs no depth or stencil buffer.
-  msColor_ = renderbuffer(4, GL_RGBA8, w_, h_);
-  ms_ = framebuffer(msColor_, 0);
-  rsColor_ = renderbuffer(0, GL_RGBA8, w_, h_);
-  rs_ = framebuffer(rsColor_, 0);
+  // One sample per pixel: lines carry their own analytic coverage (Painter), which costs a
+  // fraction of llvmpipe's 4x multisampling; the stencil keeps every shape from blending a
+  // pixel twice.
+  msColor_ = renderbuffer(0, GL_RGBA8, w_, h_);
+  rsColor_ = renderbuffer(0, GL_DEPTH24_STENCIL8, w_, h_);
+  ms_ = framebuffer(msColor_, rsColor_);
 }
 
 OffscreenGl::~OffscreenGl() {
   if (!ctx_) return;
   glDeleteFramebuffers(1, &ms_);
-  glDeleteFramebuffers(1, &rs_);
   const GLuint rbs[] = {msColor_, rsColor_};
   glDeleteRenderbuffers(2, rbs);
   OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
@@ -66,15 +66,13 @@ void OffscreenGl::begin(float r, float g, float b) {
   glBindFramebuffer(GL_FRAMEBUFFER, ms_);
   glViewport(0, 0, w_, h_);
   glClearColor(r, g, b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
 void OffscreenGl::read(std::vector<std::uint8_t>& rgba) {
-  // Resolve the samples; the rows stay bottom first.
+  // The rows stay bottom first.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, rs_);
-  glBlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, rs_);
   rgba.resize(static_cast<std::size_t>(w_) * h_ * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());

@@ -14,16 +14,25 @@ namespace {
 const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec2 pos;
 layout(location = 1) in vec4 col;
+layout(location = 2) in vec2 dist;  // distance across the stroke, half extent [pixels]
 uniform vec2 scale;  // 2 / size
 out vec4 vcol;
+out vec2 vdist;
 void main() {
   gl_Position = vec4(pos.x * scale.x - 1.0, 1.0 - pos.y * scale.y, 0.0, 1.0);
   vcol = col;
+  vdist = dist;
 })";
 const char* kFragment = R"(#version 330 core
 in vec4 vcol;
+in vec2 vdist;
 out vec4 frag;
-void main() { frag = vcol; })";
+void main() {
+  float cover = clamp(vdist.y + 0.5 - abs(vdist.x), 0.0, 1.0);
+  if (cover <= 0.0) discard;  // leaves the stencil to the shape's other pieces
+  frag = vec4(vcol.rgb, vcol.a * cover);
+})";
+constexpr float kSolid = 1e6f;  // half extent of solid fills
 
 unsigned compile(GLenum kind, const char* src) {
   const GLuint s = glCreateShader(kind);
@@ -59,11 +68,14 @@ Painter::Painter() {
   glGenBuffers(1, &vbo_);
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float),
                         reinterpret_cast<void*>(2 * sizeof(float)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 8 * sizeof(float),
+                        reinterpret_cast<void*>(6 * sizeof(float)));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
+  glEnableVertexAttribArray(2);
   glBindVertexArray(0);
 }
 
@@ -73,29 +85,55 @@ Painter::~Painter() {
   glDeleteProgram(program_);
 }
 
-void Painter::tri(Point a, Point b, Point c, Color col) {
-  for (const Point& p : {a, b, c}) v_.insert(v_.end(), {p.x, p.y, col.r, col.g, col.b, col.a});
+void Painter::vertex(Point p, Color c, float d, float e) {
+  v_.insert(v_.end(), {p.x, p.y, c.r, c.g, c.b, c.a, d, e});
 }
 
-void Painter::disc(Point c, float r, Color col) {
-  const int n = std::max(12, static_cast<int>(r * 1.5f));
+void Painter::tri(Point a, Point b, Point c, Color col) {
+  for (const Point& p : {a, b, c}) vertex(p, col, 0.0f, kSolid);
+}
+
+void Painter::beginShape() { shapeStart_ = static_cast<int>(v_.size() / 8); }
+void Painter::endShape() {
+  const int end = static_cast<int>(v_.size() / 8);
+  if (end > shapeStart_) shapes_.emplace_back(shapeStart_, end);
+}
+
+// A disc as a fan whose rim lies one pixel outside r, with d the distance from the centre.
+static void discInto(std::vector<float>& v, Point c, float r, Color col) {
+  const float R = r + 1.0f;
+  const int n = std::max(12, static_cast<int>(R * 1.2f));
+  auto put = [&](Point p, float d) { v.insert(v.end(), {p.x, p.y, col.r, col.g, col.b, col.a, d, r}); };
   for (int i = 0; i < n; ++i) {
     const float a0 = 2 * kPi * i / n, a1 = 2 * kPi * (i + 1) / n;
-    tri(c, {c.x + r * std::cos(a0), c.y + r * std::sin(a0)}, {c.x + r * std::cos(a1), c.y + r * std::sin(a1)}, col);
+    put(c, 0.0f);
+    put({c.x + R * std::cos(a0), c.y + R * std::sin(a0)}, R);
+    put({c.x + R * std::cos(a1), c.y + R * std::sin(a1)}, R);
   }
 }
 
+void Painter::disc(Point c, float r, Color col) {
+  beginShape();
+  discInto(v_, c, r, col);
+  endShape();
+}
+
 void Painter::polyline(const std::vector<Point>& p, float width, Color c) {
-  const float h = 0.5f * width;
+  beginShape();
+  const float h = 0.5f * width, H = h + 1.0f;  // the quads reach one pixel past the stroke
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const float dx = p[i + 1].x - p[i].x, dy = p[i + 1].y - p[i].y;
     const float len = std::hypot(dx, dy);
     if (len <= 0.0f) continue;
-    const float nx = -dy / len * h, ny = dx / len * h;
+    const float nx = -dy / len * H, ny = dx / len * H;
     const Point a{p[i].x + nx, p[i].y + ny}, b{p[i].x - nx, p[i].y - ny};
     const Point e{p[i + 1].x + nx, p[i + 1].y + ny}, f{p[i + 1].x - nx, p[i + 1].y - ny};
-    tri(a, b, e, c);
-    tri(b, f, e, c);
+    vertex(a, c, H, h);
+    vertex(b, c, -H, h);
+    vertex(e, c, H, h);
+    vertex(b, c, -H, h);
+    vertex(f, c, -H, h);
+    vertex(e, c, H, h);
   }
   // Round joins and caps: a disc at every vertex where the direction turns, and at both ends.
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -105,12 +143,34 @@ void Painter::polyline(const std::vector<Point>& p, float width, Color c) {
       const float bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
       turn = std::abs(ax * by - ay * bx) > 1e-3f * (std::hypot(ax, ay) * std::hypot(bx, by));
     }
-    if (turn) disc(p[i], h, c);
+    if (turn) discInto(v_, p[i], h, c);
   }
+  endShape();
 }
 
+// A solid fill with an anti-aliased one-pixel outline of the same colour (one shape: the fill
+// is drawn first and owns its pixels, the outline adds the soft edge outside).
 void Painter::polygon(const std::vector<Point>& q, Color c) {
+  beginShape();
   for (std::size_t i = 1; i + 1 < q.size(); ++i) tri(q[0], q[i], q[i + 1], c);
+  std::vector<Point> ring = q;
+  ring.push_back(q.front());
+  const float h = 0.5f, H = 1.5f;
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+    const float dx = ring[i + 1].x - ring[i].x, dy = ring[i + 1].y - ring[i].y;
+    const float len = std::hypot(dx, dy);
+    if (len <= 0.0f) continue;
+    const float nx = -dy / len * H, ny = dx / len * H;
+    const Point a{ring[i].x + nx, ring[i].y + ny}, b{ring[i].x - nx, ring[i].y - ny};
+    const Point e{ring[i + 1].x + nx, ring[i + 1].y + ny}, f{ring[i + 1].x - nx, ring[i + 1].y - ny};
+    vertex(a, c, H, h);
+    vertex(b, c, -H, h);
+    vertex(e, c, H, h);
+    vertex(b, c, -H, h);
+    vertex(f, c, -H, h);
+    vertex(e, c, H, h);
+  }
+  endShape();
 }
 
 void Painter::arrow(Point from, Point to, float width, Color c) {
@@ -149,10 +209,23 @@ void Painter::flush(int w, int h) {
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v_.size() * sizeof(float)), v_.data(), GL_STREAM_DRAW);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v_.size() / 6));
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_STENCIL_TEST);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  int id = 0;
+  for (const auto& [b, e] : shapes_) {
+    if (++id == 256) {  // stencil values are 8 bits: start over on a cleared stencil
+      glClear(GL_STENCIL_BUFFER_BIT);
+      id = 1;
+    }
+    glStencilFunc(GL_NOTEQUAL, id, 0xFF);  // each pixel once per shape
+    glDrawArrays(GL_TRIANGLES, b, e - b);
+  }
+  glDisable(GL_STENCIL_TEST);
   glBindVertexArray(0);
   v_.clear();
+  shapes_.clear();
 }
 
 }  // namespace efgsim::render

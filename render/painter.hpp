@@ -1,8 +1,10 @@
 #pragma once
-// Filled triangles in pixel coordinates (x right, y down) with one small shader: thick
-// polylines with round joins and caps (no gaps or dashes at the joints; colours are opaque so
-// overlap at the joins cannot show), discs, polygons, arrows and arcs. Anti-aliasing comes from
-// the 4x multisampled framebuffer.
+// Shapes in pixel coordinates (x right, y down) with one small shader: thick polylines with
+// round joins and caps, discs, polygons, arrows and arcs. Anti-aliasing is analytic: every
+// vertex carries a distance d across the stroke (or from a disc's centre) and a half extent,
+// and the fragment's coverage is clamp(extent + 0.5 - |d|, 0, 1). Each shape is drawn with
+// its own stencil value so that no pixel is blended twice where its pieces overlap (segments,
+// round joins): the joints show no overdraw, gaps or dashes.
 #include <array>
 #include <vector>
 
@@ -34,8 +36,14 @@ public:
   void flush(int w, int h);
 
 private:
-  void tri(Point a, Point b, Point c, Color col);
-  std::vector<float> v_;  // x, y, r, g, b, a per vertex
+  // A vertex: position, colour, distance d and half extent e (solid: d = 0, e large).
+  void vertex(Point p, Color c, float d, float e);
+  void tri(Point a, Point b, Point c, Color col);  // solid
+  void beginShape();
+  void endShape();
+  std::vector<float> v_;                // x, y, r, g, b, a, d, e per vertex
+  std::vector<std::pair<int, int>> shapes_;  // vertex ranges drawn with one stencil value
+  int shapeStart_ = 0;
   unsigned program_ = 0, vao_ = 0, vbo_ = 0;
   int scaleLoc_ = -1;
 };

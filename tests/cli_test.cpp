@@ -226,3 +226,29 @@ TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("cannot create output directory"), std::string::npos) << r.output;
 }
+
+// Ctrl-C during a render finishes a playable movie with the frames drawn so far, says so and
+// exits 130; ffprobe counts those frames.
+TEST(Cli, InterruptedRenderLeavesAPlayableMovie) {
+  const fs::path movie = fs::temp_directory_path() / ("efgsim-int-" + std::to_string(::getpid()) + ".mp4");
+  const std::string cmd = "timeout --preserve-status -s INT 2 " + std::string(EFGSIM_BINARY) +
+                          " render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                          " --fps 60 --speed 4 --size 640x360 -o " + movie.string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  ASSERT_EQ(WEXITSTATUS(st), 130) << out;
+  EXPECT_NE(out.find("interrupted"), std::string::npos) << out;
+  FILE* q = popen(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                   "stream=nb_read_frames -of csv=p=0 '" + movie.string() + "'").c_str(), "r");
+  ASSERT_NE(q, nullptr);
+  char line[64] = {0};
+  ASSERT_NE(std::fgets(line, sizeof line, q), nullptr);
+  pclose(q);
+  EXPECT_GT(std::atoi(line), 0) << line;
+  EXPECT_LT(std::atoi(line), 3601) << "the whole movie would be 3601 frames";
+  fs::remove(movie);
+}

@@ -108,13 +108,24 @@ int main(int argc, char** argv) {
     draw(k);
     raw.push_back(rgba);
   }
-  t0 = Clock::now();
-  {
-    render::Mp4Writer movie(dir / "alone.mp4", W, H, 30.0);
-    for (const auto& f : raw) movie.write(f);
-    movie.finish();
+  // ffmpeg alone: the best of two runs after a warm-up (its start-up and the page cache would
+  // otherwise count against it).
+  double ffmpegRate = 0.0;
+  for (int run = 0; run < 3; ++run) {
+    t0 = Clock::now();
+    {  // the same writer thread as the pipeline, fed from memory instead of drawing
+      render::Mp4Writer movie(dir / "alone.mp4", W, H, 30.0);
+      render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
+      std::vector<std::uint8_t> frame;
+      for (int k = 0; k < (run == 0 ? 10 : count); ++k) {
+        frame = raw[k];  // (the frames differ, as in the pipeline)
+        writer.push(frame);
+      }
+      writer.finish();
+      movie.finish();
+    }
+    if (run > 0) ffmpegRate = std::max(ffmpegRate, rate(t0, count));
   }
-  const double ffmpegRate = rate(t0, count);
   t0 = Clock::now();
   {
     render::Mp4Writer movie(dir / "pipeline.mp4", W, H, 30.0);
@@ -142,7 +153,7 @@ int main(int argc, char** argv) {
   fs::remove_all(dir);
   fmt::print("frames {} at {}x{}\n", count, W, H);
   fmt::print("draw+read only      {:7.1f} frames/s\n", drawRate);
-  fmt::print("ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, raw RGBA from memory)\n", ffmpegRate);
+  fmt::print("ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, one thread, raw RGBA frames from memory)\n", ffmpegRate);
   fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n", mp4Rate,
              100.0 * mp4Rate / ffmpegRate);
   fmt::print("PNG pipeline        {:7.1f} frames/s (target 60)\n", pngRate);

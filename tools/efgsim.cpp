@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", ro.out, "OUT.mp4, or a directory for frame_000000.png ...")->required();
   render->add_flag("--png", ro.png, "Write a PNG sequence into OUT even if it ends in .mp4");
   render->add_option("--fps", ro.fps, "Frames per second of the movie")->capture_default_str();
-  render->add_option("--speed", ro.speed, "Simulated time per second of movie")->capture_default_str();
+  render->add_option("--speed", ro.speed, "Frames every 1/(fps*speed) of simulated time: one second of movie shows 1/speed seconds of motion")->capture_default_str();
   render->add_option("--size", sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
   render->add_flag("--no-overlay", noOverlay, "No Dear ImGui state panel (the time label and legend stay)");

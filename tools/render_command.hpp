@@ -12,7 +12,7 @@ struct RenderOptions {
   std::string out;         // *.mp4, or a directory for PNG frames
   bool png = false;        // force a PNG sequence
   double fps = 30.0;
-  double speed = 1.0;      // simulated time per second of movie
+  double speed = 1.0;      // frames every 1/(fps * speed) of simulated time
   int width = 1280, height = 720;
   bool overlay = true;
   bool nodes = true;       // node markers
