@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     tOverlay += std::chrono::duration<double>(d - c).count();
     tRead += std::chrono::duration<double>(e - d).count();
   }
-  fmt::print("per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, resolve+read {:.1f} ms\n",
+  fmt::print("per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, read back {:.1f} ms\n",
              1e3 * tClear / count, 1e3 * tScene / count, 1e3 * tOverlay / count, 1e3 * tRead / count);
   // ffmpeg alone on the same frames, from memory.
   std::vector<std::vector<std::uint8_t>> raw;
