@@ -18,6 +18,7 @@ layout(location = 2) in vec2 dist;  // distance across the stroke, half extent [
 uniform vec2 scale;  // 2 / size
 out vec4 vcol;
 out vec2 vdist;
+// (the fragment shader's `interior` selects the pass: fully covered fragments first)
 void main() {
   gl_Position = vec4(pos.x * scale.x - 1.0, 1.0 - pos.y * scale.y, 0.0, 1.0);
   vcol = col;
@@ -26,10 +27,12 @@ void main() {
 const char* kFragment = R"(#version 330 core
 in vec4 vcol;
 in vec2 vdist;
+uniform int interior;  // 1: only fully covered fragments (the first pass of a shape)
 out vec4 frag;
 void main() {
   float cover = clamp(vdist.y + 0.5 - abs(vdist.x), 0.0, 1.0);
   if (cover <= 0.0) discard;  // leaves the stencil to the shape's other pieces
+  if (interior == 1 && cover < 1.0) discard;
   frag = vec4(vcol.rgb, vcol.a * cover);
 })";
 constexpr float kSolid = 1e6f;  // half extent of solid fills
@@ -64,6 +67,7 @@ Painter::Painter() {
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) throw RenderError("shader program link failed");
   scaleLoc_ = glGetUniformLocation(program_, "scale");
+  interiorLoc_ = glGetUniformLocation(program_, "interior");
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
   glBindVertexArray(vao_);
@@ -220,6 +224,11 @@ void Painter::flush(int w, int h) {
       id = 1;
     }
     glStencilFunc(GL_NOTEQUAL, id, 0xFF);  // each pixel once per shape
+    // The fully covered pixels first, so that where pieces overlap (a segment's soft edge over
+    // its neighbour's interior at a bend) the interior wins; then the soft edges.
+    glUniform1i(interiorLoc_, 1);
+    glDrawArrays(GL_TRIANGLES, b, e - b);
+    glUniform1i(interiorLoc_, 0);
     glDrawArrays(GL_TRIANGLES, b, e - b);
   }
   glDisable(GL_STENCIL_TEST);

@@ -45,7 +45,7 @@ private:
   std::vector<std::pair<int, int>> shapes_;  // vertex ranges drawn with one stencil value
   int shapeStart_ = 0;
   unsigned program_ = 0, vao_ = 0, vbo_ = 0;
-  int scaleLoc_ = -1;
+  int scaleLoc_ = -1, interiorLoc_ = -1;
 };
 
 }  // namespace efgsim::render
