@@ -116,15 +116,10 @@ static void discInto(std::vector<float>& v, Point c, float r, Color col) {
   }
 }
 
-void Painter::disc(Point c, float r, Color col) {
-  beginShape();
-  discInto(v_, c, r, col);
-  endShape();
-}
-
-void Painter::polyline(const std::vector<Point>& p, float width, Color c) {
-  beginShape();
-  const float h = 0.5f * width, H = h + 1.0f;  // the quads reach one pixel past the stroke
+// Quads along the segments, reaching one pixel past the stroke's half width h, with d the
+// signed distance across the stroke.
+void Painter::segments(const std::vector<Point>& p, float h, Color c) {
+  const float H = h + 1.0f;
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const float dx = p[i + 1].x - p[i].x, dy = p[i + 1].y - p[i].y;
     const float len = std::hypot(dx, dy);
@@ -139,6 +134,18 @@ void Painter::polyline(const std::vector<Point>& p, float width, Color c) {
     vertex(f, c, -H, h);
     vertex(e, c, H, h);
   }
+}
+
+void Painter::disc(Point c, float r, Color col) {
+  beginShape();
+  discInto(v_, c, r, col);
+  endShape();
+}
+
+void Painter::polyline(const std::vector<Point>& p, float width, Color c) {
+  beginShape();
+  const float h = 0.5f * width;
+  segments(p, h, c);
   // Round joins and caps: a disc at every vertex where the direction turns, and at both ends.
   for (std::size_t i = 0; i < p.size(); ++i) {
     bool turn = i == 0 || i + 1 == p.size();
@@ -159,21 +166,7 @@ void Painter::polygon(const std::vector<Point>& q, Color c) {
   for (std::size_t i = 1; i + 1 < q.size(); ++i) tri(q[0], q[i], q[i + 1], c);
   std::vector<Point> ring = q;
   ring.push_back(q.front());
-  const float h = 0.5f, H = 1.5f;
-  for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-    const float dx = ring[i + 1].x - ring[i].x, dy = ring[i + 1].y - ring[i].y;
-    const float len = std::hypot(dx, dy);
-    if (len <= 0.0f) continue;
-    const float nx = -dy / len * H, ny = dx / len * H;
-    const Point a{ring[i].x + nx, ring[i].y + ny}, b{ring[i].x - nx, ring[i].y - ny};
-    const Point e{ring[i + 1].x + nx, ring[i + 1].y + ny}, f{ring[i + 1].x - nx, ring[i + 1].y - ny};
-    vertex(a, c, H, h);
-    vertex(b, c, -H, h);
-    vertex(e, c, H, h);
-    vertex(b, c, -H, h);
-    vertex(f, c, -H, h);
-    vertex(e, c, H, h);
-  }
+  segments(ring, 0.5f, c);
   endShape();
 }
 

@@ -39,6 +39,7 @@ private:
   // A vertex: position, colour, distance d and half extent e (solid: d = 0, e large).
   void vertex(Point p, Color c, float d, float e);
   void tri(Point a, Point b, Point c, Color col);  // solid
+  void segments(const std::vector<Point>& p, float halfWidth, Color c);
   void beginShape();
   void endShape();
   std::vector<float> v_;                // x, y, r, g, b, a, d, e per vertex
