@@ -252,3 +252,20 @@ TEST(Cli, InterruptedRenderLeavesAPlayableMovie) {
   EXPECT_LT(std::atoi(line), 3601) << "the whole movie would be 3601 frames";
   fs::remove(movie);
 }
+
+// --at writes one PNG per requested time, named by the time.
+TEST(Cli, RenderAtRequestedTimes) {
+  const fs::path out = tempDir("at");
+  const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
+                                    " --at 1.35,0.5,2.5 --set solver.t_end=2.5 --size 320x180 -o " +
+                                    out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* name : {"t_0.5.png", "t_1.35.png", "t_2.5.png"})
+    EXPECT_TRUE(fs::exists(out / name)) << name << "\n" << r.output;
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
+  EXPECT_EQ(files, 3);
+  fs::remove_all(out);
+  EXPECT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
+                      " --at 9 -o " + out.string()).status, 2);
+}

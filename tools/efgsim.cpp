@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
   render->add_option("--size", sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
   render->add_flag("--no-overlay", noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
+  render->add_option("--at", ro.at,
+                     "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the first step at or after T)")
+      ->delimiter(',');
   bool noNodes = false;
   render->add_flag("--no-nodes", noNodes, "No node markers on the beams");
 

@@ -1,5 +1,6 @@
 #include "tools/render_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -50,7 +51,18 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     throw SceneError(scene.file, "solver.kind", "render needs a dynamic scene");
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw SceneError("--fps", "", "must be in (0, 240]");
   if (!(o.speed > 0.0)) throw SceneError("--speed", "", "must be positive");
-  const bool mp4 = !o.png && fs::path(o.out).extension() == ".mp4";
+  const bool mp4 = !o.png && o.at.empty() && fs::path(o.out).extension() == ".mp4";
+  // Frame times: every 1/(fps * speed), or the requested --at times (one PNG each).
+  const double frameDt = 1.0 / (o.fps * o.speed);
+  std::vector<double> times = o.at;
+  std::sort(times.begin(), times.end());
+  for (double t : times)
+    if (!(t >= 0.0 && t <= model.solver.tEnd))
+      throw SceneError("--at", "", fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
+  if (times.empty())
+    for (long k = 0; k <= static_cast<long>(std::floor(model.solver.tEnd / frameDt + 1e-9)); ++k)
+      times.push_back(static_cast<double>(k) * frameDt);
+  const long nFrames = static_cast<long>(times.size());
   // Check the output before simulating.
   if (mp4) {
     if (render::findOnPath("ffmpeg").empty())
@@ -69,8 +81,6 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   State s = dyn.initialState();
   // Simulate first, keeping a snapshot at every frame time (the first step at or after it),
   // so that the view can frame the whole motion and stay fixed.
-  const double frameDt = 1.0 / (o.fps * o.speed);
-  const long nFrames = static_cast<long>(std::floor(model.solver.tEnd / frameDt + 1e-9)) + 1;
   std::vector<Frame> frames;
   frames.reserve(static_cast<std::size_t>(nFrames));
   std::vector<float> energy;
@@ -101,14 +111,18 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   };
   InterruptGuard guard;
   ProgressBar bar("efgsim render");
-  capture();
+  auto due = [&] {
+    return static_cast<long>(frames.size()) < nFrames &&
+           s.t >= times[frames.size()] - 1e-9 * model.solver.dt;
+  };
+  while (due()) capture();
   bool ok = true;
   while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames && !gInterrupted) {
     if (!sim.advance(s)) {
       ok = false;
       break;
     }
-    if (s.t >= static_cast<double>(frames.size()) * frameDt - 1e-9 * model.solver.dt) capture();
+    while (due()) capture();
     bar.update(0.5 * s.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", s.t));
   }
   if (!ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
@@ -139,7 +153,9 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     if (movie)
       movie->write(f);
     else
-      render::writePng(fs::path(o.out) / fmt::format("frame_{:06d}.png", k), o.width, o.height, f);
+      render::writePng(fs::path(o.out) / (o.at.empty() ? fmt::format("frame_{:06d}.png", k)
+                                                        : fmt::format("t_{:g}.png", times[k])),
+                       o.width, o.height, f);
   });
   std::vector<std::uint8_t> rgba;
   std::size_t drawn = 0;

@@ -16,6 +16,7 @@ struct RenderOptions {
   int width = 1280, height = 720;
   bool overlay = true;
   bool nodes = true;       // node markers
+  std::vector<double> at;  // render only these times, one PNG each (t_<T>.png)
 };
 
 // Returns the exit status (0, 1 output, 3 solver). Throws SceneError for bad input.
