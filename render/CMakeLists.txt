@@ -21,6 +21,7 @@ add_library(efgsim_render STATIC
   offscreen_gl.cpp
   overlay.cpp
   painter.cpp
+  png_read.cpp
   scene_drawer.cpp
   view.cpp
 )

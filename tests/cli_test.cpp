@@ -269,3 +269,20 @@ TEST(Cli, RenderAtRequestedTimes) {
   EXPECT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
                       " --at 9 -o " + out.string()).status, 2);
 }
+
+// efgsim compare: 0 when the images match, 1 when they differ (a 1 % change of EI, seen at
+// t = 1.35 with a fixed view), 2 on error (a missing file).
+TEST(Cli, CompareExitCodes) {
+  const fs::path a = tempDir("cmpa"), b = tempDir("cmpb");
+  const std::string common = " --at 1.35 --size 320x180 --no-overlay --set view.centre=[8,2] --set view.width=24 -o ";
+  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common + a.string()).status, 0);
+  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common + b.string() +
+                      " --set beam.M.EI=50.5").status, 0);
+  EXPECT_EQ(runEfgsim("compare " + a.string() + " " + a.string()).status, 0);
+  const CommandResult d = runEfgsim("compare " + a.string() + " " + b.string() + " --json");
+  EXPECT_EQ(d.status, 1) << d.output;
+  EXPECT_NE(d.output.find("\"match\":false"), std::string::npos) << d.output;
+  EXPECT_EQ(runEfgsim("compare " + a.string() + "/t_1.35.png " + b.string() + "/none.png").status, 2);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}

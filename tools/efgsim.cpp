@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "render/offscreen_gl.hpp"
+#include "tools/compare_command.hpp"
 #include "tools/dynamic_run.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
@@ -154,6 +155,18 @@ int main(int argc, char** argv) {
   bool noNodes = false;
   render->add_flag("--no-nodes", noNodes, "No node markers on the beams");
 
+  CompareOptions co;
+  auto* compare = app.add_subcommand(
+      "compare", "Compare PNG images (or directories of them, matched by name): exit 0 match, 1 differ, 2 error");
+  compare->add_option("ref", co.ref, "Reference PNG or directory")->required();
+  compare->add_option("test", co.test, "PNG or directory to check")->required();
+  compare->add_option("--threshold", co.threshold, "Largest per-channel difference ignored (0-255)")
+      ->capture_default_str()->check(CLI::Range(0, 255));
+  compare->add_option("--max-pixels", co.maxPixels, "Differing pixels tolerated per image")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  compare->add_option("--diff", co.diffDir, "Write diff images (differing pixels in red) here");
+  compare->add_flag("--json", co.json, "One line of JSON instead of the summary lines");
+
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
@@ -164,6 +177,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitInput;
   }
+  if (*compare) return runCompare(co);
   try {
     const Scene scene = loadScene(scenePath, sets);
     const Model model = buildModel(scene);
