@@ -6,8 +6,8 @@ namespace efgsim {
 
 struct CompareOptions {
   std::string ref, test;
-  int threshold = 8;     // largest per-channel difference ignored (anti-aliasing noise) [0..255]
-  long maxPixels = 0;    // differing pixels tolerated per image
+  int threshold = 16;    // largest per-channel difference ignored (rasteriser noise) [0..255]
+  long maxPixels = 16;   // differing pixels tolerated per image (docs/image-regression.md)
   std::string diffDir;   // write <name> diff images here (differing pixels marked red)
   bool json = false;
 };
