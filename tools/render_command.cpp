@@ -126,6 +126,13 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     bar.update(0.5 * s.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", s.t));
   }
   if (!ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
+  // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
+  // second Ctrl-C stops the drawing too), so that the movie is never empty.
+  const bool stoppedSimulating = gInterrupted != 0;
+  if (stoppedSimulating) {
+    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, frames.size());
+    gInterrupted = 0;
+  }
   // The view: the bounding box of the whole run (centerlines and supports), with a margin.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
   for (const Frame& f : frames) {
@@ -176,13 +183,13 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   writer.finish();
   if (movie) movie->finish();
   bar.done();
-  if (gInterrupted)
+  if (gInterrupted || stoppedSimulating)
     fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
              scene.file, drawn, o.width, o.height, o.fps, s.t, wall,
              static_cast<double>(drawn) / std::max(wall, 1e-9), o.out);
-  if (gInterrupted) return 130;
+  if (gInterrupted || stoppedSimulating) return 130;
   return ok ? 0 : 3;
 }
 
