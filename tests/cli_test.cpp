@@ -20,8 +20,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-CommandResult runEfgsim(const std::string& args) {
-  const std::string cmd = std::string(EFGSIM_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line, collecting stdout and stderr and the exit status.
+CommandResult runShell(const std::string& line) {
+  const std::string cmd = line + " 2>&1";
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -30,6 +31,17 @@ CommandResult runEfgsim(const std::string& args) {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+CommandResult runEfgsim(const std::string& args) {
+  return runShell(std::string(EFGSIM_BINARY) + " " + args);
+}
+
+// ffprobe's "width,height,frames" of a movie's video stream.
+std::string probe(const fs::path& movie) {
+  return runShell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                  "stream=width,height,nb_read_frames -of csv=p=0 '" + movie.string() + "'")
+      .output;
 }
 
 fs::path tempDir(const std::string& name) {
@@ -193,13 +205,8 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
   const CommandResult m = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
                                     " --set solver.t_end=1 --fps 20 --size 320x180 -o " + movie.string());
   ASSERT_EQ(m.status, 0) << m.output;
-  FILE* p = popen(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                   "stream=nb_read_frames,width,height -of csv=p=0 '" + movie.string() + "'").c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char line[256] = {0};
-  ASSERT_NE(std::fgets(line, sizeof line, p), nullptr);
-  pclose(p);
-  EXPECT_EQ(std::string(line).substr(0, 10), "320,180,21") << line;  // t = 0 .. 1 at 20 fps
+  const std::string info = probe(movie);
+  EXPECT_EQ(info.substr(0, 10), "320,180,21") << info;  // t = 0 .. 1 at 20 fps
   fs::remove(movie);
   const CommandResult bad = runEfgsim("render " + efgsim::test::scenepath("cantilever.toml") +
                                       " -o " + out.string() + " --png");
@@ -210,17 +217,11 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
 // no file behind.
 TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
   const fs::path movie = fs::temp_directory_path() / ("efgsim-noff-" + std::to_string(::getpid()) + ".mp4");
-  const std::string cmd = std::string("env PATH=/nonexistent ") + EFGSIM_BINARY + " render " +
-                          efgsim::test::scenepath("flying_spaghetti.toml") + " -o " + movie.string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[512];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  EXPECT_EQ(WEXITSTATUS(st), 1) << out;
-  EXPECT_NE(out.find("ffmpeg is not on PATH"), std::string::npos) << out;
-  fs::remove(movie);
+  const CommandResult none = runShell("env PATH=/nonexistent " + std::string(EFGSIM_BINARY) + " render " +
+                                      efgsim::test::scenepath("flying_spaghetti.toml") + " -o " + movie.string());
+  EXPECT_EQ(none.status, 1) << none.output;
+  EXPECT_NE(none.output.find("ffmpeg is not on PATH"), std::string::npos) << none.output;
+  EXPECT_FALSE(fs::exists(movie));
   const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
                                     " -o /proc/efgsim-cannot-write/frames --png");
   EXPECT_EQ(r.status, 1) << r.output;
@@ -231,25 +232,15 @@ TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
 // exits 130; ffprobe counts those frames.
 TEST(Cli, InterruptedRenderLeavesAPlayableMovie) {
   const fs::path movie = fs::temp_directory_path() / ("efgsim-int-" + std::to_string(::getpid()) + ".mp4");
-  const std::string cmd = "timeout --preserve-status -s INT 2 " + std::string(EFGSIM_BINARY) +
-                          " render " + efgsim::test::scenepath("flying_spaghetti.toml") +
-                          " --fps 60 --speed 4 --size 640x360 -o " + movie.string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[512];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  ASSERT_EQ(WEXITSTATUS(st), 130) << out;
-  EXPECT_NE(out.find("interrupted"), std::string::npos) << out;
-  FILE* q = popen(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                   "stream=nb_read_frames -of csv=p=0 '" + movie.string() + "'").c_str(), "r");
-  ASSERT_NE(q, nullptr);
-  char line[64] = {0};
-  ASSERT_NE(std::fgets(line, sizeof line, q), nullptr);
-  pclose(q);
-  EXPECT_GT(std::atoi(line), 0) << line;
-  EXPECT_LT(std::atoi(line), 3601) << "the whole movie would be 3601 frames";
+  const CommandResult r = runShell("timeout --preserve-status -s INT 2 " + std::string(EFGSIM_BINARY) +
+                                   " render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                   " --fps 60 --speed 4 --size 640x360 -o " + movie.string());
+  ASSERT_EQ(r.status, 130) << r.output;
+  EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
+  const std::string info = probe(movie);
+  const int frames = std::atoi(info.substr(info.rfind(',') + 1).c_str());
+  EXPECT_GT(frames, 0) << info;
+  EXPECT_LT(frames, 3601) << "the whole movie would be 3601 frames";
   fs::remove(movie);
 }
 
