@@ -36,6 +36,7 @@ public:
 
   long rhsEvaluations() const { return rhsEvals_; }
   void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
+  void setEvaluations(long n) { rhsEvals_ = n; }     // restoring a checkpoint
   const ButcherTable& table() const { return table_; }
 
 private:

@@ -4,6 +4,7 @@
 #include <vector>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace efgsim {
 
@@ -217,6 +218,37 @@ bool Simulator::fail(State& s, const std::string& why) {
   return false;
 }
 
+void Simulator::save(SimulatorMemo& m) const {
+  m.h = h_;
+  m.tBase = tBase_;
+  m.stepBase = stepBase_;
+  m.rejected = rejected_;
+  m.substeps = substeps_;
+  m.rhsEvaluations = rk_.rhsEvaluations();
+  m.contacts = contacts_;
+  m.open = open_;
+}
+
+void Simulator::restore(const SimulatorMemo& m) {
+  if (m.open.size() != open_.size())
+    throw std::invalid_argument("simulator memo: " + std::to_string(m.open.size()) +
+                                " joints, the model has " + std::to_string(open_.size()));
+  for (std::size_t k = 0; k < m.open.size(); ++k)
+    if (m.open[k] < -1 || m.open[k] >= static_cast<int>(m.contacts.size()))
+      throw std::invalid_argument("simulator memo: open contact index out of range");
+  for (const Contact& c : m.contacts)
+    if (c.joint < 0 || c.joint >= static_cast<int>(open_.size()))
+      throw std::invalid_argument("simulator memo: contact of a joint the model lacks");
+  h_ = m.h;
+  tBase_ = m.tBase;
+  stepBase_ = m.stepBase;
+  rejected_ = m.rejected;
+  substeps_ = m.substeps;
+  rk_.setEvaluations(m.rhsEvaluations);
+  contacts_ = m.contacts;
+  open_ = m.open;
+}
+
 bool Simulator::advance(State& s) {
   last_.t = s.t;
   last_.q = s.q;
@@ -226,7 +258,8 @@ bool Simulator::advance(State& s) {
   if (spec_.integrator == SolverSpec::Integrator::Rk4) {
     // Step n ends at (n + 1) dt exactly (no accumulated round-off in t); a load jump inside
     // the step splits it so that the impulse is integrated exactly.
-    const double target = std::min(tEnd_, static_cast<double>(s.step + 1) * spec_.dt);
+    const double target =
+        std::min(tEnd_, tBase_ + static_cast<double>(s.step + 1 - stepBase_) * spec_.dt);
     // An engaged (or imminent) end stop is integrated in sub-steps sized from its frequency;
     // a step that ends engaged without them is redone with them (docs/joint-dynamics.md).
     auto pieces = [&] {

@@ -26,6 +26,17 @@ struct Contact {
   double peakForce = 0.0; // largest |stop force| [force]
 };
 
+// Everything of a Simulator that is not derived from the model: with a State, it continues a
+// run bit for bit (checkpoints, stepping back).
+struct SimulatorMemo {
+  double h = 0.0;          // adaptive: the next step proposal [time]
+  double tBase = 0.0;      // constant steps count from here: step n ends at tBase + (n - stepBase) dt
+  long stepBase = 0;
+  long rejected = 0, substeps = 0, rhsEvaluations = 0;
+  std::vector<Contact> contacts;
+  std::vector<int> open;   // per joint: index of its open contact, or -1
+};
+
 class Simulator {
 public:
   Simulator(const Dynamics& dynamics, const SolverSpec& solver);
@@ -45,6 +56,11 @@ public:
   double stableStep(const State& s) const;
 
   const std::vector<Contact>& contacts() const { return contacts_; }
+  // Copies into / restores from `m` (reusing its storage). restore() checks the sizes.
+  void save(SimulatorMemo& m) const;
+  void restore(const SimulatorMemo& m);
+  // Constant steps continue from s with the current dt (after a change of solver.dt).
+  void rebase(const State& s) { tBase_ = s.t, stepBase_ = s.step; }
   long substeps() const { return substeps_; }
   // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
   static constexpr double kStopStepFactor = 0.1;
@@ -67,6 +83,8 @@ private:
   RungeKutta rk_;
   double tEnd_;
   double h_;              // adaptive: current step proposal
+  double tBase_ = 0.0;    // constant steps: step n ends at tBase_ + (n + 1 - stepBase_) dt
+  long stepBase_ = 0;
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
   long rejected_ = 0;
   long substeps_ = 0;

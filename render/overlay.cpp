@@ -1,5 +1,6 @@
 #include "render/overlay.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
@@ -62,20 +63,55 @@ void Overlay::draw(const OverlayData& d, bool panel) {
   }
   ImGui::End();
   if (panel) {
+    const float rows = 4.0f + 3.0f * static_cast<float>(d.joints.size());
+    const float captionLines =
+        d.caption.empty() ? 0.0f
+                          : 1.0f + static_cast<float>(std::count(d.caption.begin(), d.caption.end(), '\n'));
     ImGui::SetNextWindowPos(ImVec2(10.0f * s, 10.0f * s));
-    ImGui::SetNextWindowSize(ImVec2(330.0f * s, (250.0f + 20.0f * d.jointLines.size()) * s));
+    ImGui::SetNextWindowSize(ImVec2(440.0f * s, (120.0f + 22.0f * rows + 20.0f * captionLines) * s));
     ImGui::SetNextWindowBgAlpha(0.8f);
     ImGui::Begin("state", nullptr, fixed);
-    ImGui::Text("t = %.4f   step %ld", d.t, d.step);
-    ImGui::Text("E_kin    %12.5g", d.kinetic);
-    ImGui::Text("E_strain %12.5g", d.strain);
-    ImGui::Text("E_stop   %12.5g", d.stop);
-    ImGui::Text("W_ext    %12.5g", d.work);
-    ImGui::Text("E_total  %12.5g  (drift %.2e)", d.total, d.drift);
-    for (const auto& j : d.jointLines) ImGui::TextUnformatted(j.c_str());
+    // The state table: two quantities per row, each a name and a value.
+    if (ImGui::BeginTable("table", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+      ImGui::TableSetupColumn("n1", ImGuiTableColumnFlags_WidthStretch, 0.7f);
+      ImGui::TableSetupColumn("v1", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+      ImGui::TableSetupColumn("n2", ImGuiTableColumnFlags_WidthStretch, 0.8f);
+      ImGui::TableSetupColumn("v2", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+      int column = 0;
+      auto cell = [&column](const char* name, const char* fmt, auto value) {
+        if (column % 4 == 0) ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(column % 4);
+        ImGui::TextUnformatted(name);
+        ImGui::TableSetColumnIndex(column % 4 + 1);
+        ImGui::Text(fmt, value);
+        column += 2;
+      };
+      cell("t", "%.5f", d.t);
+      cell("step", "%ld", d.step);
+      cell("E_kin", "%.6g", d.kinetic);
+      cell("E_strain", "%.6g", d.strain);
+      cell("E_stop", "%.6g", d.stop);
+      cell("W_ext", "%.6g", d.work);
+      cell("E_total", "%.6g", d.total);
+      cell("drift", "%.2e", d.drift);
+      for (const auto& j : d.joints) {
+        column = 0;
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::Text("joint %s", j.name.c_str());
+        ImGui::TableSetColumnIndex(1);
+        ImGui::TextUnformatted(j.contact.c_str());
+        column = 4;
+        cell("xi", "%.6f", j.xi);
+        cell("xi_dot", "%.5g", j.xiDot);
+        cell("residual", "%.2e", j.residual);
+        cell("stop force", "%.5g", j.stopForce);
+      }
+      ImGui::EndTable();
+    }
     if (!d.energyHistory.empty())
       ImGui::PlotLines("##energy", d.energyHistory.data(), static_cast<int>(d.energyHistory.size()), 0,
-                       "E_kin + E_strain + E_stop", FLT_MAX, FLT_MAX, ImVec2(310.0f * s, 80.0f * s));
+                       "E_kin + E_strain + E_stop", FLT_MAX, FLT_MAX, ImVec2(420.0f * s, 80.0f * s));
     if (!d.caption.empty()) ImGui::TextWrapped("%s", d.caption.c_str());
     ImGui::End();
   }

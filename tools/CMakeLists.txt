@@ -1,6 +1,6 @@
 add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp output_files.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
-                      static_report.cpp)
+                      static_report.cpp overlay_data.cpp)
 target_link_libraries(efgsim PRIVATE efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
@@ -18,6 +18,6 @@ endif()
 add_executable(history_compare history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
 
-add_executable(efgsim_bench_render bench_render.cpp)
+add_executable(efgsim_bench_render bench_render.cpp overlay_data.cpp)
 target_link_libraries(efgsim_bench_render PRIVATE efgsim_scene efgsim_render fmt::fmt efgsim_warnings)
 target_compile_definitions(efgsim_bench_render PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
-#include "engine/observables.hpp"
+#include "tools/overlay_data.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"
@@ -36,21 +36,13 @@ int main(int argc, char** argv) {
   State s = dyn.initialState();
   std::vector<Snapshot> snaps;
   std::vector<render::OverlayData> data;
+  OverlayTrack track;
   const double frameDt = model.solver.tEnd / (count - 1);
   while (static_cast<int>(snaps.size()) < count) {
     if (s.t >= static_cast<double>(snaps.size()) * frameDt - 1e-12) {
       snaps.push_back(makeSnapshot(dyn, s, 240));
-      const Observables o = observe(dyn, s);
-      render::OverlayData d;
-      d.t = s.t;
-      d.step = s.step;
-      d.kinetic = o.kinetic;
-      d.strain = o.strain;
-      d.work = o.work;
-      d.total = o.total();
-      d.energyHistory.assign(snaps.size(), static_cast<float>(o.kinetic));
-      d.legend = {{"M", render::beamColor(0)}, {"N", render::beamColor(1)}};
-      data.push_back(d);
+      track.sample(dyn, s, true);
+      data.push_back(overlayData(dyn, s, track));
     }
     if (!sim.finished(s) && !sim.advance(s)) return 3;
     if (sim.finished(s) && static_cast<int>(snaps.size()) < count) {

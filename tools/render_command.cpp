@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fmt/format.h>
 
-#include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"
@@ -16,6 +15,7 @@
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
 #include "tools/output_files.hpp"
+#include "tools/overlay_data.hpp"
 #include "tools/progress_bar.hpp"
 
 namespace efgsim {
@@ -83,30 +83,13 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   // so that the view can frame the whole motion and stay fixed.
   std::vector<Frame> frames;
   frames.reserve(static_cast<std::size_t>(nFrames));
-  std::vector<float> energy;
-  double scale = 0.0;
+  // The energy plot samples about 1200 steps over the run, whatever the frames.
+  OverlayTrack track;
   auto capture = [&] {
     Frame f;
     f.snap = makeSnapshot(dyn, s, 240);
-    const Observables ob = observe(dyn, s);
-    auto& d = f.data;
-    d.t = s.t;
-    d.step = s.step;
-    d.kinetic = ob.kinetic;
-    d.strain = ob.strain;
-    d.stop = ob.stop;
-    d.work = ob.work;
-    d.total = ob.total();
-    scale = std::max({scale, std::abs(ob.work), ob.kinetic + ob.strain + ob.stop});
-    d.drift = scale > 0.0 ? d.total / scale : 0.0;
-    for (std::size_t k = 0; k < ob.joints.size(); ++k)
-      d.jointLines.push_back(fmt::format("{}: xi = {:.4f}, residual {:.1e}, {}", model.joints[k].name,
-                                         ob.joints[k].xi, ob.joints[k].residual,
-                                         ob.joints[k].stopForce != 0.0 ? "STOP ENGAGED" : "free"));
-    energy.push_back(static_cast<float>(ob.kinetic + ob.strain + ob.stop));
-    d.energyHistory = energy;
-    for (std::size_t i = 0; i < model.beams.size(); ++i)
-      d.legend.emplace_back(model.beams[i].name, render::beamColor(i));
+    track.sample(dyn, s, true);
+    f.data = overlayData(dyn, s, track);
     frames.push_back(std::move(f));
   };
   InterruptGuard guard;
@@ -122,6 +105,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
       ok = false;
       break;
     }
+    track.sample(dyn, s);
     while (due()) capture();
     bar.update(0.5 * s.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", s.t));
   }

@@ -1,0 +1,74 @@
+#include "tools/overlay_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/observables.hpp"
+#include "render/scene_drawer.hpp"
+
+namespace efgsim {
+
+const char* contactText(int side) {
+  return side > 0 ? "engaged at the rail's end" : side < 0 ? "engaged at the rail's start" : "free";
+}
+
+void OverlayTrack::sample(const Dynamics& dyn, const State& s, bool force) {
+  if (!force && s.step % stride_ != 0) return;
+  if (!steps_.empty() && steps_.back() == s.step) return;
+  const Observables ob = observe(dyn, s);
+  const double e = ob.kinetic + ob.strain + ob.stop;
+  scale_ = std::max({scale_, std::abs(ob.work), e});
+  energy_.push_back(static_cast<float>(e));
+  steps_.push_back(s.step);
+  if (energy_.size() >= limit_) {  // keep every other sample, sample half as often
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < energy_.size(); i += 2, ++k) {
+      energy_[k] = energy_[i];
+      steps_[k] = steps_[i];
+    }
+    energy_.resize(k);
+    steps_.resize(k);
+    stride_ *= 2;
+  }
+}
+
+void OverlayTrack::truncate(long step, double scale) {
+  while (!steps_.empty() && steps_.back() > step) {
+    steps_.pop_back();
+    energy_.pop_back();
+  }
+  scale_ = scale;
+}
+
+void OverlayTrack::clear() {
+  stride_ = 1;
+  scale_ = 0.0;
+  energy_.clear();
+  steps_.clear();
+}
+
+render::OverlayData overlayData(const Dynamics& dyn, const State& s, const OverlayTrack& track) {
+  const Model& model = dyn.model();
+  const Observables ob = observe(dyn, s);
+  render::OverlayData d;
+  d.t = s.t;
+  d.step = s.step;
+  d.kinetic = ob.kinetic;
+  d.strain = ob.strain;
+  d.stop = ob.stop;
+  d.work = ob.work;
+  d.total = ob.total();
+  const double scale = std::max({track.scale(), std::abs(ob.work), ob.kinetic + ob.strain + ob.stop});
+  d.drift = scale > 0.0 ? d.total / scale : 0.0;
+  for (std::size_t k = 0; k < ob.joints.size(); ++k) {
+    const auto& j = ob.joints[k];
+    d.joints.push_back({model.joints[k].name, j.xi, j.xiDot, j.residual, j.stopForce,
+                        contactText(dyn.stopSide(static_cast<int>(k), s.q))});
+  }
+  for (std::size_t i = 0; i < model.beams.size(); ++i)
+    d.legend.emplace_back(model.beams[i].name, render::beamColor(i));
+  d.energyHistory = track.energy();
+  return d;
+}
+
+}  // namespace efgsim
