@@ -5,6 +5,7 @@ add_executable(efgsim_tests
   dynamics_test.cpp
   flying_spaghetti_test.cpp
   fem_shape_test.cpp
+  inspect_session_test.cpp
   mls_shape_test.cpp
   modified_shape_test.cpp
   quadrature_test.cpp
@@ -16,7 +17,7 @@ add_executable(efgsim_tests
   test_support.cpp
   translational_joint_test.cpp
 )
-target_link_libraries(efgsim_tests PRIVATE efgsim_scene GTest::gtest_main efgsim_warnings)
+target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_inspect GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")

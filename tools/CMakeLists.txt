@@ -1,7 +1,13 @@
-add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp output_files.cpp
+# The inspect session (no GL, no terminal): also linked by the tests.
+add_library(efgsim_inspect STATIC output_files.cpp overlay_data.cpp inspect/checkpoint.cpp
+                                  inspect/session.cpp inspect/state_report.cpp)
+target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
+                                     nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
+
+add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
-                      static_report.cpp overlay_data.cpp)
-target_link_libraries(efgsim PRIVATE efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
+                      static_report.cpp inspect/inspect_command.cpp inspect/snap.cpp)
+target_link_libraries(efgsim PRIVATE efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
 add_executable(cantilever_study cantilever_study.cpp)
@@ -18,6 +24,6 @@ endif()
 add_executable(history_compare history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
 
-add_executable(efgsim_bench_render bench_render.cpp overlay_data.cpp)
-target_link_libraries(efgsim_bench_render PRIVATE efgsim_scene efgsim_render fmt::fmt efgsim_warnings)
+add_executable(efgsim_bench_render bench_render.cpp)
+target_link_libraries(efgsim_bench_render PRIVATE efgsim_inspect efgsim_scene efgsim_render fmt::fmt efgsim_warnings)
 target_compile_definitions(efgsim_bench_render PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,6 +11,7 @@
 #include "render/offscreen_gl.hpp"
 #include "tools/compare_command.hpp"
 #include "tools/dynamic_run.hpp"
+#include "tools/inspect/inspect_command.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
@@ -167,6 +168,14 @@ int main(int argc, char** argv) {
   compare->add_option("--diff", co.diffDir, "Write diff images (differing pixels in red) here");
   compare->add_flag("--json", co.json, "One line of JSON instead of the summary lines");
 
+  InspectOptions io;
+  auto* inspect = app.add_subcommand(
+      "inspect", "Step a dynamic scene interactively (or by a script), inspect its state, take snapshots, checkpoints");
+  inspect->add_option("scene", io.scene, "Scene file (TOML)")->required();
+  inspect->add_option("--set", io.sets, "Override a scene value, PATH=VALUE")->take_all();
+  inspect->add_option("--script", io.script, "Run the commands of this file and exit (also: commands piped on standard input)");
+  inspect->add_flag("--echo", io.echo, "Print each command before its output");
+
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
@@ -179,6 +188,7 @@ int main(int argc, char** argv) {
   }
   if (*compare) return runCompare(co);
   try {
+    if (*inspect) return runInspect(io);
     const Scene scene = loadScene(scenePath, sets);
     const Model model = buildModel(scene);
     if (*check) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/observables.hpp"
 #include "render/scene_drawer.hpp"
@@ -45,6 +46,16 @@ void OverlayTrack::clear() {
   scale_ = 0.0;
   energy_.clear();
   steps_.clear();
+}
+
+void OverlayTrack::assign(long stride, double scale, std::vector<float> energy,
+                          std::vector<long> steps) {
+  if (stride < 1 || energy.size() != steps.size() || energy.size() >= limit_ || !(scale >= 0.0))
+    throw std::invalid_argument("inconsistent energy history");
+  stride_ = stride;
+  scale_ = scale;
+  energy_ = std::move(energy);
+  steps_ = std::move(steps);
 }
 
 render::OverlayData overlayData(const Dynamics& dyn, const State& s, const OverlayTrack& track) {

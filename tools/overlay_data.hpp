@@ -22,7 +22,11 @@ public:
   void truncate(long step, double scale);
   double scale() const { return scale_; }
   const std::vector<float>& energy() const { return energy_; }
+  const std::vector<long>& steps() const { return steps_; }
+  long stride() const { return stride_; }
   void clear();
+  // Replaces the whole track (a checkpoint); throws std::invalid_argument if inconsistent.
+  void assign(long stride, double scale, std::vector<float> energy, std::vector<long> steps);
 
 private:
   std::size_t limit_;

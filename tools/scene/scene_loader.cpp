@@ -348,7 +348,7 @@ Scene parseScene(const std::string& text, const std::string& file,
   return scene;
 }
 
-Scene loadScene(const std::string& file, const std::vector<std::string>& sets) {
+std::string readSceneText(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError(file, "", "cannot open the scene file");
   std::ostringstream buf;
@@ -362,7 +362,11 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& sets) {
     buf.write(chunk, in.gcount());
   }
   if (in.bad()) throw SceneError(file, "", "cannot read the scene file");
-  return parseScene(buf.str(), file, sets);
+  return buf.str();
+}
+
+Scene loadScene(const std::string& file, const std::vector<std::string>& sets) {
+  return parseScene(readSceneText(file), file, sets);
 }
 
 SceneError locate(const Scene& scene, const ModelError& e) {

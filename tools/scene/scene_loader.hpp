@@ -34,6 +34,9 @@ struct Scene {
 // e.g. "beam.cantilever.discretization.support=500" or "solver.dt=5e-4".
 Scene loadScene(const std::string& file, const std::vector<std::string>& sets = {});
 
+// The text of a scene file, refused beyond kMaxSceneBytes (SceneError).
+std::string readSceneText(const std::string& file);
+
 // Parses a whole scene from text (the fuzzer and the tests use this); `file` names it.
 Scene parseScene(const std::string& text, const std::string& file,
                  const std::vector<std::string>& sets = {});

@@ -1,0 +1,177 @@
+// The inspect session's promises (tools/inspect): checkpoints and stepping back restore a run
+// bit for bit, including the sliding coordinate and the contact records; `set` keeps the state
+// where the coordinates keep their meaning and restarts where they do not.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "test_support.hpp"
+#include "tools/inspect/session.hpp"
+
+namespace efgsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expectSameState(const State& a, const State& b) {
+  EXPECT_TRUE(sameBits(a.t, b.t)) << a.t << " vs " << b.t;
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_TRUE(sameBits(a.q, b.q));
+  EXPECT_TRUE(sameBits(a.qdot, b.qdot));
+  EXPECT_TRUE(sameBits(a.work, b.work));
+}
+
+void expectSameContacts(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].side, b[k].side);
+    EXPECT_TRUE(sameBits(a[k].tStart, b[k].tStart));
+    EXPECT_TRUE(sameBits(a[k].tEnd, b[k].tEnd));
+    EXPECT_TRUE(sameBits(a[k].peakForce, b[k].peakForce));
+  }
+}
+
+std::string tempFile(const std::string& name) {
+  return (fs::path(testing::TempDir()) / ("efgsim_inspect_" + name)).string();
+}
+
+// Steps until the joint's stop is engaged at the end of a step (a contact is open).
+void stepUntilEngaged(InspectSession& s) {
+  for (int k = 0; k < 5000 && s.dynamics().stopSide(0, s.state().q) == 0; ++k) ASSERT_EQ(s.step(1).steps, 1);
+  ASSERT_NE(s.dynamics().stopSide(0, s.state().q), 0) << "no engagement within 5000 steps";
+}
+
+TEST(InspectSession, CheckpointRestoresAnEngagedJointBitForBit) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  stepUntilEngaged(s);
+  const std::string file = tempFile("engaged.json");
+  s.save(file);
+  const State saved = s.state();
+  const std::size_t open = s.simulator().contacts().size();
+  ASSERT_GT(open, 0u);
+  ASSERT_LT(s.simulator().contacts().back().tEnd, 0.0) << "the checkpoint should hold an open contact";
+  s.step(400);  // through the rest of the engagement and beyond
+  const State later = s.state();
+  const std::vector<Contact> contacts = s.simulator().contacts();
+  ASSERT_GT(later.t, saved.t);
+
+  // A fresh session (as after a restart of efgsim) loads it and repeats the same 400 steps.
+  InspectSession fresh(test::scenepath("translational_joint.toml"), {}, nullptr);
+  fresh.load(file);
+  expectSameState(fresh.state(), saved);
+  EXPECT_EQ(fresh.simulator().contacts().size(), open);
+  EXPECT_EQ(fresh.dynamics().stopSide(0, fresh.state().q), s.dynamics().stopSide(0, saved.q));
+  fresh.step(400);
+  expectSameState(fresh.state(), later);
+  expectSameContacts(fresh.simulator().contacts(), contacts);
+  fs::remove(file);
+}
+
+TEST(InspectSession, BackReturnsToEarlierStatesAndReplaysThemExactly) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  s.until(1.3);
+  const State a = s.state();
+  const std::vector<Contact> c0 = s.simulator().contacts();
+  s.step(150);  // across the first contact (t = 1.35)
+  const State b = s.state();
+  const std::vector<Contact> c1 = s.simulator().contacts();
+  ASSERT_GT(c1.size(), c0.size());
+  EXPECT_EQ(s.back(150), 150);
+  expectSameState(s.state(), a);
+  expectSameContacts(s.simulator().contacts(), c0);
+  s.step(150);
+  expectSameState(s.state(), b);
+  expectSameContacts(s.simulator().contacts(), c1);
+  EXPECT_THROW(s.back(s.historySize() + 1), CommandError);
+}
+
+TEST(InspectSession, SetKeepsTheStateUnlessTheDiscretizationChanges) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  InspectSession reference(test::scenepath("translational_joint.toml"), {}, nullptr);
+  s.until(0.5);
+  reference.until(0.5);
+  const State before = s.state();
+  // A load change keeps the state and acts from here on.
+  const std::string msg = s.set("load.torque.moment", "80");
+  EXPECT_NE(msg.find("kept the state"), std::string::npos) << msg;
+  expectSameState(s.state(), before);
+  s.step(100);
+  reference.step(100);
+  EXPECT_EQ(s.state().t, reference.state().t);
+  EXPECT_FALSE(sameBits(s.state().q, reference.state().q)) << "the new torque had no effect";
+  // A new dt continues from the current time in steps of the new size.
+  const double t0 = s.state().t;
+  s.set("solver.dt", "5e-4");
+  s.step(2);
+  EXPECT_NEAR(s.state().t, t0 + 1e-3, 1e-12);
+  // A bad path changes nothing.
+  const State kept = s.state();
+  EXPECT_THROW(s.set("load.torque.momnet", "1"), SceneError);
+  EXPECT_THROW(s.set("beam.M.EI", "-1"), SceneError);
+  expectSameState(s.state(), kept);
+  // New nodes give the parameters another meaning: the session restarts at t = 0.
+  const std::string re = s.set("beam.N.discretization.nodes", "11");
+  EXPECT_NE(re.find("restarted at t = 0"), std::string::npos) << re;
+  EXPECT_EQ(s.state().t, 0.0);
+  EXPECT_EQ(s.historySize(), 0);
+}
+
+TEST(InspectSession, LoadRebuildsTheCheckpointsOwnScene) {
+  InspectSession a(test::scenepath("translational_joint.toml"), {"load.torque.moment=70"}, nullptr);
+  a.until(0.2);
+  const std::string file = tempFile("rebuild.json");
+  a.save(file);
+  a.step(100);
+  InspectSession b(test::scenepath("translational_joint.toml"), {}, nullptr);
+  const std::string msg = b.load(file);
+  EXPECT_NE(msg.find("rebuilt the model"), std::string::npos) << msg;
+  EXPECT_EQ(b.sets(), a.sets());
+  b.step(100);
+  expectSameState(b.state(), a.state());
+  fs::remove(file);
+}
+
+TEST(InspectSession, ABrokenCheckpointIsRefusedAndChangesNothing) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  s.step(10);
+  const State before = s.state();
+  const std::string file = tempFile("broken.json");
+  s.save(file);
+  std::string text;
+  {
+    std::ifstream in(file);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // Truncated in the middle, as after a crash of whatever copied it.
+  std::ofstream(file) << text.substr(0, text.size() / 2);
+  EXPECT_THROW(s.load(file), CheckpointError);
+  std::ofstream(file) << "{\"format\": \"something else\"}";
+  EXPECT_THROW(s.load(file), CheckpointError);
+  EXPECT_THROW(s.load(tempFile("missing.json")), CheckpointError);
+  expectSameState(s.state(), before);
+  fs::remove(file);
+}
+
+TEST(InspectSession, UntilContactStopsAtTheFirstEngagement) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  const RunResult r = s.untilContact();
+  ASSERT_FALSE(r.failed);
+  ASSERT_EQ(s.simulator().contacts().size(), 1u);
+  const Contact& c = s.simulator().contacts()[0];
+  // The reconstructed scene's first contact (docs/results/translational_joint.md): 1.3499.
+  EXPECT_NEAR(c.tStart, 1.3499, 2e-4);
+  EXPECT_LE(c.tStart, s.state().t);
+  EXPECT_GT(c.tStart, s.state().t - s.model().solver.dt);
+}
+
+}  // namespace
+}  // namespace efgsim

@@ -1,0 +1,39 @@
+#pragma once
+// Checkpoints of an inspect session: the scene (its text and overrides, so that a checkpoint
+// rebuilds its own model), the state t, step, q, qdot, W_ext, and the simulator's memo (contact
+// records, step bookkeeping) with every double written as a C99 hex float, so that loading
+// restores the run bit for bit. One JSON document per file, written atomically.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+#include "engine/simulator.hpp"
+
+namespace efgsim {
+
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Checkpoint {
+  std::string sceneFile;  // as given to inspect (messages only)
+  std::string sceneText;
+  std::vector<std::string> sets;  // --set and `set` overrides, in order
+  State state;
+  SimulatorMemo memo;
+  // The overlay's energy history, so that snapshots after a load look as before.
+  long energyStride = 1;
+  double energyScale = 0.0;
+  std::vector<float> energy;
+  std::vector<long> energySteps;
+};
+
+// Throws OutputError (tools/output_files.hpp) if the file cannot be written; never leaves a
+// partial file under `path`.
+void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c);
+// Throws CheckpointError naming the file and what is wrong.
+Checkpoint readCheckpoint(const std::filesystem::path& path);
+
+}  // namespace efgsim

@@ -1,0 +1,359 @@
+#include "tools/inspect/inspect_command.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "render/offscreen_gl.hpp"
+#include "tools/inspect/session.hpp"
+#include "tools/inspect/snap.hpp"
+#include "tools/inspect/state_report.hpp"
+#include "tools/output_files.hpp"
+
+namespace efgsim {
+namespace {
+
+volatile std::sig_atomic_t gInterrupt = 0;
+extern "C" void onInspectInterrupt(int) { gInterrupt = 1; }
+
+// SIGINT sets a flag that stops a running command (not the session); installed without
+// SA_RESTART so that Ctrl-C at the prompt abandons the line being typed.
+struct InterruptHandler {
+  struct sigaction old {};
+  InterruptHandler() {
+    struct sigaction sa {};
+    sa.sa_handler = onInspectInterrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, &old);
+  }
+  ~InterruptHandler() { sigaction(SIGINT, &old, nullptr); }
+};
+
+constexpr int kOk = 0, kOutput = 1, kInput = 2, kSolver = 3, kInterrupted = 130;
+
+struct Help {
+  const char* name;
+  const char* usage;
+  const char* text;
+};
+
+const Help kHelp[] = {
+    {"step", "step [N]", "Advance N time steps (default 1)."},
+    {"advance", "advance DT", "Advance by DT of simulated time (to the first step at or after t + DT)."},
+    {"until", "until T | until contact",
+     "Advance to the first step at or after time T, or until an end stop engages anew."},
+    {"state", "state [--json]",
+     "Print t, step, energies, drift, each joint's xi, residual, stop force and contact, the beam "
+     "ends and recent contacts; --json prints one line of JSON in round-trip precision."},
+    {"snap", "snap FILE.png [--size WxH]",
+     "Write the current frame with the overlay panel (state table, energy history, the command) "
+     "as a PNG (default 1280x720)."},
+    {"set", "set PATH VALUE",
+     "Change a scene value (as --set PATH=VALUE, e.g. set load.torque.moment 70) and go on from "
+     "the current state. Changes of geometry, nodes, support radius, supports or joints restart "
+     "at t = 0; everything else keeps the state."},
+    {"save", "save FILE", "Write a checkpoint (scene, overrides, state, contacts) that load restores bit for bit."},
+    {"load", "load FILE", "Restore a checkpoint (rebuilding its own scene if it differs)."},
+    {"back", "back [N]", "Return to the state N steps back (default 1) from the recent history."},
+    {"reset", "reset", "Return to t = 0 with the current scene values."},
+    {"help", "help [COMMAND]", "List the commands, or explain one."},
+    {"quit", "quit", "Leave the session (also: exit, end of input, Ctrl-D)."},
+};
+
+std::vector<std::string> tokenize(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false, any = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+      any = true;
+    } else if (!quoted && (c == ' ' || c == '\t' || c == '\r')) {
+      if (any) out.push_back(cur);
+      cur.clear();
+      any = false;
+    } else {
+      cur += c;
+      any = true;
+    }
+  }
+  if (quoted) throw CommandError("unbalanced quote");
+  if (any) out.push_back(cur);
+  return out;
+}
+
+double number(const std::string& cmd, const std::string& token) {
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(token.c_str(), &end);
+  if (token.empty() || end != token.c_str() + token.size() || errno == ERANGE || !std::isfinite(x))
+    throw CommandError(fmt::format("{}: '{}' is not a finite number", cmd, token));
+  return x;
+}
+
+long count(const std::string& cmd, const std::string& token) {
+  const double x = number(cmd, token);
+  if (x != std::floor(x) || x < 1 || x > 1e12)
+    throw CommandError(fmt::format("{}: '{}' is not a count of at least 1", cmd, token));
+  return static_cast<long>(x);
+}
+
+class Shell {
+public:
+  explicit Shell(InspectSession& s) : s_(s) {}
+  bool quit = false;
+  std::string where;  // "script.txt:3: " in scripts, for the caption
+
+  // Runs one command line; returns an exit-status class (kOk if fine).
+  int execute(const std::string& line) {
+    std::vector<std::string> tok;
+    try {
+      tok = tokenize(line);
+    } catch (const CommandError& e) {
+      return complain(kInput, e.what());
+    }
+    if (tok.empty() || tok[0][0] == '#') return kOk;
+    const std::string& cmd = tok[0];
+    try {
+      return dispatch(cmd, tok, line);
+    } catch (const CommandError& e) {
+      return complain(kInput, e.what());
+    } catch (const SceneError& e) {
+      return complain(kInput, fmt::format("{}: {}", cmd, e.what()));
+    } catch (const CheckpointError& e) {
+      return complain(kInput, fmt::format("{}: {}", cmd, e.what()));
+    } catch (const OutputError& e) {
+      return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
+    } catch (const render::RenderError& e) {
+      return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
+    }
+  }
+
+  std::string lastError;
+
+private:
+  int complain(int status, const std::string& msg) {
+    lastError = msg;
+    return status;
+  }
+
+  void arity(const std::vector<std::string>& tok, std::size_t lo, std::size_t hi) {
+    const std::size_t n = tok.size() - 1;
+    if (n < lo || n > hi) {
+      for (const Help& h : kHelp)
+        if (tok[0] == h.name) throw CommandError(fmt::format("usage: {}", h.usage));
+    }
+  }
+
+  int report(const RunResult& r, long stepsBefore) {
+    const State& st = s_.state();
+    fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step, st.step - stepsBefore, r.wall);
+    if (!r.message.empty() && !r.failed) fmt::print("{}\n", r.message);
+    if (r.interrupted) {
+      fmt::print("interrupted\n");
+      return kInterrupted;
+    }
+    if (r.failed) return complain(kSolver, "the solver failed: " + r.message + " (the state is the last good one)");
+    if (r.finished) fmt::print("reached t_end = {:g}\n", s_.model().solver.tEnd);
+    return kOk;
+  }
+
+  int dispatch(const std::string& cmd, const std::vector<std::string>& tok, const std::string& line) {
+    const long before = s_.state().step;
+    if (cmd == "quit" || cmd == "exit") {
+      arity(tok, 0, 0);
+      quit = true;
+      return kOk;
+    }
+    if (cmd == "help") {
+      arity(tok, 0, 1);
+      for (const Help& h : kHelp)
+        if (tok.size() == 1)
+          fmt::print("  {:<28} {}\n", h.usage, h.text);
+        else if (tok[1] == h.name)
+          return fmt::print("{}\n  {}\n", h.usage, h.text), kOk;
+      if (tok.size() == 2) throw CommandError(fmt::format("help: no command '{}'", tok[1]));
+      return kOk;
+    }
+    if (cmd == "step") {
+      arity(tok, 0, 1);
+      const long n = tok.size() > 1 ? count(cmd, tok[1]) : 1;
+      finishedGuard(cmd);
+      return changed(line, report(s_.step(n), before));
+    }
+    if (cmd == "advance") {
+      arity(tok, 1, 1);
+      const double dt = number(cmd, tok[1]);
+      if (!(dt > 0.0)) throw CommandError("advance: DT must be positive");
+      finishedGuard(cmd);
+      return changed(line, report(s_.until(s_.state().t + dt), before));
+    }
+    if (cmd == "until") {
+      arity(tok, 1, 1);
+      finishedGuard(cmd);
+      if (tok[1] == "contact") return changed(line, report(s_.untilContact(), before));
+      const double t = number(cmd, tok[1]);
+      const double tEnd = s_.model().solver.tEnd;
+      if (t > tEnd)
+        throw CommandError(fmt::format(
+            "until: T = {:g} lies beyond t_end = {:g} (set solver.t_end to run longer)", t, tEnd));
+      if (t <= s_.state().t)
+        throw CommandError(fmt::format(
+            "until: T = {:g} is not after the current t = {:.6g} (use back, reset or load to go back)",
+            t, s_.state().t));
+      return changed(line, report(s_.until(t), before));
+    }
+    if (cmd == "state") {
+      arity(tok, 0, 1);
+      if (tok.size() == 2 && tok[1] != "--json") throw CommandError("usage: state [--json]");
+      fmt::print("{}", tok.size() == 2 ? stateJson(s_) + "\n" : stateTable(s_));
+      return kOk;
+    }
+    if (cmd == "snap") {
+      int w = 1280, h = 720;
+      if (tok.size() == 4 && tok[2] == "--size") {
+        char x = 0;
+        int n = 0;
+        if (std::sscanf(tok[3].c_str(), "%d%c%d%n", &w, &x, &h, &n) != 3 || x != 'x' ||
+            n != static_cast<int>(tok[3].size()) || w < 16 || h < 16 || w > 8192 || h > 8192)
+          throw CommandError(fmt::format("snap: --size '{}': expected WxH, 16 to 8192 each", tok[3]));
+      } else if (tok.size() != 2) {
+        throw CommandError("usage: snap FILE.png [--size WxH]");
+      }
+      const std::string caption =
+          fmt::format("efgsim inspect {}{}\nstate from: {}\nsnapshot: {}{}", s_.scene().file,
+                      s_.sets().empty() ? "" : fmt::format(" (+{} overrides)", s_.sets().size()),
+                      madeBy_.empty() ? "the initial state" : madeBy_, where, line);
+      snap_.snap(s_, tok[1], w, h, caption);
+      fmt::print("wrote {} ({}x{}, t = {:.6f})\n", tok[1], w, h, s_.state().t);
+      return kOk;
+    }
+    if (cmd == "set") {
+      // set PATH VALUE (VALUE is the rest of the line, e.g. an array), or set PATH=VALUE.
+      std::string rest = line.substr(line.find("set") + 3);
+      rest.erase(0, rest.find_first_not_of(" \t"));
+      std::string path, value;
+      const auto space = rest.find_first_of(" \t");
+      const auto eq = rest.find('=');
+      if (eq != std::string::npos && (space == std::string::npos || eq < space)) {
+        path = rest.substr(0, eq);
+        value = rest.substr(eq + 1);
+      } else if (space != std::string::npos) {
+        path = rest.substr(0, space);
+        value = rest.substr(rest.find_first_not_of(" \t", space));
+      }
+      while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
+      if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
+      fmt::print("{}\n", s_.set(path, value));
+      return changed(line, kOk);
+    }
+    if (cmd == "save") {
+      arity(tok, 1, 1);
+      s_.save(tok[1]);
+      fmt::print("saved {} (t = {:.6f}, step {})\n", tok[1], s_.state().t, s_.state().step);
+      return kOk;
+    }
+    if (cmd == "load") {
+      arity(tok, 1, 1);
+      fmt::print("{}\n", s_.load(tok[1]));
+      return changed(line, kOk);
+    }
+    if (cmd == "back") {
+      arity(tok, 0, 1);
+      const long n = s_.back(tok.size() > 1 ? count(cmd, tok[1]) : 1);
+      fmt::print("back {}: t = {:.6f}, step {} ({} earlier states kept)\n", n, s_.state().t,
+                 s_.state().step, s_.historySize());
+      return changed(line, kOk);
+    }
+    if (cmd == "reset") {
+      arity(tok, 0, 0);
+      s_.reset();
+      fmt::print("reset to t = 0\n");
+      return changed(line, kOk);
+    }
+    throw CommandError(fmt::format("unknown command '{}' (help lists the commands)", cmd));
+  }
+
+  void finishedGuard(const std::string& cmd) const {
+    if (s_.simulator().finished(s_.state()))
+      throw CommandError(fmt::format("{}: the run is at t_end = {:g} (set solver.t_end to run longer)",
+                                     cmd, s_.model().solver.tEnd));
+  }
+
+  int changed(const std::string& line, int status) {
+    madeBy_ = where + line;
+    return status;
+  }
+
+  InspectSession& s_;
+  SnapRenderer snap_;
+  std::string madeBy_;
+};
+
+}  // namespace
+
+int runInspect(const InspectOptions& o) {
+  InterruptHandler handler;
+  gInterrupt = 0;
+  InspectSession session(o.scene, o.sets, &gInterrupt);
+  Shell shell(session);
+  std::ifstream file;
+  if (!o.script.empty()) {
+    file.open(o.script);
+    if (!file) throw SceneError(o.script, "", "cannot open the script");
+  }
+  std::istream& in = o.script.empty() ? std::cin : file;
+  const bool interactive = o.script.empty() && ::isatty(STDIN_FILENO);
+  const std::string name = o.script.empty() ? "<stdin>" : o.script;
+  if (interactive) {
+    const Model& m = session.model();
+    fmt::print("efgsim inspect {}{}: {} coordinates, dt = {:g}, t_end = {:g}\n"
+               "Commands: step, advance, until, state, snap, set, save, load, back, reset, help, quit.\n",
+               o.scene, session.scene().title.empty() ? "" : " (" + session.scene().title + ")",
+               session.dynamics().size(), m.solver.dt, m.solver.tEnd);
+  }
+  std::string line;
+  long lineNo = 0;
+  while (!shell.quit) {
+    if (interactive) {
+      fmt::print("inspect t={:.4f}> ", session.state().t);
+      std::fflush(stdout);
+    }
+    gInterrupt = 0;
+    if (!std::getline(in, line)) {
+      if (interactive && gInterrupt) {  // Ctrl-C at the prompt: a fresh prompt
+        std::cin.clear();
+        std::clearerr(stdin);
+        fmt::print("\n");
+        continue;
+      }
+      if (interactive) fmt::print("\n");
+      break;
+    }
+    ++lineNo;
+    if (o.echo) fmt::print("> {}\n", line);
+    shell.where = interactive ? "" : fmt::format("{}:{}: ", name, lineNo);
+    const int status = shell.execute(line);
+    std::fflush(stdout);
+    if (status == kOk) continue;
+    if (interactive) {
+      if (status != kInterrupted) fmt::print(stderr, "{}\n", shell.lastError);
+      continue;
+    }
+    if (status == kInterrupted) {
+      fmt::print(stderr, "efgsim inspect: {}:{}: interrupted\n", name, lineNo);
+      return kInterrupted;
+    }
+    fmt::print(stderr, "efgsim inspect: {}:{}: {}\n", name, lineNo, shell.lastError);
+    return status;
+  }
+  return 0;
+}
+
+}  // namespace efgsim

@@ -1,0 +1,256 @@
+#include "tools/inspect/session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace efgsim {
+namespace {
+
+// The first difference between two specs that changes what the generalized coordinates mean
+// (geometry, discretization, supports, joints), or "" if a state of one is a state of the other.
+std::string layoutChange(const ModelSpec& a, const ModelSpec& b) {
+  if (a.beams.size() != b.beams.size()) return "the number of beams";
+  for (std::size_t i = 0; i < a.beams.size(); ++i) {
+    const BeamSpec &x = a.beams[i], &y = b.beams[i];
+    const std::string beam = "beam '" + y.name + "'";
+    if (x.start != y.start || x.end != y.end) return beam + ": its geometry";
+    if (x.disc.method != y.disc.method) return beam + ": its discretization method";
+    if (x.disc.nodes != y.disc.nodes) return beam + ": its nodes";
+    if (x.disc.support != y.disc.support) return beam + ": its support radius";
+    if (x.disc.boundary != y.disc.boundary) return beam + ": its boundary-condition method";
+  }
+  if (a.supports.size() != b.supports.size()) return "the supports";
+  for (std::size_t i = 0; i < a.supports.size(); ++i) {
+    const SupportSpec &x = a.supports[i], &y = b.supports[i];
+    if (x.beam != y.beam || x.at != y.at || x.fix != y.fix) return "support " + y.key;
+  }
+  if (a.joints.size() != b.joints.size()) return "the joints";
+  for (std::size_t i = 0; i < a.joints.size(); ++i) {
+    const JointSpec &x = a.joints[i], &y = b.joints[i];
+    if (x.slider != y.slider || x.rail != y.rail || x.sliderAt != y.sliderAt)
+      return "joint '" + y.name + "': its beams or slider point";
+  }
+  return "";
+}
+
+}  // namespace
+
+InspectSession::InspectSession(const std::string& sceneFile, std::vector<std::string> sets,
+                               const volatile std::sig_atomic_t* interrupt)
+    : file_(sceneFile), text_(readSceneText(sceneFile)), sets_(std::move(sets)), interrupt_(interrupt) {
+  adopt(build(sets_, text_, file_));
+  s_ = dyn_->initialState();
+  track_.sample(*dyn_, s_, true);
+}
+
+InspectSession::~InspectSession() {
+  sim_.reset();  // before the dynamics it refers to, and that before its model
+  dyn_.reset();
+}
+
+InspectSession::Built InspectSession::build(const std::vector<std::string>& sets,
+                                            const std::string& text, const std::string& file) const {
+  Built b;
+  b.scene = std::make_unique<Scene>(parseScene(text, file, sets));
+  b.model = std::make_unique<Model>(buildModel(*b.scene));
+  if (b.model->solver.kind != SolverKind::Dynamic)
+    throw SceneError(b.scene->ctx.locate("solver.kind", nullptr), "solver.kind",
+                     "inspect needs a dynamic scene (solver.kind = \"dynamic\")");
+  try {
+    b.dyn = std::make_unique<Dynamics>(Dynamics::build(*b.model));
+  } catch (const ModelError& e) {
+    throw locate(*b.scene, e);
+  }
+  b.sim = std::make_unique<Simulator>(*b.dyn, b.model->solver);
+  return b;
+}
+
+void InspectSession::adopt(Built b) {
+  sim_.reset();
+  dyn_.reset();
+  model_ = std::move(b.model);
+  dyn_ = std::move(b.dyn);
+  sim_ = std::move(b.sim);
+  scene_ = std::move(b.scene);
+  // The ring keeps about 256 MiB of recent states, at most 10000 and at least 100.
+  const double bytes = 16.0 * static_cast<double>(dyn_->size()) + 64.0 * static_cast<double>(model_->joints.size()) + 256.0;
+  const auto capacity = static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 100.0, 10000.0));
+  if (ring_.size() != capacity || (!ring_.empty() && ring_[0].s.q.size() != dyn_->size())) {
+    ring_.assign(capacity, Entry{});
+    count_ = head_ = 0;
+  }
+}
+
+void InspectSession::clearHistory() { count_ = head_ = 0; }
+
+void InspectSession::push() {
+  Entry& e = ring_[static_cast<std::size_t>(head_)];
+  e.s = s_;
+  sim_->save(e.memo);
+  e.scale = track_.scale();
+  head_ = (head_ + 1) % static_cast<long>(ring_.size());
+  count_ = std::min(count_ + 1, static_cast<long>(ring_.size()));
+}
+
+template <class Stop>
+RunResult InspectSession::run(long maxSteps, Stop stop) {
+  RunResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (r.steps < maxSteps) {
+    if (sim_->finished(s_)) {
+      r.finished = true;
+      break;
+    }
+    if (interrupt_ && *interrupt_) {
+      r.interrupted = true;
+      break;
+    }
+    push();
+    if (!sim_->advance(s_)) {
+      // The simulator is back at the last good state, the one just pushed.
+      head_ = (head_ - 1 + static_cast<long>(ring_.size())) % static_cast<long>(ring_.size());
+      --count_;
+      sim_->restore(ring_[static_cast<std::size_t>(head_)].memo);
+      r.failed = true;
+      r.message = sim_->failure().message;
+      break;
+    }
+    ++r.steps;
+    track_.sample(*dyn_, s_);
+    if (stop(r)) break;
+  }
+  if (sim_->finished(s_)) r.finished = true;
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+RunResult InspectSession::step(long n) {
+  if (n < 1) throw CommandError("step: N must be at least 1");
+  return run(n, [](const RunResult&) { return false; });
+}
+
+RunResult InspectSession::until(double target) {
+  const double eps = 1e-9 * model_->solver.dt;
+  return run(LONG_MAX, [&](const RunResult&) { return s_.t >= target - eps; });
+}
+
+RunResult InspectSession::untilContact() {
+  bool stops = false;
+  for (const Joint& j : model_->joints) stops = stops || j.stop;
+  if (!stops) throw CommandError("until contact: no joint of this scene has an end stop");
+  const std::size_t before = sim_->contacts().size();
+  return run(LONG_MAX, [&](RunResult& r) {
+    if (sim_->contacts().size() <= before) return false;
+    const Contact& c = sim_->contacts()[before];
+    r.message = fmt::format("contact {}: joint '{}' engaged at the rail's {} at t = {:.6f}",
+                            before + 1, model_->joints[static_cast<std::size_t>(c.joint)].name,
+                            c.side > 0 ? "end" : "start", c.tStart);
+    return true;
+  });
+}
+
+long InspectSession::back(long n) {
+  if (n < 1) throw CommandError("back: N must be at least 1");
+  if (n > count_)
+    throw CommandError(count_ == 0 ? std::string("back: no earlier state is kept")
+                                   : fmt::format("back: only {} earlier states are kept", count_));
+  const long cap = static_cast<long>(ring_.size());
+  head_ = ((head_ - n) % cap + cap) % cap;
+  count_ -= n;
+  const Entry& e = ring_[static_cast<std::size_t>(head_)];
+  s_ = e.s;
+  sim_->restore(e.memo);
+  track_.truncate(s_.step, e.scale);
+  return n;
+}
+
+void InspectSession::reset() {
+  sim_ = std::make_unique<Simulator>(*dyn_, model_->solver);
+  s_ = dyn_->initialState();
+  clearHistory();
+  track_.clear();
+  track_.sample(*dyn_, s_, true);
+}
+
+std::string InspectSession::set(const std::string& path, const std::string& value) {
+  std::vector<std::string> sets = sets_;
+  sets.push_back(path + "=" + value);
+  Built b = build(sets, text_, file_);
+  const std::string change = layoutChange(scene_->spec, b.scene->spec);
+  const SolverSpec &was = model_->solver, &now = b.model->solver;
+  SimulatorMemo memo;
+  sim_->save(memo);
+  if (now.integrator != was.integrator) memo.h = now.dt;
+  const bool rebase = now.dt != was.dt || now.integrator != was.integrator;
+  sets_ = std::move(sets);
+  adopt(std::move(b));
+  if (!change.empty()) {
+    s_ = dyn_->initialState();
+    clearHistory();
+    track_.clear();
+    track_.sample(*dyn_, s_, true);
+    return fmt::format(
+        "set {} = {}: this changes {}, so the state of the old model means nothing in the new "
+        "one: rebuilt the model and restarted at t = 0 (the back history is cleared; `load` a "
+        "checkpoint of the old model to return to it)",
+        path, value, change);
+  }
+  sim_->restore(memo);
+  if (rebase) sim_->rebase(s_);
+  std::string msg = fmt::format(
+      "set {} = {}: rebuilt the model; kept the state (t = {:.6g}, step {}), the contact records, "
+      "the energy history and {} states to step back; the new value acts from here on",
+      path, value, s_.t, s_.step, count_);
+  if (sim_->finished(s_))
+    msg += fmt::format("; t is at or past t_end = {:g}, the run is finished", now.tEnd);
+  return msg;
+}
+
+Checkpoint InspectSession::checkpoint() const {
+  Checkpoint c;
+  c.sceneFile = file_;
+  c.sceneText = text_;
+  c.sets = sets_;
+  c.state = s_;
+  sim_->save(c.memo);
+  c.energyStride = track_.stride();
+  c.energyScale = track_.scale();
+  c.energy = track_.energy();
+  c.energySteps = track_.steps();
+  return c;
+}
+
+void InspectSession::save(const std::string& file) const { writeCheckpoint(file, checkpoint()); }
+
+std::string InspectSession::load(const std::string& file) {
+  Checkpoint c = readCheckpoint(file);
+  const bool same = c.sceneText == text_ && c.sets == sets_;
+  // Build the checkpoint's own model (even when it is the session's: the simulator is fresh).
+  Built b = build(c.sets, c.sceneText, c.sceneFile);
+  if (c.state.q.size() != b.dyn->size())
+    throw CheckpointError(fmt::format("{}: the state has {} coordinates, its scene builds {}", file,
+                                      c.state.q.size(), b.dyn->size()));
+  try {
+    b.sim->restore(c.memo);
+    OverlayTrack track(4000);
+    track.assign(c.energyStride, c.energyScale, c.energy, c.energySteps);
+    track_ = std::move(track);
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError(file + ": " + e.what());
+  }
+  file_ = c.sceneFile;
+  text_ = std::move(c.sceneText);
+  sets_ = std::move(c.sets);
+  adopt(std::move(b));
+  s_ = std::move(c.state);
+  clearHistory();
+  return fmt::format("loaded {}: t = {:.6g}, step {}, {} contact records{}", file, s_.t, s_.step,
+                     sim_->contacts().size(),
+                     same ? "" : fmt::format("; rebuilt the model from the checkpoint's scene ({}, {} overrides)",
+                                             file_, sets_.size()));
+}
+
+}  // namespace efgsim

@@ -1,0 +1,101 @@
+#pragma once
+// `efgsim inspect`: one simulation held open for stepping, looking, changing and going back.
+// The session owns the scene text and its overrides, the Model built from them (rebuilt by
+// `set`), the Dynamics and Simulator on it, the current State and a ring of recent states.
+#include <csignal>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+#include "engine/simulator.hpp"
+#include "tools/inspect/checkpoint.hpp"
+#include "tools/overlay_data.hpp"
+#include "tools/scene/scene_loader.hpp"
+
+namespace efgsim {
+
+// A command that cannot be carried out (bad argument, nothing to go back to, ...). The session
+// is unchanged.
+struct CommandError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// How a run of steps ended.
+struct RunResult {
+  long steps = 0;
+  double wall = 0.0;          // [s]
+  bool failed = false;        // the solver failed; the state is the last good one
+  bool interrupted = false;   // Ctrl-C
+  bool finished = false;      // reached t_end
+  std::string message;        // the failure, or the contact reached
+};
+
+class InspectSession {
+public:
+  // Loads and builds the scene; throws SceneError. `interrupt` is polled between steps.
+  InspectSession(const std::string& sceneFile, std::vector<std::string> sets,
+                 const volatile std::sig_atomic_t* interrupt);
+  ~InspectSession();
+
+  // Runs at most n steps.
+  RunResult step(long n);
+  // Runs until t >= target (the first step at or after it).
+  RunResult until(double target);
+  // Runs until a new end-stop engagement begins.
+  RunResult untilContact();
+  // Returns to the state `n` steps back (CommandError if fewer are kept); returns the count.
+  long back(long n);
+  // `set PATH VALUE`: rebuilds the model; keeps the state where the discretization is the
+  // same, else restarts at t = 0. Returns what was done, for the user. Throws SceneError.
+  std::string set(const std::string& path, const std::string& value);
+  void save(const std::string& file) const;  // OutputError
+  std::string load(const std::string& file);  // CheckpointError, SceneError
+  void reset();
+
+  const Scene& scene() const { return *scene_; }
+  const Model& model() const { return *model_; }
+  const Dynamics& dynamics() const { return *dyn_; }
+  const Simulator& simulator() const { return *sim_; }
+  const State& state() const { return s_; }
+  const OverlayTrack& track() const { return track_; }
+  const std::vector<std::string>& sets() const { return sets_; }
+  long historySize() const { return count_; }
+  long historyCapacity() const { return static_cast<long>(ring_.size()); }
+
+private:
+  // A scene with its model, dynamics and simulator, built together before they replace the
+  // session's (so that a failed build changes nothing).
+  struct Built {
+    std::unique_ptr<Scene> scene;
+    std::unique_ptr<Model> model;
+    std::unique_ptr<Dynamics> dyn;
+    std::unique_ptr<Simulator> sim;
+  };
+  struct Entry {
+    State s;
+    SimulatorMemo memo;
+    double scale = 0.0;
+  };
+  template <class Stop> RunResult run(long maxSteps, Stop stop);
+  Built build(const std::vector<std::string>& sets, const std::string& text,
+              const std::string& file) const;
+  void adopt(Built b);
+  void clearHistory();
+  void push();
+  Checkpoint checkpoint() const;
+
+  std::string file_, text_;
+  std::vector<std::string> sets_;
+  const volatile std::sig_atomic_t* interrupt_;
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<Model> model_;
+  std::unique_ptr<Dynamics> dyn_;
+  std::unique_ptr<Simulator> sim_;
+  State s_;
+  OverlayTrack track_{4000};
+  std::vector<Entry> ring_;  // recent states before each step, oldest overwritten
+  long head_ = 0, count_ = 0;
+};
+
+}  // namespace efgsim

@@ -1,0 +1,59 @@
+#include "tools/inspect/snap.hpp"
+
+#include <filesystem>
+
+#include "engine/snapshot.hpp"
+#include "render/image_output.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/overlay.hpp"
+#include "render/scene_drawer.hpp"
+#include "render/view.hpp"
+#include "tools/output_files.hpp"
+#include "tools/overlay_data.hpp"
+
+namespace efgsim {
+
+struct SnapRenderer::Gl {
+  Gl(int w, int h) : context(w, h), overlay(w, h, 30.0f) {}
+  render::OffscreenGl context;
+  render::Painter painter;
+  render::Overlay overlay;
+};
+
+SnapRenderer::SnapRenderer() = default;
+SnapRenderer::~SnapRenderer() = default;
+
+void SnapRenderer::snap(const InspectSession& session, const std::string& file, int width,
+                        int height, const std::string& caption) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute(file).parent_path();
+  if (!fs::is_directory(dir)) throw OutputError("snap: directory '" + dir.string() + "' does not exist");
+  if (!gl_ || gl_->context.width() != width || gl_->context.height() != height) {
+    gl_.reset();
+    gl_ = std::make_unique<Gl>(width, height);
+  }
+  const Snapshot snap = makeSnapshot(session.dynamics(), session.state(), 240);
+  Eigen::Vector2d lo = snap.lower(), hi = snap.upper();
+  for (const auto& sp : snap.supports) {
+    lo = lo.cwiseMin(sp.position);
+    hi = hi.cwiseMax(sp.position);
+  }
+  // The current configuration, below the band of the panel (or the scene's [view]).
+  const ViewSpec& v = session.scene().view;
+  const render::View view = v.given ? render::View::given(v.centre, v.width, width, height)
+                                    : render::View::frame(lo, hi, width, height, 0.06,
+                                                          static_cast<int>(0.45 * height));
+  render::OverlayData data = overlayData(session.dynamics(), session.state(), session.track());
+  data.caption = caption;
+  render::DrawOptions draw;
+  draw.lineWidth = 5.0f * static_cast<float>(height) / 720.0f;
+  gl_->context.begin(1.0f, 1.0f, 1.0f);
+  render::drawSnapshot(gl_->painter, snap, view, draw);
+  gl_->painter.flush(width, height);
+  gl_->overlay.draw(data, true);
+  std::vector<std::uint8_t> rgba;
+  gl_->context.read(rgba);
+  render::writePng(file, width, height, rgba);
+}
+
+}  // namespace efgsim
