@@ -14,6 +14,7 @@ void ProgressBar::update(double fraction, const std::string& detail) {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::milliseconds(100) && fraction < 1.0) return;
   last_ = now;
+  drawn_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
   constexpr int kWidth = 30;
@@ -26,7 +27,14 @@ void ProgressBar::update(double fraction, const std::string& detail) {
 }
 
 void ProgressBar::done() {
-  if (enabled_) std::fprintf(stderr, "\n");
+  if (drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+void ProgressBar::clear() {
+  if (drawn_) std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+  drawn_ = false;
 }
 
 }  // namespace efgsim

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include "tools/inspect/snap.hpp"
 #include "tools/inspect/state_report.hpp"
 #include "tools/output_files.hpp"
+#include "tools/progress_bar.hpp"
 
 namespace efgsim {
 namespace {
@@ -151,6 +154,40 @@ private:
     }
   }
 
+  // " (did you mean 'step'?)" for a command within two edits of a known one.
+  static std::string suggestion(const std::string& cmd) {
+    std::string best;
+    std::size_t bestDistance = 3;
+    for (const Help& h : kHelp) {
+      const std::string n = h.name;
+      std::vector<std::size_t> d(n.size() + 1);
+      for (std::size_t j = 0; j <= n.size(); ++j) d[j] = j;
+      for (std::size_t i = 1; i <= cmd.size(); ++i) {
+        std::size_t diag = d[0];
+        d[0] = i;
+        for (std::size_t j = 1; j <= n.size(); ++j) {
+          const std::size_t up = d[j];
+          d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (cmd[i - 1] == n[j - 1] ? 0 : 1)});
+          diag = up;
+        }
+      }
+      if (d[n.size()] < bestDistance) bestDistance = d[n.size()], best = n;
+    }
+    return best.empty() ? "" : " (did you mean '" + best + "'?)";
+  }
+
+  // Runs a stepping command with a progress bar on a terminal (after 0.1 s).
+  template <class F>
+  RunResult withProgress(F f) {
+    ProgressBar bar("inspect");
+    const double tEnd = s_.model().solver.tEnd;
+    s_.onStep([&](const State& st) { bar.update(st.t / tEnd, fmt::format("t = {:.4f}", st.t)); });
+    RunResult r = f();
+    s_.onStep({});
+    bar.clear();
+    return r;
+  }
+
   int report(const RunResult& r, long stepsBefore) {
     const State& st = s_.state();
     fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step, st.step - stepsBefore, r.wall);
@@ -185,19 +222,20 @@ private:
       arity(tok, 0, 1);
       const long n = tok.size() > 1 ? count(cmd, tok[1]) : 1;
       finishedGuard(cmd);
-      return changed(line, report(s_.step(n), before));
+      return changed(line, report(withProgress([&] { return s_.step(n); }), before));
     }
     if (cmd == "advance") {
       arity(tok, 1, 1);
       const double dt = number(cmd, tok[1]);
       if (!(dt > 0.0)) throw CommandError("advance: DT must be positive");
       finishedGuard(cmd);
-      return changed(line, report(s_.until(s_.state().t + dt), before));
+      return changed(line, report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
     }
     if (cmd == "until") {
       arity(tok, 1, 1);
       finishedGuard(cmd);
-      if (tok[1] == "contact") return changed(line, report(s_.untilContact(), before));
+      if (tok[1] == "contact")
+        return changed(line, report(withProgress([&] { return s_.untilContact(); }), before));
       const double t = number(cmd, tok[1]);
       const double tEnd = s_.model().solver.tEnd;
       if (t > tEnd)
@@ -207,7 +245,7 @@ private:
         throw CommandError(fmt::format(
             "until: T = {:g} is not after the current t = {:.6g} (use back, reset or load to go back)",
             t, s_.state().t));
-      return changed(line, report(s_.until(t), before));
+      return changed(line, report(withProgress([&] { return s_.until(t); }), before));
     }
     if (cmd == "state") {
       arity(tok, 0, 1);
@@ -277,7 +315,7 @@ private:
       fmt::print("reset to t = 0\n");
       return changed(line, kOk);
     }
-    throw CommandError(fmt::format("unknown command '{}' (help lists the commands)", cmd));
+    throw CommandError(fmt::format("unknown command '{}'{} (help lists the commands)", cmd, suggestion(cmd)));
   }
 
   void finishedGuard(const std::string& cmd) const {

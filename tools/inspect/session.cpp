@@ -120,6 +120,7 @@ RunResult InspectSession::run(long maxSteps, Stop stop) {
     }
     ++r.steps;
     track_.sample(*dyn_, s_);
+    if (onStep_) onStep_(s_);
     if (stop(r)) break;
   }
   if (sim_->finished(s_)) r.finished = true;

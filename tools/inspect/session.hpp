@@ -3,6 +3,7 @@
 // The session owns the scene text and its overrides, the Model built from them (rebuilt by
 // `set`), the Dynamics and Simulator on it, the current State and a ring of recent states.
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,8 @@ public:
   void save(const std::string& file) const;  // OutputError
   std::string load(const std::string& file);  // CheckpointError, SceneError
   void reset();
+  // Called after every step of a run (a progress display); may be empty.
+  void onStep(std::function<void(const State&)> f) { onStep_ = std::move(f); }
 
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
@@ -88,6 +91,7 @@ private:
   std::string file_, text_;
   std::vector<std::string> sets_;
   const volatile std::sig_atomic_t* interrupt_;
+  std::function<void(const State&)> onStep_;
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<Model> model_;
   std::unique_ptr<Dynamics> dyn_;

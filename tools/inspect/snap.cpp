@@ -27,7 +27,7 @@ void SnapRenderer::snap(const InspectSession& session, const std::string& file, 
                         int height, const std::string& caption) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(file).parent_path();
-  if (!fs::is_directory(dir)) throw OutputError("snap: directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir)) throw OutputError("directory '" + dir.string() + "' does not exist");
   if (!gl_ || gl_->context.width() != width || gl_->context.height() != height) {
     gl_.reset();
     gl_ = std::make_unique<Gl>(width, height);

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Smoke steps for CI (.ci/run, after the test suite): a scripted `efgsim inspect` session and
+# its exit statuses, and `efgsim compare` on real renders (0 same, 1 changed, 2 error). No
+# pixel goldens: the references are rendered here, by the binary under test.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+BUILD=${1:-build}
+EFGSIM="$BUILD/tools/efgsim"
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+fail() { echo "smoke: FAILED: $*" >&2; exit 1; }
+expect_status() {  # expect_status WANT CMD...
+  local want=$1; shift
+  set +e; "$@" >"$OUT/stdout" 2>"$OUT/stderr"; local got=$?; set -e
+  [ "$got" = "$want" ] || { cat "$OUT/stderr" >&2; fail "exit $got, expected $want: $*"; }
+}
+SCENE=scenes/translational_joint.toml
+
+# 1. The scripted session: the three printed states (at the contact, after back, after load)
+#    are identical to the last digit, and the snapshot and checkpoint exist.
+sed "s|OUT/|$OUT/|g" tests/smoke/joint.inspect >"$OUT/joint.inspect"
+expect_status 0 "$EFGSIM" inspect "$SCENE" --script "$OUT/joint.inspect"
+grep '^{' "$OUT/stdout" >"$OUT/states"
+[ "$(wc -l <"$OUT/states")" = 3 ] || fail "expected 3 JSON states, got $(wc -l <"$OUT/states")"
+[ "$(sort -u "$OUT/states" | wc -l)" = 1 ] || fail "back/load did not restore the state exactly"
+grep -q '"contact"' "$OUT/states" || fail "no joint in the state"
+for f in contact.json contact.png after_set.png; do [ -s "$OUT/$f" ] || fail "missing $f"; done
+echo "smoke: inspect script ok (state after back and load identical to the checkpoint)"
+
+# 2. Errors in a script stop it with the line number and status 2; piped input works too.
+printf 'step 2\nstate\nuntil 99\nstep\n' >"$OUT/bad.inspect"
+expect_status 2 "$EFGSIM" inspect "$SCENE" --script "$OUT/bad.inspect"
+grep -q "bad.inspect:3: until: T = 99 lies beyond t_end" "$OUT/stderr" || fail "no line number: $(cat "$OUT/stderr")"
+printf 'step 3\nfrobnicate\n' >"$OUT/bad2.inspect"
+set +e; "$EFGSIM" inspect "$SCENE" <"$OUT/bad2.inspect" >/dev/null 2>"$OUT/stderr"; got=$?; set -e
+[ "$got" = 2 ] && grep -q "<stdin>:2: unknown command 'frobnicate'" "$OUT/stderr" || fail "piped error: $got $(cat "$OUT/stderr")"
+printf 'load %s/nothing.json\n' "$OUT" >"$OUT/bad3.inspect"
+expect_status 2 "$EFGSIM" inspect "$SCENE" --script "$OUT/bad3.inspect"
+printf 'snap %s/no/such/dir/x.png\n' "$OUT" >"$OUT/bad4.inspect"
+expect_status 1 "$EFGSIM" inspect "$SCENE" --script "$OUT/bad4.inspect"
+echo "smoke: inspect errors ok (status 2 with line numbers, 1 for an unwritable snapshot)"
+
+# 3. Image regression: the same frames match, EI + 1 % differs, a missing image is an error.
+expect_status 0 "$EFGSIM" render "$SCENE" --at 1.35,2.07 -o "$OUT/ref"
+expect_status 0 "$EFGSIM" render "$SCENE" --at 1.35,2.07 -o "$OUT/same"
+expect_status 0 "$EFGSIM" render "$SCENE" --at 1.35,2.07 -o "$OUT/stiffer" --set beam.M.EI=50.5 beam.N.EI=50.5
+expect_status 0 "$EFGSIM" compare "$OUT/ref" "$OUT/same"
+expect_status 1 "$EFGSIM" compare "$OUT/ref" "$OUT/stiffer" --diff "$OUT/diff"
+[ -s "$OUT/diff/t_1.35.png" ] || fail "no diff image"
+rm "$OUT/same/t_2.07.png"
+expect_status 2 "$EFGSIM" compare "$OUT/ref" "$OUT/same"
+echo "smoke: compare ok (0 same, 1 for EI + 1 %, 2 for a missing image)"
