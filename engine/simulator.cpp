@@ -174,12 +174,14 @@ void Simulator::rk4To(State& s, double target, int pieces) {
       rk_.step(s, bp - s.t);
       s.t = bp;
       if (track) trackContacts(prev_, s);
+      if (!landing_.empty()) visitLandings(s);
       bp = nextBreakpoint(s.t);
     }
     if (track) prev_.q = s.q, prev_.t = s.t;
     rk_.step(s, end - s.t);
     s.t = end;
     if (track) trackContacts(prev_, s);
+    if (!landing_.empty()) visitLandings(s);
     if (pieces > 1) ++substeps_;
   }
 }
@@ -187,7 +189,27 @@ void Simulator::rk4To(State& s, double target, int pieces) {
 double Simulator::nextBreakpoint(double t) const {
   const auto& bp = dyn_.breakpoints();
   const auto it = std::upper_bound(bp.begin(), bp.end(), t);
-  return it == bp.end() ? INFINITY : *it;
+  double next = it == bp.end() ? INFINITY : *it;
+  if (nextLanding_ < landing_.size()) {
+    const auto jt = std::upper_bound(landing_.begin() + static_cast<long>(nextLanding_), landing_.end(), t);
+    if (jt != landing_.end()) next = std::min(next, *jt);
+  }
+  return next;
+}
+
+void Simulator::setLandingTimes(std::vector<double> times,
+                                std::function<void(std::size_t, const State&)> visit) {
+  std::sort(times.begin(), times.end());
+  landing_ = std::move(times);
+  visit_ = std::move(visit);
+  nextLanding_ = 0;
+}
+
+void Simulator::visitLandings(const State& s) {
+  while (nextLanding_ < landing_.size() && landing_[nextLanding_] <= s.t) {
+    if (landing_[nextLanding_] == s.t && visit_) visit_(nextLanding_, s);
+    ++nextLanding_;
+  }
 }
 
 bool Simulator::finite(const State& s) const {
@@ -279,10 +301,12 @@ bool Simulator::advance(State& s) {
       if (spec_.stopIntegration == SolverSpec::StopIntegration::Impulse && count == 1 &&
           !(nextBreakpoint(s.t) < target)) {
         impulseStep(s, target, near);
+        if (!landing_.empty()) visitLandings(s);
       } else {
         rk4To(s, target, pieces());
       }
     };
+    const std::size_t landingBefore = nextLanding_;
     if (stopsNear(s, target - s.t)) {
       integrateEngaged();
     } else {
@@ -297,6 +321,7 @@ bool Simulator::advance(State& s) {
         s.qdot = last_.qdot;
         s.work = last_.work;
         contacts_.resize(contactsBefore);
+        nextLanding_ = landingBefore;
         std::fill(open_.begin(), open_.end(), -1);
         for (std::size_t k = 0; k < joints.size(); ++k)
           for (std::size_t c = 0; c < contacts_.size(); ++c)
@@ -317,6 +342,7 @@ bool Simulator::advance(State& s) {
         if (std::abs(s.t - tEnd_) <= 1e-12 * std::max(1.0, tEnd_)) s.t = tEnd_;
         h_ = h * factor;
         if (!dyn_.model().joints.empty()) trackContacts(prev_, s);
+        if (!landing_.empty()) visitLandings(s);
         break;
       }
       rk_.restore(s);

@@ -2,6 +2,7 @@
 // Drives a Runge-Kutta method over time: constant steps dt (the paper's RK4) or an adaptive
 // embedded pair, never stepping across a load discontinuity, and checking every step for NaN or
 // blow-up. The step allocates nothing.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,10 @@ public:
   // Copies into / restores from `m` (reusing its storage). restore() checks the sizes.
   void save(SimulatorMemo& m) const;
   void restore(const SimulatorMemo& m);
+  // Times the steps land on exactly (split there, as at load jumps), where `visit(k, s)`
+  // sees the state at times[k] (a study's output times: no interpolation). A redone step
+  // visits again; the last visit counts. Times outside (t, t_end] are never visited.
+  void setLandingTimes(std::vector<double> times, std::function<void(std::size_t, const State&)> visit);
   // Constant steps continue from s with the current dt (after a change of solver.dt).
   void rebase(const State& s) { tBase_ = s.t, stepBase_ = s.step; }
   long substeps() const { return substeps_; }
@@ -91,8 +96,12 @@ private:
   State last_;            // last good state (preallocated)
   State prev_;            // state before the latest sub-step (preallocated)
   DynamicsWorkspace ws_;  // for stop-frequency queries during a step
+  void visitLandings(const State& s);
   std::vector<Contact> contacts_;
-  std::vector<int> open_;  // per joint: index of its open contact, or -1
+  std::vector<int> open_;
+  std::vector<double> landing_;  // sorted landing times
+  std::size_t nextLanding_ = 0;
+  std::function<void(std::size_t, const State&)> visit_;  // per joint: index of its open contact, or -1
   Eigen::VectorXd a_, z_, d0_, d1_, f0_, f1_;  // impulse-step buffers
   StepFailure failure_;
 };

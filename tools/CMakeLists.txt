@@ -6,7 +6,9 @@ target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
 
 add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
-                      static_report.cpp inspect/inspect_command.cpp inspect/snap.cpp)
+                      static_report.cpp inspect/inspect_command.cpp inspect/snap.cpp
+                      study/case_run.cpp study/metric.cpp study/study_command.cpp
+                      study/study_plan.cpp study/study_report.cpp)
 target_link_libraries(efgsim PRIVATE efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 

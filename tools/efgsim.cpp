@@ -12,6 +12,7 @@
 #include "tools/compare_command.hpp"
 #include "tools/dynamic_run.hpp"
 #include "tools/inspect/inspect_command.hpp"
+#include "tools/study/study_command.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
@@ -176,6 +177,25 @@ int main(int argc, char** argv) {
   inspect->add_option("--script", io.script, "Run the commands of this file and exit (also: commands piped on standard input)");
   inspect->add_flag("--echo", io.echo, "Print each command before its output");
 
+  StudyOptions so;
+  bool noPlots = false;
+  auto* study = app.add_subcommand(
+      "study", "Accuracy against cost: the cross product of --vary settings, each case's metrics, error and cost");
+  study->add_option("scene", so.scene, "Scene file (TOML)");
+  study->add_option("--vary", so.vary, "PATH=V1,V2,... (coarse to fine; repeat for a cross product)")->take_all();
+  study->add_option("--metric", so.metrics,
+                    "COLUMN@T (history column at T), rms:COLUMN (over the run), contactN, or BEAM.end.v (static)")
+      ->take_all();
+  study->add_option("--reference", so.reference,
+                    "auto (the scene's [reference] closed form, else the finest = last case), closed, finest, case:K, or a case.json / case directory");
+  study->add_option("--jobs", so.jobs, "Cases run in parallel on this machine")->capture_default_str();
+  study->add_option("--set", so.sets, "Override a scene value in every case, PATH=VALUE")->take_all();
+  study->add_option("-o,--output", so.out, "Study directory (study.json, cases/, study.csv, study.md, charts)");
+  study->add_flag("--plan", so.plan, "Print one self-contained command per case (for GNU Parallel or a Slurm array) instead of running");
+  study->add_option("--only", so.only, "Run only case K (what the --plan commands do)");
+  study->add_option("--collect", so.collect, "Merge the case results in DIR into the tables and charts");
+  study->add_flag("--no-plots", noPlots, "No gnuplot charts");
+
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", scenePath, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
@@ -189,6 +209,10 @@ int main(int argc, char** argv) {
   if (*compare) return runCompare(co);
   try {
     if (*inspect) return runInspect(io);
+    if (*study) {
+      so.plots = !noPlots;
+      return runStudy(so);
+    }
     const Scene scene = loadScene(scenePath, sets);
     const Model model = buildModel(scene);
     if (*check) {

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fmt/format.h>
+#include <iterator>
 #include <unistd.h>
 
 #include "tools/output_files.hpp"
@@ -43,18 +44,20 @@ HistoryWriter::~HistoryWriter() {
   }
 }
 
+std::vector<double> HistoryWriter::values(const State& s, const Observables& o) {
+  std::vector<double> v{s.t, o.kinetic, o.strain, o.stop, o.work, o.total(),
+                        o.momentum.x(), o.momentum.y(), o.angularMomentum};
+  for (const auto& b : o.beams) v.insert(v.end(), {b.centreOfMass.x(), b.centreOfMass.y()});
+  for (const auto& b : o.beams)
+    v.insert(v.end(), {b.start[0], b.start[1], b.start[2], b.end[0], b.end[1], b.end[2]});
+  for (const auto& j : o.joints) v.insert(v.end(), {j.xi, j.xiDot, j.residual, j.stopForce});
+  return v;
+}
+
 void HistoryWriter::row(const State& s, const Observables& o) {
   // Round-trip precision: the history is compared bit for bit between runs.
-  std::string line = fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
-                                 s.t, o.kinetic, o.strain, o.stop, o.work, o.total(),
-                                 o.momentum.x(), o.momentum.y(), o.angularMomentum);
-  for (const auto& b : o.beams)
-    line += fmt::format(",{:.17g},{:.17g}", b.centreOfMass.x(), b.centreOfMass.y());
-  for (const auto& b : o.beams)
-    line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.start[0], b.start[1],
-                        b.start[2], b.end[0], b.end[1], b.end[2]);
-  for (const auto& j : o.joints)
-    line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", j.xi, j.xiDot, j.residual, j.stopForce);
+  std::string line;
+  for (double x : values(s, o)) fmt::format_to(std::back_inserter(line), "{}{:.17g}", line.empty() ? "" : ",", x);
   line += "\n";
   if (std::fputs(line.c_str(), f_) < 0)
     throw OutputError("cannot write '" + final_.string() + "': " + std::strerror(errno));

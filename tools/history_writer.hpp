@@ -24,6 +24,8 @@ public:
   long rows() const { return rows_; }
 
   static std::vector<std::string> columns(const Model& model);
+  // The row's values, in the order of columns().
+  static std::vector<double> values(const State& s, const Observables& o);
 
 private:
   std::filesystem::path tmp_, final_;

@@ -14,6 +14,8 @@ packages=(
   libpng-dev             # render: PNG frames
   fonts-dejavu-core      # render: the overlay's font
   ffmpeg                 # render: MP4 movies (the ffmpeg command line)
+  gnuplot-nox            # study: error/cost charts (the gnuplot command line)
+  parallel               # study: GNU Parallel runs --plan commands (docs/studies.md, smoke)
 )
 if [[ $(id -u) -ne 0 ]]; then
   echo "install-deps: run as root (apt-get install)" >&2

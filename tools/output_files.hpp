@@ -27,6 +27,9 @@ public:
 
   // Writes `content` to a temporary file for `name`; throws OutputError on any failure.
   void add(const std::string& name, const std::string& content);
+  // Takes a complete file written elsewhere on the same file system (e.g. by gnuplot) to be
+  // renamed to dir/name with the others.
+  void adopt(const std::filesystem::path& file, const std::string& name) { staged_.emplace_back(file, dir_ / name); }
   // Renames all temporaries to their final names.
   void commit();
 

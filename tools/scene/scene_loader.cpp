@@ -344,6 +344,18 @@ Scene parseScene(const std::string& text, const std::string& file,
     if (!(scene.view.width > 0.0)) vr.fail("width", "must be positive");
     vr.finish();
   }
+  // [reference]: closed-form values of study metrics, e.g. "cantilever.end.v" = -625.04.
+  if (const toml::table* ref = r.table("reference")) {
+    TableReader rr(*ref, "reference", scene.ctx);
+    for (const auto& [k, v] : *ref) {
+      const std::string key(k.str());
+      if (key == "source")
+        scene.referenceSource = rr.string("source");
+      else
+        scene.reference[key] = rr.number(key);
+    }
+    rr.finish();
+  }
   r.finish();
   return scene;
 }

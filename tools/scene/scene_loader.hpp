@@ -1,6 +1,7 @@
 #pragma once
 // Reads a TOML scene file (docs/scene-format.md), applies --set overrides, validates every key
 // and value, and builds the engine's Model. All errors are SceneError with file:line:column.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct Scene {
   std::string file;   // path as given
   std::string title;  // optional `title`
   ViewSpec view;
+  // `[reference]`: closed-form values of study metrics (efgsim study), with their source.
+  std::map<std::string, double> reference;
+  std::string referenceSource;
   ModelSpec spec;
   SourceContext ctx;
 };

@@ -1,0 +1,207 @@
+#include "tools/study/study_command.hpp"
+
+#include <csignal>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "tools/output_files.hpp"
+#include "tools/scene/scene_loader.hpp"
+#include "tools/study/case_run.hpp"
+#include "tools/study/study_plan.hpp"
+#include "tools/study/study_report.hpp"
+
+extern char** environ;
+
+namespace efgsim {
+namespace fs = std::filesystem;
+namespace {
+
+volatile std::sig_atomic_t gStop = 0;
+extern "C" void onStudyInterrupt(int) { gStop = 1; }
+
+StudyPlan makePlan(const StudyOptions& o) {
+  if (o.scene.empty()) throw SceneError("study", "", "a scene file is needed (or --collect DIR)");
+  if (o.vary.empty()) throw SceneError("study", "", "at least one --vary PATH=V1,V2,...");
+  if (o.metrics.empty()) throw SceneError("study", "", "at least one --metric");
+  StudyPlan p;
+  p.scene = fs::absolute(o.scene).lexically_normal().string();
+  p.sets = o.sets;
+  for (const auto& v : o.vary) p.vary.push_back(StudyPlan::parseVary(v));
+  for (const auto& m : o.metrics) {
+    Metric::parse(m);
+    p.metrics.push_back(m);
+  }
+  if (!o.reference.empty()) p.reference = o.reference;
+  if (p.caseCount() > 100000) throw SceneError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
+  return p;
+}
+
+// Every case's scene must parse: a bad --vary value is found before anything runs.
+void validate(const StudyPlan& p) {
+  const std::string text = readSceneText(p.scene);
+  for (long k = 0; k < p.caseCount(); ++k) {
+    try {
+      parseScene(text, p.scene, p.caseSets(k));
+    } catch (const SceneError& e) {
+      throw SceneError(fmt::format("case {} ({})", k, fmt::join(p.caseSets(k), " ")), "", e.what());
+    }
+  }
+}
+
+std::string self() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("efgsim") : p.string();
+}
+
+void writePlan(const StudyPlan& p, const fs::path& dir) {
+  prepareOutputDir(dir);
+  const fs::path file = dir / "study.json";
+  if (fs::exists(file)) {
+    std::ifstream in(file);
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception&) {
+    }
+    if (old != p.toJson())
+      throw OutputError(dir.string() + " holds another study (study.json differs); choose another -o or remove it");
+  }
+  StagedOutput out(dir);
+  out.add("study.json", p.toJson().dump(2) + "\n");
+  out.commit();
+}
+
+int runOne(const StudyPlan& p, long k, const fs::path& dir) {
+  if (k < 0 || k >= p.caseCount())
+    throw SceneError(fmt::format("--only {}", k), "", fmt::format("the study has cases 0..{}", p.caseCount() - 1));
+  const Scene scene = loadScene(p.scene, p.caseSets(k));
+  std::vector<Metric> metrics;
+  for (const auto& m : p.metrics) metrics.push_back(Metric::parse(m));
+  const CaseResult r = runCase(scene, metrics);
+  const fs::path cd = caseDir(dir.string(), k);
+  prepareOutputDir(cd);
+  nlohmann::json j = toJson(r);
+  j["case"] = k;
+  j["sets"] = p.caseSets(k);
+  StagedOutput out(cd);
+  out.add("case.json", j.dump(2) + "\n");
+  out.commit();
+  fmt::print("case {} ({}): {}, {:.3g} s\n", k, fmt::join(p.caseValues(k), ", "),
+             r.ok ? "ok" : "solver failed: " + r.message, r.wallBuild + r.wallRun);
+  return 0;
+}
+
+pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::path& dir) {
+  const fs::path cd = caseDir(dir.string(), k);
+  fs::create_directories(cd);
+  const std::string log = (cd / "log.txt").string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<std::string> args = p.caseArgs(k, dir.string());
+  args.insert(args.begin(), exe);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw OutputError(fmt::format("cannot start case {}: {}", k, std::strerror(rc)));
+  return pid;
+}
+
+std::string readLog(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string t = s.str();
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return t;
+}
+
+}  // namespace
+
+int runStudy(const StudyOptions& o) {
+  if (!o.collect.empty()) return collectStudy({o.collect, o.reference, o.plots});
+  if (o.out.empty()) throw SceneError("study", "", "-o DIR is needed");
+  const StudyPlan p = makePlan(o);
+  const fs::path dir = fs::absolute(o.out).lexically_normal();
+  if (o.only >= 0) return runOne(p, o.only, dir);
+  validate(p);
+  if (!(o.jobs >= 1 && o.jobs <= 256)) throw SceneError("--jobs", "", "must be 1 to 256");
+  if (!o.plan && o.plots && findGnuplot().empty())
+    throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
+  writePlan(p, dir);
+  const std::string exe = self();
+  const long n = p.caseCount();
+  if (o.plan) {
+    for (long k = 0; k < n; ++k) fmt::print("{}\n", p.caseCommand(k, exe, dir.string()));
+    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}\n", n, exe, dir.string());
+    return 0;
+  }
+  struct sigaction sa {}, oldInt {}, oldTerm {};
+  sa.sa_handler = onStudyInterrupt;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &oldInt);
+  sigaction(SIGTERM, &sa, &oldTerm);
+  gStop = 0;
+  std::map<pid_t, long> running;
+  long next = 0, done = 0;
+  int failure = 0;
+  std::string failureText;
+  fmt::print("efgsim study: {} cases, {} at a time -> {}\n", n, o.jobs, dir.string());
+  while ((next < n && !failure && !gStop) || !running.empty()) {
+    while (next < n && !failure && !gStop && static_cast<int>(running.size()) < o.jobs) {
+      running[spawnCase(exe, p, next, dir)] = next;
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (gStop)
+          for (const auto& [c, k] : running) ::kill(c, SIGTERM);
+        continue;
+      }
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const long k = it->second;
+    running.erase(it);
+    ++done;
+    const std::string log = readLog(fs::path(caseDir(dir.string(), k)) / "log.txt");
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code == 0) {
+      fmt::print("[{}/{}] {}\n", done, n, log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));
+    } else if (!failure && !gStop) {
+      failure = code == 2 ? 2 : 1;
+      failureText = fmt::format("case {} ({}) failed with status {}:\n{}", k, fmt::join(p.caseValues(k), ", "), code, log);
+      for (const auto& [c, kk] : running) ::kill(c, SIGTERM);
+    }
+  }
+  sigaction(SIGINT, &oldInt, nullptr);
+  sigaction(SIGTERM, &oldTerm, nullptr);
+  if (gStop) {
+    fmt::print(stderr, "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
+                       "needs all of them)\n", dir.string());
+    return 130;
+  }
+  if (failure) {
+    fmt::print(stderr, "efgsim study: {}\n", failureText);
+    return failure;
+  }
+  return collectStudy({dir.string(), "", o.plots});
+}
+
+}  // namespace efgsim

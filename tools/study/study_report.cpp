@@ -1,0 +1,437 @@
+#include "tools/study/study_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "render/image_output.hpp"
+#include "tools/output_files.hpp"
+#include "tools/scene/scene_loader.hpp"
+#include "tools/study/case_run.hpp"
+#include "tools/study/study_plan.hpp"
+
+extern char** environ;
+
+namespace efgsim {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kRoundOff = 1e-12;  // relative errors below this are round-off
+
+struct Error {
+  double abs = NAN, rel = NAN;
+};
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw SceneError(p.string(), "", "cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw SceneError(p.string(), "", std::string("not readable JSON: ") + e.what());
+  }
+}
+
+CaseResult readCase(const fs::path& file) {
+  try {
+    return caseFromJson(readJson(file));
+  } catch (const SceneError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw SceneError(file.string(), "", std::string("not a case result: ") + e.what());
+  }
+}
+
+Error error(const Metric& m, const std::vector<double>& v, const std::vector<double>& ref) {
+  Error e;
+  if (v.size() != ref.size() || v.empty()) return e;
+  if (m.kind == Metric::Kind::Rms) {
+    double d2 = 0.0, r2 = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      d2 += (v[i] - ref[i]) * (v[i] - ref[i]);
+      r2 += ref[i] * ref[i];
+    }
+    e.abs = std::sqrt(d2 / static_cast<double>(v.size()));
+    e.rel = r2 > 0.0 ? e.abs / std::sqrt(r2 / static_cast<double>(v.size())) : e.abs;
+  } else {
+    e.abs = std::abs(v[0] - ref[0]);
+    e.rel = ref[0] != 0.0 ? e.abs / std::abs(ref[0]) : e.abs;
+  }
+  return e;
+}
+
+bool numeric(const std::string& s, double& x) {
+  char* end = nullptr;
+  x = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(x);
+}
+
+// The refinement measure h of a setting: spacing-like settings refine as they fall (dt,
+// tolerances, support radius); counts (nodes, cells, Gauss points) as they grow, h = 1/n.
+double spacing(const std::string& path, double v) {
+  for (const char* count : {"nodes", "cells", "gauss"})
+    if (path.size() >= std::string(count).size() &&
+        path.compare(path.size() - std::string(count).size(), std::string::npos, count) == 0)
+      return 1.0 / v;
+  return v;
+}
+
+// A varied setting that changes the numerical method only (a closed form stays valid).
+bool numericalSetting(const std::string& path) {
+  return path.rfind("solver.", 0) == 0 || path.find(".discretization.") != std::string::npos;
+}
+
+std::string slug(const std::string& s) {
+  std::string o;
+  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return o;
+}
+
+std::string g(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "-"; }
+
+void runGnuplot(const fs::path& script, const fs::path& log) {
+  const std::string exe = findGnuplot();
+  if (exe.empty()) throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::string a0 = exe, a1 = script.string();
+  char* argv[] = {a0.data(), a1.data(), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream in(log);
+    std::stringstream msg;
+    msg << in.rdbuf();
+    throw OutputError("gnuplot failed on " + script.string() + ": " + msg.str());
+  }
+}
+
+}  // namespace
+
+std::string findGnuplot() { return render::findOnPath("gnuplot"); }
+
+int collectStudy(const CollectOptions& o) {
+  const fs::path dir = o.dir;
+  const StudyPlan plan = [&] {
+    try {
+      return StudyPlan::fromJson(readJson(dir / "study.json"));
+    } catch (const SceneError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw SceneError((dir / "study.json").string(), "", std::string("not a study plan: ") + e.what());
+    }
+  }();
+  if (o.plots && findGnuplot().empty())
+    throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
+  std::vector<Metric> metrics;
+  for (const auto& m : plan.metrics) metrics.push_back(Metric::parse(m));
+  const long n = plan.caseCount();
+  std::vector<CaseResult> cases(static_cast<std::size_t>(n));
+  std::vector<long> missing;
+  for (long k = 0; k < n; ++k) {
+    const fs::path f = fs::path(caseDir(dir.string(), k)) / "case.json";
+    if (!fs::exists(f)) {
+      missing.push_back(k);
+      continue;
+    }
+    CaseResult& c = cases[static_cast<std::size_t>(k)] = readCase(f);
+    if (c.values.size() != metrics.size()) throw SceneError(f.string(), "", "its metrics are not the plan's");
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const std::size_t want = metrics[m].kind == Metric::Kind::Rms ? kRmsIntervals + 1 : 1;
+      if (c.missing[m].empty() && c.values[m].size() != want)
+        throw SceneError(f.string(), "", fmt::format("metric {} has {} values, not {}", metrics[m].text, c.values[m].size(), want));
+    }
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (long k : missing) list += (list.empty() ? "" : ", ") + std::to_string(k);
+    fmt::print(stderr, "efgsim study: {}: {} of {} cases have no result yet (case {}); run them first\n",
+               dir.string(), missing.size(), n, list);
+    return 2;
+  }
+
+  // The reference: a closed form in the scene, the finest (last) case, a given case or file.
+  const std::string refSpec = o.reference.empty() ? plan.reference : o.reference;
+  const Scene scene = loadScene(plan.scene, plan.sets);
+  std::vector<std::vector<double>> ref(metrics.size());
+  std::string refText;
+  long refCase = -1;
+  bool closed = refSpec == "closed";
+  if (refSpec == "auto") {
+    closed = !scene.reference.empty();
+    for (const Metric& m : metrics) closed = closed && scene.reference.count(m.text) > 0;
+    for (const auto& v : plan.vary) closed = closed && numericalSetting(v.path);
+  }
+  if (closed) {
+    for (const auto& v : plan.vary)
+      if (!numericalSetting(v.path))
+        throw SceneError("--reference closed", "",
+                         "--vary " + v.path + " changes the physics, so the scene's closed form does not hold for every case");
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      const auto it = scene.reference.find(metrics[k].text);
+      if (it == scene.reference.end())
+        throw SceneError("--reference closed", "", plan.scene + " has no [reference] value for " + metrics[k].text);
+      ref[k] = {it->second};
+    }
+    refText = "closed form in the scene: " + (scene.referenceSource.empty() ? std::string("[reference]") : scene.referenceSource);
+  } else if (refSpec == "auto" || refSpec == "finest" || refSpec.rfind("case:", 0) == 0) {
+    refCase = n - 1;
+    if (refSpec.rfind("case:", 0) == 0) {
+      double x = 0;
+      if (!numeric(refSpec.substr(5), x) || x < 0 || x >= static_cast<double>(n) || x != std::floor(x))
+        throw SceneError("--reference " + refSpec, "", fmt::format("expected case:K with K in 0..{}", n - 1));
+      refCase = static_cast<long>(x);
+    }
+    const CaseResult& r = cases[static_cast<std::size_t>(refCase)];
+    if (!r.ok) throw SceneError("--reference " + refSpec, "", fmt::format("the reference case {} failed: {}", refCase, r.message));
+    ref = r.values;
+    refText = fmt::format("case {} ({}){}", refCase, fmt::join(plan.caseValues(refCase), ", "),
+                          refCase == n - 1 ? ", the finest: the last case of the cross product" : "");
+  } else {
+    fs::path f = refSpec;
+    if (fs::is_directory(f)) f /= "case.json";
+    const CaseResult r = readCase(f);
+    if (r.values.size() != metrics.size()) throw SceneError(f.string(), "", "its metrics are not the plan's");
+    ref = r.values;
+    refText = "the run in " + f.string();
+  }
+
+  // Errors and costs.
+  const std::size_t M = metrics.size();
+  std::vector<std::vector<Error>> err(static_cast<std::size_t>(n), std::vector<Error>(M));
+  std::vector<double> cost(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) {
+    const CaseResult& r = cases[static_cast<std::size_t>(k)];
+    cost[static_cast<std::size_t>(k)] = r.wallBuild + r.wallRun;
+    for (std::size_t m = 0; m < M; ++m)
+      if (r.missing[m].empty()) err[static_cast<std::size_t>(k)][m] = error(metrics[m], r.values[m], ref[m]);
+  }
+
+  // study.csv
+  std::string csv = "case";
+  for (const auto& v : plan.vary) csv += "," + v.path;
+  for (const Metric& m : metrics) csv += fmt::format(",{0},{0}:error,{0}:relative_error", m.text);
+  csv += ",status,wall_build_s,wall_run_s,wall_s,steps,rhs_evaluations,newton_iterations,unknowns\n";
+  for (long k = 0; k < n; ++k) {
+    const CaseResult& r = cases[static_cast<std::size_t>(k)];
+    csv += std::to_string(k);
+    for (const auto& v : plan.caseValues(k)) csv += "," + v;
+    for (std::size_t m = 0; m < M; ++m) {
+      const bool scalar = metrics[m].kind != Metric::Kind::Rms && r.values[m].size() == 1;
+      csv += fmt::format(",{},{},{}", scalar ? fmt::format("{:.17g}", r.values[m][0]) : std::string(),
+                         fmt::format("{:.17g}", err[static_cast<std::size_t>(k)][m].abs),
+                         fmt::format("{:.17g}", err[static_cast<std::size_t>(k)][m].rel));
+    }
+    csv += fmt::format(",{},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", r.ok ? "ok" : "failed", r.wallBuild, r.wallRun,
+                       cost[static_cast<std::size_t>(k)], r.steps, r.rhsEvaluations, r.iterations, r.unknowns);
+  }
+
+  // study.md
+  std::string md = fmt::format("# Study of {}\n\n{} cases; reference: {}.\n\n", plan.scene, n, refText);
+  if (!plan.sets.empty()) md += fmt::format("Every case: `--set {}`.\n\n", fmt::join(plan.sets, " "));
+  md += "| case |";
+  for (const auto& v : plan.vary) md += " " + v.path + " |";
+  for (const Metric& m : metrics) md += fmt::format(" {} | rel. error |", m.kind == Metric::Kind::Rms ? m.text + " (abs. error)" : m.text);
+  md += " wall [s] | steps | RHS evals | unknowns |\n|---|";
+  for (std::size_t i = 0; i < plan.vary.size() + 2 * M + 4; ++i) md += "---|";
+  md += "\n";
+  for (long k = 0; k < n; ++k) {
+    const CaseResult& r = cases[static_cast<std::size_t>(k)];
+    md += fmt::format("| {}{} |", k, k == refCase ? " (ref.)" : "");
+    for (const auto& v : plan.caseValues(k)) md += " " + v + " |";
+    for (std::size_t m = 0; m < M; ++m) {
+      const Error& e = err[static_cast<std::size_t>(k)][m];
+      if (!r.missing[m].empty())
+        md += fmt::format(" {} | - |", r.missing[m]);
+      else
+        md += fmt::format(" {} | {} |", metrics[m].kind == Metric::Kind::Rms ? g(e.abs) : fmt::format("{:.10g}", r.values[m][0]), g(e.rel));
+    }
+    md += fmt::format(" {:.4g} | {} | {} | {} |\n", cost[static_cast<std::size_t>(k)], r.steps, r.rhsEvaluations, r.unknowns);
+  }
+  for (long k = 0; k < n; ++k)
+    if (!cases[static_cast<std::size_t>(k)].ok)
+      md += fmt::format("\nCase {} failed: {}\n", k, cases[static_cast<std::size_t>(k)].message);
+
+  // Observed order of convergence, per metric and numeric varied setting, within groups of
+  // cases that agree on every other setting.
+  struct Series {
+    std::string label;
+    std::vector<std::pair<double, double>> points;  // (h, relative error)
+  };
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<Series>> convergence;  // (metric, vary)
+  md += "\n## Observed order of convergence\n\np = log(e_i / e_i+1) / log(h_i / h_i+1) between successive refinements, h the setting (1/n for counts), and the least-squares fit of log e against log h; the reference case and errors at round-off (below 1e-12) are left out.\n";
+  for (std::size_t d = 0; d < plan.vary.size(); ++d) {
+    bool allNumeric = plan.vary[d].values.size() >= 2;
+    double x = 0;
+    for (const auto& v : plan.vary[d].values) allNumeric = allNumeric && numeric(v, x);
+    if (!allNumeric) continue;
+    std::map<std::string, std::vector<long>> groups;
+    for (long k = 0; k < n; ++k) {
+      auto vals = plan.caseValues(k);
+      std::string others;
+      for (std::size_t i = 0; i < vals.size(); ++i)
+        if (i != d) others += (others.empty() ? "" : ", ") + plan.vary[i].path + " = " + vals[i];
+      groups[others].push_back(k);
+    }
+    for (std::size_t m = 0; m < M; ++m) {
+      for (const auto& [others, ks] : groups) {
+        Series s;
+        s.label = others.empty() ? plan.vary[d].path : others;
+        std::string orders;
+        for (long k : ks) {
+          const Error& e = err[static_cast<std::size_t>(k)][m];
+          numeric(plan.caseValues(k)[d], x);
+          // Errors at round-off say nothing about the order.
+          if (k != refCase && std::isfinite(e.rel) && e.rel > kRoundOff) s.points.push_back({spacing(plan.vary[d].path, x), e.rel});
+        }
+        std::sort(s.points.begin(), s.points.end(), [](auto& a, auto& b) { return a.first > b.first; });
+        if (s.points.size() >= 2) {  // least-squares slope of log e against log h
+          double sx = 0, sy = 0, sxx = 0, sxy = 0;
+          const double np = static_cast<double>(s.points.size());
+          for (const auto& [h, e] : s.points) {
+            sx += std::log(h), sy += std::log(e), sxx += std::log(h) * std::log(h), sxy += std::log(h) * std::log(e);
+          }
+          s.label += fmt::format(" (fit p = {:.2f})", (np * sxy - sx * sy) / (np * sxx - sx * sx));
+        }
+        for (std::size_t i = 0; i + 1 < s.points.size(); ++i) {
+          const double p = std::log(s.points[i].second / s.points[i + 1].second) /
+                           std::log(s.points[i].first / s.points[i + 1].first);
+          orders += (orders.empty() ? "" : ", ") + fmt::format("{:.2f}", p);
+        }
+        const auto fit = s.label.rfind("(fit");
+        md += fmt::format("\n- {} against {}{}: {}{}", metrics[m].text, plan.vary[d].path,
+                          others.empty() ? "" : " (" + others + ")", orders.empty() ? "too few points above round-off" : orders,
+                          fit == std::string::npos ? "" : " " + s.label.substr(fit));
+        convergence[{m, d}].push_back(std::move(s));
+      }
+    }
+  }
+  md += "\n";
+
+  // The cheapest case reaching each error level, and the Pareto front (error against wall time).
+  md += "\n## Cheapest case reaching an error level (wall time)\n\n| metric | 1 % | 0.1 % | 0.01 % |\n|---|---|---|---|\n";
+  for (std::size_t m = 0; m < M; ++m) {
+    md += "| " + metrics[m].text + " |";
+    for (double level : {1e-2, 1e-3, 1e-4}) {
+      long best = -1;
+      for (long k = 0; k < n; ++k) {
+        const Error& e = err[static_cast<std::size_t>(k)][m];
+        if (k != refCase && e.rel <= level && (best < 0 || cost[static_cast<std::size_t>(k)] < cost[static_cast<std::size_t>(best)])) best = k;
+      }
+      md += best < 0 ? std::string(" none |")
+                     : fmt::format(" case {} ({}): {} s, error {} |", best, fmt::join(plan.caseValues(best), ", "),
+                                   g(cost[static_cast<std::size_t>(best)]), g(err[static_cast<std::size_t>(best)][m].rel));
+    }
+    md += "\n";
+  }
+  std::vector<std::vector<long>> fronts(M);
+  for (std::size_t m = 0; m < M; ++m) {
+    std::vector<long> ks;
+    for (long k = 0; k < n; ++k)
+      if (k != refCase && std::isfinite(err[static_cast<std::size_t>(k)][m].rel) && err[static_cast<std::size_t>(k)][m].rel > 0) ks.push_back(k);
+    std::sort(ks.begin(), ks.end(), [&](long a, long b) { return cost[static_cast<std::size_t>(a)] < cost[static_cast<std::size_t>(b)]; });
+    double best = INFINITY;
+    for (long k : ks)
+      if (err[static_cast<std::size_t>(k)][m].rel < best) {
+        best = err[static_cast<std::size_t>(k)][m].rel;
+        fronts[m].push_back(k);
+      }
+    md += fmt::format("\nPareto front of {} (no case is both cheaper and more accurate): cases {}.\n", metrics[m].text,
+                      fmt::join(fronts[m], ", "));
+  }
+
+  StagedOutput out(dir);
+  out.add("study.csv", csv);
+  // Charts: gnuplot renders into temporary files that are committed with the tables.
+  const fs::path tmp = dir / fmt::format(".plots-{}", ::getpid());
+  struct TmpDir {
+    fs::path p;
+    ~TmpDir() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } guard{tmp};
+  if (o.plots) {
+    fs::create_directories(tmp);
+    std::string charts;
+    for (std::size_t m = 0; m < M; ++m) {
+      const std::string name = "pareto_" + slug(metrics[m].text) + ".png";
+      std::ofstream all(tmp / fmt::format("pareto_{}.dat", m)), front(tmp / fmt::format("front_{}.dat", m));
+      for (long k = 0; k < n; ++k) {
+        const Error& e = err[static_cast<std::size_t>(k)][m];
+        if (k != refCase && std::isfinite(e.rel) && e.rel > 0)
+          all << fmt::format("{:.6g} {:.6g} {}\n", cost[static_cast<std::size_t>(k)], e.rel, k);
+      }
+      for (long k : fronts[m]) front << fmt::format("{:.6g} {:.6g}\n", cost[static_cast<std::size_t>(k)], err[static_cast<std::size_t>(k)][m].rel);
+      all.close();
+      front.close();
+      std::ofstream gp(tmp / "plot.gp");
+      gp << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11'\n"
+         << "set output '" << (tmp / name).string() << "'\n"
+         << "set logscale xy\nset grid\nset format y '10^{%T}'\n"
+         << "set xlabel 'wall time per case [s]'\nset ylabel 'relative error'\n"
+         << "set title \"" << metrics[m].text << ": error against cost (case numbers; line: Pareto front)\" noenhanced\n"
+         << "plot '" << (tmp / fmt::format("pareto_{}.dat", m)).string() << "' using 1:2 with points pt 7 ps 1.2 title 'cases', \\\n"
+         << "     '' using 1:2:3 with labels offset 1.2,0.6 notitle, \\\n"
+         << "     '" << (tmp / fmt::format("front_{}.dat", m)).string() << "' using 1:2 with lines lw 2 title 'Pareto front'\n";
+      gp.close();
+      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log");
+      charts += fmt::format("\n![{} error against cost]({})\n", metrics[m].text, name);
+    }
+    for (const auto& [key, series] : convergence) {
+      const auto [m, d] = key;
+      const std::string name = "convergence_" + slug(metrics[m].text) + "_" + slug(plan.vary[d].path) + ".png";
+      std::ofstream dat(tmp / "conv.dat");
+      std::string plot;
+      int index = 0;
+      for (const Series& s : series) {
+        if (s.points.empty()) continue;
+        for (const auto& [h, e] : s.points) dat << fmt::format("{:.6g} {:.6g}\n", h, e);
+        dat << "\n\n";
+        plot += fmt::format("{}'{}' index {} using 1:2 with linespoints pt 7 lw 2 title \"{}\" noenhanced", plot.empty() ? "" : ", ",
+                            (tmp / "conv.dat").string(), index++, s.label);
+      }
+      dat.close();
+      if (plot.empty()) continue;
+      const bool count = spacing(plan.vary[d].path, 2.0) == 0.5;
+      std::ofstream gp(tmp / "plot.gp");
+      gp << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11'\n"
+         << "set output '" << (tmp / name).string() << "'\n"
+         << "set logscale xy\nset grid\nset format y '10^{%T}'\nset key bottom right\n"
+         << "set xlabel \"" << (count ? "1 / " + plan.vary[d].path : plan.vary[d].path) << "\" noenhanced\nset ylabel 'relative error'\n"
+         << "set title \"" << metrics[m].text << " against " << plan.vary[d].path << " (orders in study.md)\" noenhanced\n"
+         << "plot " << plot << "\n";
+      gp.close();
+      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log");
+      charts += fmt::format("\n![{} against {}]({})\n", metrics[m].text, plan.vary[d].path, name);
+    }
+    md += "\n## Charts\n" + charts;
+  }
+  out.add("study.md", md);
+  std::vector<std::string> pngs;
+  if (o.plots)
+    for (const auto& e : fs::directory_iterator(tmp))
+      if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
+  for (const auto& p : pngs) out.adopt(tmp / p, p);
+  out.commit();
+  fmt::print("{}: {} cases, reference {}; wrote study.csv, study.md{}\n", dir.string(), n, refText,
+             pngs.empty() ? "" : fmt::format(" and {} charts", pngs.size()));
+  return 0;
+}
+
+}  // namespace efgsim
