@@ -14,10 +14,11 @@ add_executable(efgsim_tests
   snapshot_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
+  study_test.cpp
   test_support.cpp
   translational_joint_test.cpp
 )
-target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_inspect GTest::gtest_main efgsim_warnings)
+target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")

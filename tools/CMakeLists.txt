@@ -4,12 +4,15 @@ add_library(efgsim_inspect STATIC output_files.cpp overlay_data.cpp inspect/chec
 target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
                                      nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
 
-add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp
+# A study's cases and plan (no processes, no charts): also linked by the tests.
+add_library(efgsim_study STATIC history_writer.cpp study/case_run.cpp study/metric.cpp study/study_plan.cpp)
+target_link_libraries(efgsim_study PUBLIC efgsim_inspect PRIVATE efgsim_warnings)
+
+add_executable(efgsim efgsim.cpp dynamic_run.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
                       static_report.cpp inspect/inspect_command.cpp inspect/snap.cpp
-                      study/case_run.cpp study/metric.cpp study/study_command.cpp
-                      study/study_plan.cpp study/study_report.cpp)
-target_link_libraries(efgsim PRIVATE efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
+                      study/study_command.cpp study/study_report.cpp)
+target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
 add_executable(cantilever_study cantilever_study.cpp)

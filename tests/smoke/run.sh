@@ -50,3 +50,21 @@ expect_status 1 "$EFGSIM" compare "$OUT/ref" "$OUT/stiffer" --diff "$OUT/diff"
 rm "$OUT/same/t_2.07.png"
 expect_status 2 "$EFGSIM" compare "$OUT/ref" "$OUT/same"
 echo "smoke: compare ok (0 same, 1 for EI + 1 %, 2 for a missing image)"
+
+# 4. Studies: in parallel here, as --plan commands through GNU Parallel, merged by --collect;
+#    a bad --vary value is refused before any case runs.
+CANT=scenes/cantilever.toml
+expect_status 0 "$EFGSIM" study "$CANT" --vary beam.cantilever.discretization.method=efg,fem \
+  --vary beam.cantilever.discretization.nodes=11,21,41 --set beam.cantilever.discretization.support=250 \
+  --metric cantilever.end.v --metric cantilever.end.phi --jobs 2 -o "$OUT/study"
+for f in study.csv study.md study.json pareto_cantilever_end_v.png; do [ -s "$OUT/study/$f" ] || fail "study: missing $f"; done
+grep -q "closed form in the scene" "$OUT/study/study.md" || fail "study: the closed form was not the reference"
+"$EFGSIM" study scenes/flying_spaghetti.toml --vary solver.dt=2e-3,1e-3,5e-4 --metric spaghetti.end.x@2.5 \
+  --metric rms:spaghetti.end.y --set solver.t_end=3 -o "$OUT/plan" --plan 2>/dev/null >"$OUT/plan.txt"
+[ "$(wc -l <"$OUT/plan.txt")" = 3 ] || fail "study --plan: expected 3 commands"
+parallel -j 2 <"$OUT/plan.txt" >/dev/null
+expect_status 0 "$EFGSIM" study --collect "$OUT/plan"
+[ -s "$OUT/plan/convergence_spaghetti_end_x_2_5_solver_dt.png" ] || fail "study --collect: no convergence chart"
+expect_status 2 "$EFGSIM" study "$CANT" --vary beam.cantilever.EI=1e8,-1 --metric cantilever.end.v -o "$OUT/bad"
+[ ! -e "$OUT/bad/cases" ] || fail "study: cases ran despite a bad --vary value"
+echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused first)"

@@ -1,0 +1,109 @@
+// efgsim study's measuring parts (tools/study): steps that land exactly on output times, the
+// observed order of RK4 through the metrics, the closed-form reference, and the errors a
+// study gives for metrics that do not fit the scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/dynamics.hpp"
+#include "engine/simulator.hpp"
+#include "test_support.hpp"
+#include "tools/scene/scene_loader.hpp"
+#include "tools/study/case_run.hpp"
+#include "tools/study/study_plan.hpp"
+
+namespace efgsim {
+namespace {
+
+TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
+  // dt = 3e-3 puts none of the times on a step; 2.5 is also the end of the load pulse.
+  const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=3e-3", "solver.t_end=4.5"});
+  const Model model = buildModel(scene);
+  const Dynamics dyn = Dynamics::build(model);
+  const std::vector<double> times{0.01, 1.0, 2.5, 4.0001};
+  std::vector<int> visits(times.size(), 0);
+  std::vector<double> seen(times.size(), NAN);
+  Simulator landing(dyn, model.solver), plain(dyn, model.solver);
+  landing.setLandingTimes(times, [&](std::size_t k, const State& s) {
+    ++visits[k];
+    seen[k] = s.t;
+  });
+  State a = dyn.initialState(), b = dyn.initialState();
+  while (!landing.finished(a)) ASSERT_TRUE(landing.advance(a));
+  while (!plain.finished(b)) ASSERT_TRUE(plain.advance(b));
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    EXPECT_EQ(visits[k], 1) << times[k];
+    EXPECT_EQ(seen[k], times[k]);
+  }
+  EXPECT_EQ(a.step, b.step);  // the step count is the run's, splits are inside steps
+  // A split step is as accurate as a whole one: the landings change the run by less than the
+  // run's own RK4 error (against dt = 2.5e-4).
+  const Scene fine = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=2.5e-4", "solver.t_end=4.5"});
+  const Model fineModel = buildModel(fine);
+  const Dynamics fineDyn = Dynamics::build(fineModel);
+  Simulator ref(fineDyn, fineModel.solver);
+  State c = fineDyn.initialState();
+  while (!ref.finished(c)) ASSERT_TRUE(ref.advance(c));
+  const double change = (a.q - b.q).cwiseAbs().maxCoeff(), own = (b.q - c.q).cwiseAbs().maxCoeff();
+  EXPECT_LT(change, 0.5 * own) << change << " vs the RK4 error " << own;
+  EXPECT_GT(change, 0.0) << "the landing times changed nothing";
+}
+
+double valueAt(const std::string& dt, const std::string& metric) {
+  const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=" + dt, "solver.t_end=3"});
+  const CaseResult r = runCase(scene, {Metric::parse(metric)});
+  EXPECT_TRUE(r.ok) << r.message;
+  return r.values.at(0).at(0);
+}
+
+TEST(Study, Rk4ConvergesAtFourthOrderInAStudyMetric) {
+  // The tip after the pulse, at dt small enough that every mode is resolved (at dt >= 2e-3
+  // the highest modes are still pre-asymptotic; docs/results/accuracy-vs-speed.md).
+  const std::string m = "spaghetti.end.x@2.9";
+  const double ref = valueAt("1.25e-4", m);
+  const double e1 = std::abs(valueAt("1e-3", m) - ref), e2 = std::abs(valueAt("5e-4", m) - ref);
+  const double order = std::log2(e1 / e2);
+  EXPECT_GT(order, 3.5) << e1 << " " << e2;
+  EXPECT_LT(order, 4.6) << e1 << " " << e2;
+}
+
+TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
+  // FEM with reduced integration is nodally exact for the Timoshenko cantilever; the scene's
+  // [reference] value must be that closed form.
+  const Scene scene = loadScene(test::scenepath("cantilever.toml"), {"beam.cantilever.discretization.method=fem"});
+  ASSERT_EQ(scene.reference.count("cantilever.end.v"), 1u);
+  const CaseResult r = runCase(scene, {Metric::parse("cantilever.end.v"), Metric::parse("cantilever.end.phi")});
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.values[0][0], scene.reference.at("cantilever.end.v"), 1e-9);
+  // The rotation is not nodally exact with 11 nodes: 0.5 % off, converging at second order.
+  EXPECT_NEAR(r.values[1][0] / scene.reference.at("cantilever.end.phi"), 1.005, 1e-9);
+}
+
+TEST(Study, MetricsThatDoNotFitTheSceneAreInputErrors) {
+  EXPECT_THROW(Metric::parse("x@"), SceneError);
+  EXPECT_THROW(Metric::parse("x@-1"), SceneError);
+  EXPECT_THROW(Metric::parse("contact0"), SceneError);
+  EXPECT_THROW(Metric::parse("rms:"), SceneError);
+  const Scene fs = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.t_end=0.1"});
+  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.tip.x@0.05")}), SceneError);  // no column
+  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.end.x@0.5")}), SceneError);   // after t_end
+  EXPECT_THROW(runCase(fs, {Metric::parse("contact1")}), SceneError);              // no joint
+  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.end.v")}), SceneError);       // static metric
+}
+
+TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
+  StudyPlan p;
+  p.sets = {"solver.t_end=1"};
+  p.vary = {StudyPlan::parseVary("a=1,2"), StudyPlan::parseVary("b=x,y,z")};
+  ASSERT_EQ(p.caseCount(), 6);
+  EXPECT_EQ(p.caseValues(0), (std::vector<std::string>{"1", "x"}));
+  EXPECT_EQ(p.caseValues(4), (std::vector<std::string>{"2", "y"}));
+  EXPECT_EQ(p.caseSets(5), (std::vector<std::string>{"solver.t_end=1", "a=2", "b=z"}));
+  EXPECT_THROW(StudyPlan::parseVary("a="), SceneError);
+  EXPECT_THROW(StudyPlan::parseVary("a=1,,2"), SceneError);
+  const StudyPlan q = StudyPlan::fromJson(p.toJson());
+  EXPECT_EQ(q.caseSets(3), p.caseSets(3));
+}
+
+}  // namespace
+}  // namespace efgsim
