@@ -144,7 +144,19 @@ struct Loader {
     if (d.method == ShapeMethod::Fem) d.cells.clear();
     double h = 0.0;
     for (std::size_t i = 1; i < d.nodes.size(); ++i) h = std::max(h, d.nodes[i] - d.nodes[i - 1]);
-    d.support = r.number("support", 2.5 * h);
+    // support = R (a length), or "Fh": F times the largest node spacing, so that a study over
+    // node counts keeps r/h fixed.
+    const toml::node* sn = r.get("support");
+    if (sn && sn->is_string()) {
+      const std::string text = sn->as_string()->get();
+      char* end = nullptr;
+      const double f = std::strtod(text.c_str(), &end);
+      if (text.size() < 2 || end != text.c_str() + text.size() - 1 || text.back() != 'h' || !std::isfinite(f) || !(f > 0.0))
+        r.fail("support", "expected a length, or \"Fh\" (F times the node spacing, e.g. \"2.5h\"), got \"" + text + "\"");
+      d.support = f * h;
+    } else {
+      d.support = r.number("support", 2.5 * h);
+    }
     d.gauss = static_cast<int>(r.integer("gauss", 1, 7, 3));
     d.reducedGauss =
         r.has("reduced_gauss") ? static_cast<int>(r.integer("reduced_gauss", 1, 7)) : 0;

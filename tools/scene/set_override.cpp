@@ -1,5 +1,6 @@
 #include "tools/scene/set_override.hpp"
 
+#include <cstdlib>
 #include <cctype>
 #include <charconv>
 #include <vector>
@@ -105,7 +106,11 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
     const bool bareWord = !value.empty() && value.find_first_of("[]{}\"'=,#") == std::string::npos &&
                           !(std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '-' ||
                             value[0] == '+' || value[0] == '.');
-    if (!bareWord)
+    // "2.5h" (a support radius in node spacings) is a string too.
+    char* end = nullptr;
+    const std::string num = value.size() > 1 && value.back() == 'h' ? value.substr(0, value.size() - 1) : "";
+    const bool spacings = !num.empty() && (std::strtod(num.c_str(), &end), end == num.c_str() + num.size());
+    if (!bareWord && !spacings)
       throw SceneError(where, path, "the value is not valid TOML: " + std::string(e.description()));
     cur->insert_or_assign(last, value);
   }
