@@ -403,8 +403,11 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   ws.rhs.setZero();
   applyJT(ws.y, ws.rhs, ws);
   if (withStops)
-    for (std::size_t k = 0; k < m.joints.size(); ++k)
-      ws.rhs[m.joints[k].xi] += stopForce(static_cast<int>(k), q);
+    for (std::size_t k = 0; k < m.joints.size(); ++k) {
+      const double f = stopForce(static_cast<int>(k), q);
+      ws.rhs[m.joints[k].xi] += f;
+      ws.stopHits += f != 0.0;
+    }
   qdd = ws.rhs;
   if (exact_ && !m.joints.empty()) fillWoodbury(ws);
   solveMass(qdd, ws, !exact_);

@@ -42,6 +42,7 @@ struct DynamicsWorkspace {
   Eigen::MatrixXd capacitance;  // S^-1 + U' Z
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::VectorXd small, small2;
+  long stopHits = 0;  // evaluations in which an end stop pushed (the simulator's stiffness check)
 };
 
 class Dynamics {

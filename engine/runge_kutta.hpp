@@ -38,6 +38,8 @@ public:
   void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
   void setEvaluations(long n) { rhsEvals_ = n; }     // restoring a checkpoint
   const ButcherTable& table() const { return table_; }
+  // Stage evaluations so far in which an end stop pushed.
+  long stopHits() const { return ws_.stopHits; }
 
 private:
   const ButcherTable& table_;

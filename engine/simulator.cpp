@@ -311,11 +311,15 @@ bool Simulator::advance(State& s) {
       integrateEngaged();
     } else {
       const std::size_t contactsBefore = contacts_.size();
+      const long hitsBefore = rk_.stopHits();
       rk4To(s, target, 1);
-      bool engaged = false;
+      // Redo with sub-steps if a stop acted anywhere in the step: in one of its stages (the
+      // slider accelerated into the gap although its speed did not predict it), at a split
+      // inside it (a contact was recorded), or engaged at its end.
+      bool engaged = rk_.stopHits() != hitsBefore || contacts_.size() != contactsBefore;
       for (std::size_t k = 0; k < joints.size(); ++k)
         engaged = engaged || (joints[k].stop && dyn_.stopSide(static_cast<int>(k), s.q) != 0);
-      if (engaged) {
+      if (engaged && !joints.empty()) {
         s.t = last_.t;
         s.q = last_.q;
         s.qdot = last_.qdot;

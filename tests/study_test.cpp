@@ -107,3 +107,25 @@ TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
 
 }  // namespace
 }  // namespace efgsim
+
+namespace efgsim {
+namespace {
+
+TEST(Study, AStopEnteredBetweenStagesOfAPlainStepIsResolved) {
+  // Regression: at dt = 2e-3 with the landing times of an rms metric, the slider sat still
+  // 0.24 mm from the stop's gap at t = 1.432 and accelerated into it within one step. The
+  // step's end state was not engaged, so the plain RK4 step through the 1e9 spring was kept
+  // and the run blew up (NaN at t = 1.492). The simulator now redoes any step in whose stages
+  // a stop pushed.
+  const Scene scene = loadScene(test::scenepath("translational_joint.toml"), {"solver.dt=2e-3", "solver.t_end=1.5"});
+  const CaseResult r = runCase(scene, {Metric::parse("rms:B.xi")});
+  ASSERT_TRUE(r.ok) << r.message;
+  // xi stays on the rail: s = x_B^N + xi within [-gap, L_N + gap] (x_B^N = 4, L_N = 20).
+  for (double xi : r.values[0]) {
+    EXPECT_GT(xi, -4.0 - 2e-3);
+    EXPECT_LT(xi, 16.0 + 2e-3);
+  }
+}
+
+}  // namespace
+}  // namespace efgsim

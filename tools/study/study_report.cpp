@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kRoundOff = 1e-12;  // relative errors below this are round-off
+constexpr double kFloor = 1e-16;     // where the charts draw errors at round-off
 
 struct Error {
   double abs = NAN, rel = NAN;
@@ -343,7 +344,7 @@ int collectStudy(const CollectOptions& o) {
   for (std::size_t m = 0; m < M; ++m) {
     std::vector<long> ks;
     for (long k = 0; k < n; ++k)
-      if (k != refCase && std::isfinite(err[static_cast<std::size_t>(k)][m].rel) && err[static_cast<std::size_t>(k)][m].rel > 0) ks.push_back(k);
+      if (k != refCase && std::isfinite(err[static_cast<std::size_t>(k)][m].rel)) ks.push_back(k);
     std::sort(ks.begin(), ks.end(), [&](long a, long b) { return cost[static_cast<std::size_t>(a)] < cost[static_cast<std::size_t>(b)]; });
     double best = INFINITY;
     for (long k : ks)
@@ -374,10 +375,12 @@ int collectStudy(const CollectOptions& o) {
       std::ofstream all(tmp / fmt::format("pareto_{}.dat", m)), front(tmp / fmt::format("front_{}.dat", m));
       for (long k = 0; k < n; ++k) {
         const Error& e = err[static_cast<std::size_t>(k)][m];
-        if (k != refCase && std::isfinite(e.rel) && e.rel > 0)
-          all << fmt::format("{:.6g} {:.6g} {}\n", cost[static_cast<std::size_t>(k)], e.rel, k);
+        // Errors at round-off are drawn at the round-off floor (a log axis has no zero).
+        if (k != refCase && std::isfinite(e.rel))
+          all << fmt::format("{:.6g} {:.6g} {}\n", cost[static_cast<std::size_t>(k)], std::max(e.rel, kFloor), k);
       }
-      for (long k : fronts[m]) front << fmt::format("{:.6g} {:.6g}\n", cost[static_cast<std::size_t>(k)], err[static_cast<std::size_t>(k)][m].rel);
+      for (long k : fronts[m])
+        front << fmt::format("{:.6g} {:.6g}\n", cost[static_cast<std::size_t>(k)], std::max(err[static_cast<std::size_t>(k)][m].rel, kFloor));
       all.close();
       front.close();
       std::ofstream gp(tmp / "plot.gp");
@@ -385,7 +388,7 @@ int collectStudy(const CollectOptions& o) {
          << "set output '" << (tmp / name).string() << "'\n"
          << "set logscale xy\nset grid\nset format y '10^{%T}'\n"
          << "set xlabel 'wall time per case [s]'\nset ylabel 'relative error'\n"
-         << "set title \"" << metrics[m].text << ": error against cost (case numbers; line: Pareto front)\" noenhanced\n"
+         << "set title \"" << metrics[m].text << ": error against cost (case numbers; line: Pareto front; round-off at 1e-16)\" noenhanced\n"
          << "plot '" << (tmp / fmt::format("pareto_{}.dat", m)).string() << "' using 1:2 with points pt 7 ps 1.2 title 'cases', \\\n"
          << "     '' using 1:2:3 with labels offset 1.2,0.6 notitle, \\\n"
          << "     '" << (tmp / fmt::format("front_{}.dat", m)).string() << "' using 1:2 with lines lw 2 title 'Pareto front'\n";
