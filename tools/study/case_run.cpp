@@ -63,6 +63,7 @@ CaseResult runStaticCase(const Scene& scene, const Model& model, const std::vect
 
 CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
   CaseResult r;
+  for (const Metric& m : metrics) r.metrics.push_back(m.text);
   r.values.assign(metrics.size(), {});
   r.missing.assign(metrics.size(), "");
   const auto tb = Clock::now();
@@ -80,6 +81,7 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
   r.wallBuild = since(tb);
   r.unknowns = dyn.size();
   const double tEnd = model.solver.tEnd;
+  r.tEnd = tEnd;
   const std::vector<std::string> columns = HistoryWriter::columns(model);
   // The times the steps land on, each with the metric and slot it fills.
   struct Slot {
@@ -154,6 +156,8 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
 
 nlohmann::json toJson(const CaseResult& r) {
   nlohmann::json j;
+  j["metrics"] = r.metrics;
+  j["t_end"] = r.tEnd;
   j["ok"] = r.ok;
   j["message"] = r.message;
   // Values in round-trip precision; a missing value is null.
@@ -176,6 +180,8 @@ nlohmann::json toJson(const CaseResult& r) {
 
 CaseResult caseFromJson(const nlohmann::json& j) {
   CaseResult r;
+  r.metrics = j.at("metrics").get<std::vector<std::string>>();
+  r.tEnd = j.at("t_end").get<double>();
   r.ok = j.at("ok").get<bool>();
   r.message = j.at("message").get<std::string>();
   for (const auto& a : j.at("values")) {
@@ -190,7 +196,8 @@ CaseResult caseFromJson(const nlohmann::json& j) {
   r.rhsEvaluations = j.at("rhs_evaluations").get<long>();
   r.iterations = j.at("newton_iterations").get<long>();
   r.unknowns = j.at("unknowns").get<int>();
-  if (r.missing.size() != r.values.size()) throw std::runtime_error("values and missing differ in length");
+  if (r.missing.size() != r.values.size() || r.metrics.size() != r.values.size())
+    throw std::runtime_error("metrics, values and missing differ in length");
   return r;
 }
 

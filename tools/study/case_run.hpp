@@ -12,6 +12,8 @@
 namespace efgsim {
 
 struct CaseResult {
+  std::vector<std::string> metrics;         // their texts, so that a reference is matched by name
+  double tEnd = 0.0;                        // dynamic: the run's end (the rms sample times)
   bool ok = true;
   std::string message;                      // why the run failed
   std::vector<std::vector<double>> values;  // per metric: one value, or the rms samples

@@ -206,10 +206,34 @@ int collectStudy(const CollectOptions& o) {
   } else {
     fs::path f = refSpec;
     if (fs::is_directory(f)) f /= "case.json";
+    // Matched by metric name; an rms metric also needs the same sample times (t_end).
     const CaseResult r = readCase(f);
-    if (r.values.size() != metrics.size()) throw SceneError(f.string(), "", "its metrics are not the plan's");
-    ref = r.values;
+    if (!r.ok) throw SceneError(f.string(), "", "the reference run failed: " + r.message);
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const auto it = std::find(r.metrics.begin(), r.metrics.end(), metrics[m].text);
+      if (it == r.metrics.end())
+        throw SceneError(f.string(), "", "the reference run did not measure " + metrics[m].text +
+                                             " (it measured " + fmt::format("{}", fmt::join(r.metrics, ", ")) + ")");
+      const std::size_t i = static_cast<std::size_t>(it - r.metrics.begin());
+      if (!r.missing[i].empty()) throw SceneError(f.string(), "", metrics[m].text + ": " + r.missing[i]);
+      ref[m] = r.values[i];
+    }
     refText = "the run in " + f.string();
+  }
+
+  // An rms metric compares samples at the same times: every case must share the t_end.
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    if (metrics[m].kind != Metric::Kind::Rms) continue;
+    const double t0 = cases[0].tEnd;
+    for (long k = 0; k < n; ++k)
+      if (cases[static_cast<std::size_t>(k)].tEnd != t0)
+        throw SceneError(plan.scene, "solver.t_end", fmt::format("{}: cases end at different times ({} and {})", metrics[m].text, t0, cases[static_cast<std::size_t>(k)].tEnd));
+    if (!closed && refCase < 0) {
+      fs::path f = refSpec;
+      if (fs::is_directory(f)) f /= "case.json";
+      if (readCase(f).tEnd != t0)
+        throw SceneError(f.string(), "solver.t_end", fmt::format("{}: the reference run ends at {}, the cases at {}", metrics[m].text, readCase(f).tEnd, t0));
+    }
   }
 
   // Errors and costs.
