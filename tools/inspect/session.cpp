@@ -75,9 +75,10 @@ void InspectSession::adopt(Built b) {
   dyn_ = std::move(b.dyn);
   sim_ = std::move(b.sim);
   scene_ = std::move(b.scene);
-  // The ring keeps about 256 MiB of recent states, at most 10000 and at least 100.
+  // The ring keeps at most 10000 recent states and at most about 256 MiB of them (a state is
+  // q and qdot, 16 bytes per coordinate), but always a few.
   const double bytes = 16.0 * static_cast<double>(dyn_->size()) + 64.0 * static_cast<double>(model_->joints.size()) + 256.0;
-  const auto capacity = static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 100.0, 10000.0));
+  const auto capacity = static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 4.0, 10000.0));
   if (ring_.size() != capacity || (!ring_.empty() && ring_[0].s.q.size() != dyn_->size())) {
     ring_.assign(capacity, Entry{});
     count_ = head_ = 0;
