@@ -1,6 +1,7 @@
 include(GoogleTest)
 
 add_executable(efgsim_tests
+  banded_ldlt_test.cpp
   cli_test.cpp
   dynamics_test.cpp
   flying_spaghetti_test.cpp
