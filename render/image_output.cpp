@@ -1,10 +1,13 @@
 #include "render/image_output.hpp"
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <png.h>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "render/offscreen_gl.hpp"
@@ -15,14 +18,16 @@ namespace fs = std::filesystem;
 void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgba, int level) {
   const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw RenderError("cannot create " + tmp.string());
+  if (!f) throw RenderError("cannot create " + tmp.string() + ": " + std::strerror(errno));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
+    const int err = errno;  // libpng's "Write Error" comes from a failed fwrite
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
-    fs::remove(tmp);
-    throw RenderError("cannot write " + path.string());
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw RenderError("cannot write " + path.string() + (err ? std::string(": ") + std::strerror(err) : ""));
   }
   png_init_io(png, f);
   // Level 2 with the UP filter: measured 8 ms per 1280x720 frame, a third of the default's cost.
@@ -37,11 +42,18 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   const bool ok = std::fflush(f) == 0;
+  const int err = errno;
+  std::error_code ec;
   if (std::fclose(f) != 0 || !ok) {
-    fs::remove(tmp);
-    throw RenderError("cannot write " + path.string());
+    fs::remove(tmp, ec);
+    throw RenderError("cannot write " + path.string() + ": " + std::strerror(ok ? errno : err));
   }
-  fs::rename(tmp, path);
+  // A failed rename is an output error like any other (not a filesystem_error escaping).
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RenderError("cannot rename to " + path.string() + ": " + ec.message());
+  }
 }
 
 std::string findOnPath(const std::string& name) {
@@ -63,7 +75,9 @@ Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out),
   std::ostringstream cmd;
   // ffmpeg runs in a session of its own (setsid): Ctrl-C in the terminal reaches efgsim, which
   // then closes the pipe so that ffmpeg finishes a playable movie with the frames so far.
-  cmd << "exec setsid -w '" << ffmpeg << "' -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgba -s " << w
+  // -xerror: without it ffmpeg exits 0 when the trailer cannot be written (a full disk, a
+  // file-size limit) and leaves a movie without its index (docs/reliability.md).
+  cmd << "exec setsid -w '" << ffmpeg << "' -nostdin -hide_banner -loglevel error -xerror -y -f rawvideo -pix_fmt rgba -s " << w
       // One encoding thread: the other core draws the next frames (measured: the pipeline's
       // throughput is the same with two, see docs/results/performance.md).
       << "x" << h << " -r " << fps << " -i - -c:v libx264 -preset veryfast -crf 20 -threads 1"
@@ -99,8 +113,13 @@ void Mp4Writer::write(const std::vector<std::uint8_t>& rgba) {
 void Mp4Writer::finish() {
   const int status = ::pclose(pipe_);
   pipe_ = nullptr;
-  if (status != 0) fail("ffmpeg failed (status " + std::to_string(status) + ")");
+  if (status != 0)
+    fail(WIFEXITED(status) ? "ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")"
+                           : "ffmpeg was killed (signal " + std::to_string(WTERMSIG(status)) + ")");
+  // At -loglevel error anything ffmpeg says is an error; a movie it complained about is not
+  // kept even if it exited 0.
   std::error_code ec;
+  if (fs::file_size(log_, ec) > 0 && !ec) fail("ffmpeg reported an error");
   fs::remove(log_, ec);
   fs::rename(tmp_, out_, ec);
   if (ec) fail("cannot rename the movie to " + out_.string());
