@@ -2,12 +2,14 @@ include(GoogleTest)
 
 add_executable(efgsim_tests
   banded_ldlt_test.cpp
+  child_process.cpp
   cli_test.cpp
   dynamics_test.cpp
   flying_spaghetti_test.cpp
   fem_shape_test.cpp
   mls_shape_test.cpp
   modified_shape_test.cpp
+  output_faults_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp
   scene_loader_test.cpp

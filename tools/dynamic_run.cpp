@@ -9,6 +9,7 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "tools/history_writer.hpp"
+#include "tools/interrupt.hpp"
 #include "tools/output_files.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/static_report.hpp"
@@ -69,6 +70,9 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
                spec.dt, stableDt, 2.785 / stableDt);
 
   prepareOutputDir(out);
+  // From here on a Ctrl-C stops the run at the next step and the outputs are finished with
+  // what is complete (tools/interrupt.hpp).
+  DeferInterrupts defer;
   HistoryWriter history(out, model);
   OutputSchedule schedule = OutputSchedule::make(spec);
   ProgressBar bar("efgsim run");
@@ -76,7 +80,9 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
   std::vector<double> maxResidual(model.joints.size(), 0.0);
+  long recordedStep = -1;
   auto record = [&](const State& st) {
+    recordedStep = st.step;
     const Observables o = observe(dyn, st);
     for (std::size_t k = 0; k < o.joints.size(); ++k)
       maxResidual[k] = std::max(maxResidual[k], o.joints[k].residual);
@@ -107,7 +113,8 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   Observables last = record(s);
   shapeDue(s);
   bool ok = true;
-  while (!sim.finished(s)) {
+  // A history that cannot be written (a full disk) stops the run: its rows are the result.
+  while (!sim.finished(s) && !interrupted() && history.ok()) {
     if (!sim.advance(s)) {
       ok = false;
       break;
@@ -119,13 +126,15 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.done();
+  const bool stopped = ok && interrupted() && !sim.finished(s);
   if (!ok) last = record(s);  // the last good state closes the history
+  if (stopped && recordedStep != s.step) last = record(s);  // so does the state at the stop
   history.finish();
 
   nlohmann::json j;
   j["scene"] = scene.file;
   j["kind"] = "dynamic";
-  j["status"] = ok ? "completed" : "failed";
+  j["status"] = !ok ? "failed" : !history.ok() ? "output_failed" : stopped ? "interrupted" : "completed";
   j["integrator"] = sim.table().name;
   j["dt"] = spec.dt;
   if (spec.integrator != SolverSpec::Integrator::Rk4) {
@@ -141,6 +150,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
   j["stable_dt_rk4_at_start"] = stableDt;
   j["history_rows"] = history.rows();
+  if (!history.ok()) j["history_error"] = history.error();
   j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.strain}, {"E_stop", last.stop},
                 {"W_ext", last.work},     {"E_total", last.total()}};
   j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
@@ -170,10 +180,28 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
                     {"suggested_dt", std::isfinite(f.suggestedDt) ? nlohmann::json(f.suggestedDt)
                                                                   : nlohmann::json(nullptr)}};
   }
-  StagedOutput files(out);
-  files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-  if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
-  files.commit();
+  // What history.csv holds, for the messages after a failure.
+  const std::string kept =
+      history.rows() > 0 ? fmt::format("{} keeps the {} complete rows up to t = {}",
+                                       history.path().string(), history.rows(), history.lastTime())
+                         : fmt::format("no {} was written", history.path().string());
+  try {
+    StagedOutput files(out);
+    files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
+    files.commit();
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
+    return 1;
+  }
+  if (!history.ok()) {
+    fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
+    return 1;
+  }
+  if (stopped) {
+    fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
+    return kExitInterrupted;
+  }
   if (!ok) {
     fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
     fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,

@@ -11,6 +11,7 @@
 #include "render/offscreen_gl.hpp"
 #include "tools/compare_command.hpp"
 #include "tools/dynamic_run.hpp"
+#include "tools/interrupt.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
@@ -97,10 +98,17 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
     if (createdOut) removeIfEmpty(out);
     return kExitSolver;
   }
-  StagedOutput files(out);
-  files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-  files.add("deformed.csv", deformedCsv(model, r.d));
-  files.commit();
+  {
+    DeferInterrupts defer;  // a Ctrl-C now waits until both files are in place
+    StagedOutput files(out);
+    files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    files.add("deformed.csv", deformedCsv(model, r.d));
+    files.commit();
+  }
+  if (interrupted()) {
+    fmt::print(stderr, "efgsim: interrupted after the results were written\n");
+    return kExitInterrupted;
+  }
   for (const Beam& b : model.beams) {
     const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
     fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1],
@@ -114,6 +122,7 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptHandlers();
   CLI::App app{
       "efgsim: planar flexible beams by the element free Galerkin method (EFG) with the modified "
       "shape function, FEM for comparison.\nExit status: 0 done, 1 output not written, 2 bad "

@@ -1,13 +1,22 @@
 #include "tools/history_writer.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include "tools/output_files.hpp"
 
 namespace efgsim {
+namespace {
+
+// Rows are written in blocks of about this size: few system calls, and at most this much of
+// the run is in memory only.
+constexpr std::size_t kBlock = 64 * 1024;
+
+}  // namespace
 
 std::vector<std::string> HistoryWriter::columns(const Model& model) {
   std::vector<std::string> c{"t", "E_kin", "E_strain", "E_stop", "W_ext", "E_total",
@@ -26,54 +35,95 @@ std::vector<std::string> HistoryWriter::columns(const Model& model) {
 
 HistoryWriter::HistoryWriter(const std::filesystem::path& dir, const Model& model)
     : tmp_(dir / (".history.csv.tmp-" + std::to_string(::getpid()))), final_(dir / "history.csv") {
-  f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_) throw OutputError("cannot create '" + tmp_.string() + "': " + std::strerror(errno));
-  std::string header;
-  for (const auto& c : columns(model)) header += (header.empty() ? "" : ",") + c;
-  header += "\n";
-  if (std::fputs(header.c_str(), f_) < 0)
-    throw OutputError("cannot write '" + final_.string() + "': " + std::strerror(errno));
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError("cannot create '" + tmp_.string() + "': " + std::strerror(errno));
+  for (const auto& c : columns(model)) buffer_ += (buffer_.empty() ? "" : ",") + c;
+  buffer_ += "\n";
+  bufferT_.push_back(NAN);  // the header
 }
 
 HistoryWriter::~HistoryWriter() {
-  if (f_) {
-    std::fclose(f_);
+  if (fd_ >= 0) {
+    ::close(fd_);
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
 }
 
-void HistoryWriter::row(const State& s, const Observables& o) {
+void HistoryWriter::fail(const std::string& why) {
+  if (error_.empty()) error_ = "cannot write '" + final_.string() + "': " + why;
+}
+
+bool HistoryWriter::flush() {
+  std::size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      fail(n < 0 ? std::strerror(errno) : "no space written");
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // Keep the rows that reached the disk whole; cut a partly written one.
+  std::size_t whole = 0, lines = 0;
+  for (std::size_t i = 0; i < done; ++i)
+    if (buffer_[i] == '\n') {
+      whole = i + 1;
+      ++lines;
+    }
+  if (whole < done && ::ftruncate(fd_, onDisk_ + static_cast<long long>(whole)) != 0)
+    fail(std::string("cannot cut back to the last complete row: ") + std::strerror(errno));
+  onDisk_ += static_cast<long long>(whole);
+  for (std::size_t k = 0; k < lines; ++k) {
+    if (!headerOnDisk_) {
+      headerOnDisk_ = true;
+      continue;
+    }
+    ++rows_;
+    lastT_ = bufferT_[k];
+  }
+  buffer_.clear();
+  bufferT_.clear();
+  return ok();
+}
+
+bool HistoryWriter::row(const State& s, const Observables& o) {
+  if (!ok()) return false;
   // Round-trip precision: the history is compared bit for bit between runs.
-  std::string line = fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
-                                 s.t, o.kinetic, o.strain, o.stop, o.work, o.total(),
-                                 o.momentum.x(), o.momentum.y(), o.angularMomentum);
+  buffer_ += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
+                         s.t, o.kinetic, o.strain, o.stop, o.work, o.total(), o.momentum.x(),
+                         o.momentum.y(), o.angularMomentum);
   for (const auto& b : o.beams)
-    line += fmt::format(",{:.17g},{:.17g}", b.centreOfMass.x(), b.centreOfMass.y());
+    buffer_ += fmt::format(",{:.17g},{:.17g}", b.centreOfMass.x(), b.centreOfMass.y());
   for (const auto& b : o.beams)
-    line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.start[0], b.start[1],
-                        b.start[2], b.end[0], b.end[1], b.end[2]);
+    buffer_ += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.start[0],
+                           b.start[1], b.start[2], b.end[0], b.end[1], b.end[2]);
   for (const auto& j : o.joints)
-    line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", j.xi, j.xiDot, j.residual, j.stopForce);
-  line += "\n";
-  if (std::fputs(line.c_str(), f_) < 0)
-    throw OutputError("cannot write '" + final_.string() + "': " + std::strerror(errno));
-  ++rows_;
+    buffer_ += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", j.xi, j.xiDot, j.residual, j.stopForce);
+  buffer_ += "\n";
+  bufferT_.push_back(s.t);
+  return buffer_.size() < kBlock || flush();
 }
 
 void HistoryWriter::finish() {
-  const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
-  const int err = errno;
-  const bool closed = std::fclose(f_) == 0;
-  f_ = nullptr;
-  if (!ok || !closed) {
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-    throw OutputError("cannot write '" + final_.string() + "': " + std::strerror(ok ? errno : err));
-  }
+  if (ok()) flush();
+  if (ok() && ::fsync(fd_) != 0) fail(std::strerror(errno));
+  // After a failure the file may still end mid-row if the cut failed; then it is not kept.
+  const bool closed = ::close(fd_) == 0;
+  fd_ = -1;
+  if (!closed) fail(std::strerror(errno));
   std::error_code ec;
+  if (!headerOnDisk_ || !closed || error_.find("cannot cut back") != std::string::npos) {
+    std::filesystem::remove(tmp_, ec);
+    rows_ = 0;
+    return;
+  }
   std::filesystem::rename(tmp_, final_, ec);
-  if (ec) throw OutputError("cannot rename to '" + final_.string() + "': " + ec.message());
+  if (ec) {
+    std::filesystem::remove(tmp_, ec);
+    throw OutputError("cannot rename to '" + final_.string() + "': " + ec.message());
+  }
 }
 
 }  // namespace efgsim

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -15,6 +14,7 @@
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
+#include "tools/interrupt.hpp"
 #include "tools/output_files.hpp"
 #include "tools/progress_bar.hpp"
 
@@ -22,22 +22,6 @@ namespace efgsim {
 namespace fs = std::filesystem;
 
 namespace {
-
-volatile std::sig_atomic_t gInterrupted = 0;
-extern "C" void onInterrupt(int) { gInterrupted = 1; }
-
-// SIGINT and SIGTERM set a flag for the duration of a render; the previous handlers return.
-struct InterruptGuard {
-  using Handler = void (*)(int);
-  Handler oldInt, oldTerm;
-  InterruptGuard() : oldInt(std::signal(SIGINT, onInterrupt)), oldTerm(std::signal(SIGTERM, onInterrupt)) {
-    gInterrupted = 0;
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, oldInt);
-    std::signal(SIGTERM, oldTerm);
-  }
-};
 
 struct Frame {
   Snapshot snap;
@@ -109,7 +93,8 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
       d.legend.emplace_back(model.beams[i].name, render::beamColor(i));
     frames.push_back(std::move(f));
   };
-  InterruptGuard guard;
+  // SIGINT and SIGTERM now stop the simulation or the drawing at the next frame.
+  DeferInterrupts defer;
   ProgressBar bar("efgsim render");
   auto due = [&] {
     return static_cast<long>(frames.size()) < nFrames &&
@@ -117,7 +102,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   };
   while (due()) capture();
   bool ok = true;
-  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames && !gInterrupted) {
+  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames && !interrupted()) {
     if (!sim.advance(s)) {
       ok = false;
       break;
@@ -128,10 +113,10 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (!ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
   // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
   // second Ctrl-C stops the drawing too), so that the movie is never empty.
-  const bool stoppedSimulating = gInterrupted != 0;
+  const bool stoppedSimulating = interrupted();
   if (stoppedSimulating) {
     fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, frames.size());
-    gInterrupted = 0;
+    clearInterrupt();
   }
   // The view: the bounding box of the whole run (centerlines and supports), with a margin.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
@@ -170,7 +155,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   draw.nodes = o.nodes;
   draw.lineWidth = 5.0f * static_cast<float>(o.height) / 720.0f;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < frames.size() && !gInterrupted; ++k, ++drawn) {
+  for (std::size_t k = 0; k < frames.size() && !interrupted(); ++k, ++drawn) {
     gl.begin(1.0f, 1.0f, 1.0f);
     render::drawSnapshot(painter, frames[k].snap, view, draw);
     painter.flush(o.width, o.height);
@@ -183,13 +168,13 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   writer.finish();
   if (movie) movie->finish();
   bar.done();
-  if (gInterrupted || stoppedSimulating)
+  if (interrupted() || stoppedSimulating)
     fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
              scene.file, drawn, o.width, o.height, o.fps, s.t, wall,
              static_cast<double>(drawn) / std::max(wall, 1e-9), o.out);
-  if (gInterrupted || stoppedSimulating) return 130;
+  if (interrupted() || stoppedSimulating) return kExitInterrupted;
   return ok ? 0 : 3;
 }
 
