@@ -25,3 +25,12 @@ target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")
 add_dependencies(efgsim_tests efgsim)
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60)
+
+# The bad-scene corpus in a binary of its own: it watches allocations with its own operator new.
+add_executable(efgsim_bad_scenes_test bad_scenes_test.cpp)
+target_link_libraries(efgsim_bad_scenes_test PRIVATE efgsim_scene GTest::gtest_main efgsim_warnings)
+target_compile_definitions(efgsim_bad_scenes_test PRIVATE
+  EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  EFGSIM_BINARY="$<TARGET_FILE:efgsim>")
+add_dependencies(efgsim_bad_scenes_test efgsim)
+gtest_discover_tests(efgsim_bad_scenes_test DISCOVERY_TIMEOUT 60)
