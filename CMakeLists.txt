@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EFGSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EFGSIM_WERROR "Treat compiler warnings as errors" OFF)
+option(EFGSIM_FUZZ "Build the libFuzzer target of the scene loader (clang, fuzz/)" OFF)
 option(EFGSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(EFGSIM_BUILD_TOOLS "Build the efgsim command and study tools" ${PROJECT_IS_TOP_LEVEL})
 
@@ -32,7 +33,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
 
-if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS)
+if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS OR EFGSIM_FUZZ)
   find_package(tomlplusplus REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(tools/scene)
@@ -49,4 +50,8 @@ if(EFGSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(EFGSIM_BUILD_TESTS OR EFGSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,24 @@
+# Fuzzing the scene loader and the --set parser (docs/reliability.md).
+# efgsim_fuzz_replay runs the fuzz target over the seed corpus and the regression cases in
+# every build (a ctest); with EFGSIM_FUZZ (clang) efgsim_scene_fuzzer is the libFuzzer binary.
+add_executable(efgsim_fuzz_replay replay_main.cpp scene_fuzz_target.cpp)
+target_link_libraries(efgsim_fuzz_replay PRIVATE efgsim_scene efgsim_warnings)
+if(EFGSIM_BUILD_TESTS)
+  add_test(NAME SceneFuzz.ReplaySeedsAndRegressions
+           COMMAND efgsim_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/seeds
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions ${PROJECT_SOURCE_DIR}/tests/bad_scenes)
+endif()
+
+if(EFGSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EFGSIM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback from the loader (and toml++, compiled from its header in this build).
+  # Not from the engine: its comparison hooks made the physics tests of the same build about
+  # three times slower, and the model checks are reached through the loader anyway.
+  target_compile_options(efgsim_scene PRIVATE -fsanitize=fuzzer-no-link)
+  add_executable(efgsim_scene_fuzzer scene_fuzz_target.cpp)
+  target_compile_options(efgsim_scene_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_options(efgsim_scene_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(efgsim_scene_fuzzer PRIVATE efgsim_scene efgsim_warnings)
+endif()
