@@ -157,3 +157,30 @@ TEST(SceneLoader, SetErrorsNameTheSet) {
 TEST(SceneLoader, MissingFileIsAnError) {
   EXPECT_THROW(loadScene("/nonexistent/scene.toml"), SceneError);
 }
+
+// toml++ 3.3 has undefined behaviour when it asks whether a non-ASCII character outside a
+// string is whitespace (found by the fuzzer): such characters are refused first, located;
+// inside strings and comments they stay allowed.
+TEST(SceneLoader, NonAsciiOutsideStringsIsALocatedSyntaxError) {
+  SceneError e = errorOf(edit("EA = 1e4", "EA = \xc3\xa9" "4"));
+  EXPECT_EQ(e.location, "scene.toml:9:6") << e.what();
+  EXPECT_NE(e.message.find("non-ASCII"), std::string::npos) << e.what();
+  e = errorOf(edit("EI = 100", "EI = 100 # ok: \xc3\xa9\n\xc3\x89I2 = 1"));
+  EXPECT_EQ(e.location, "scene.toml:12:1") << e.what();
+  // A non-ASCII --set value is not TOML: taken as a bare word, then refused by the key's type.
+  e = errorOf(kGood, {"beam.b.EI=\xc3\xa9"});
+  EXPECT_EQ(e.location, "--set beam.b.EI=\xc3\xa9") << e.what();
+  EXPECT_NE(e.message.find("expected a number, got a string"), std::string::npos) << e.what();
+}
+
+TEST(SceneLoader, NonAsciiInStringsAndCommentsIsAllowed) {
+  const std::string text = edit("title = \"t\"",
+                                "# caf\xc3\xa9 \xe2\x80\x94 comment\n"
+                                "title = \"caf\xc3\xa9 \\\" \xc3\xa9\"\n"
+                                "description = '''\n\xc3\xa9t\xc3\xa9 '' \xc3\xa9'''''  # \xc3\xa9\n"
+                                "[view]\ncentre = [0, 0] # \xc3\xa9\nwidth = 1");
+  const Scene s = parseScene(text, "scene.toml");
+  EXPECT_EQ(s.title, "caf\xc3\xa9 \" \xc3\xa9");
+  EXPECT_TRUE(s.view.given);  // the text after the multi-line string was read as TOML
+  EXPECT_NO_THROW(parseScene("\xEF\xBB\xBF" + std::string(kGood), "bom.toml"));  // a UTF-8 BOM
+}

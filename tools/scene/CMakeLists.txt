@@ -3,6 +3,7 @@
 add_library(efgsim_scene STATIC
   scene_loader.cpp
   set_override.cpp
+  toml_guard.cpp
   toml_reader.cpp
 )
 target_link_libraries(efgsim_scene PUBLIC efgsim_engine tomlplusplus::tomlplusplus

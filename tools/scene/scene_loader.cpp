@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "tools/scene/set_override.hpp"
+#include "tools/scene/toml_guard.hpp"
 
 namespace efgsim {
 namespace {
@@ -317,6 +318,9 @@ Scene parseScene(const std::string& text, const std::string& file,
   if (text.size() > kMaxSceneBytes)
     throw SceneError(file, "", "scene file larger than " + std::to_string(kMaxSceneBytes >> 20) +
                                    " MiB");
+  if (const auto p = nonAsciiOutsideStrings(text))
+    throw SceneError(file + ":" + std::to_string(p->line) + ":" + std::to_string(p->column), "",
+                     "TOML syntax error: a non-ASCII character outside a string or comment");
   toml::table root;
   try {
     root = toml::parse(text, std::string_view(file));

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <vector>
 
+#include "tools/scene/toml_guard.hpp"
+
 namespace efgsim {
 namespace {
 
@@ -98,15 +100,24 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
   join(last);
   // Read VALUE as TOML; a bare word (fem, penalty) is taken as a string. Something that looks
   // like a number, array, table or quoted string but does not parse is an error, not a string.
-  try {
-    toml::table parsed = toml::parse("v = " + value, std::string_view(where));
-    cur->insert_or_assign(last, *parsed.get("v"));
-  } catch (const toml::parse_error& e) {
+  // (A non-ASCII character outside a string is not TOML, and toml++ must not see it:
+  // tools/scene/toml_guard.hpp.)
+  std::string notToml;
+  if (nonAsciiOutsideStrings(value)) {
+    notToml = "a non-ASCII character outside a string";
+  } else {
+    try {
+      toml::table parsed = toml::parse("v = " + value, std::string_view(where));
+      cur->insert_or_assign(last, *parsed.get("v"));
+    } catch (const toml::parse_error& e) {
+      notToml = std::string(e.description());
+    }
+  }
+  if (!notToml.empty()) {
     const bool bareWord = !value.empty() && value.find_first_of("[]{}\"'=,#") == std::string::npos &&
                           !(std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '-' ||
                             value[0] == '+' || value[0] == '.');
-    if (!bareWord)
-      throw SceneError(where, path, "the value is not valid TOML: " + std::string(e.description()));
+    if (!bareWord) throw SceneError(where, path, "the value is not valid TOML: " + notToml);
     cur->insert_or_assign(last, value);
   }
   ctx.overrides[norm] = where;
