@@ -27,6 +27,14 @@ endif()
 if(EFGSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  # The runtime options (and LeakSanitizer's suppressions for third-party libraries) are
+  # compiled into every program: tools/sanitizers/defaults.cpp.
+  # An object library: from an archive the linker would never take them, since the runtime
+  # already defines weak defaults.
+  add_library(efgsim_sanitizer_defaults OBJECT tools/sanitizers/defaults.cpp)
+  target_compile_definitions(efgsim_sanitizer_defaults PRIVATE
+    EFGSIM_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp")
+  link_libraries(efgsim_sanitizer_defaults)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -14,6 +14,8 @@ packages=(
   libpng-dev             # render: PNG frames
   fonts-dejavu-core      # render: the overlay's font
   ffmpeg                 # render: MP4 movies (the ffmpeg command line)
+  clang-14               # tests: the sanitizer and fuzzing build (tools/sanitize-and-fuzz.sh)
+  libclang-rt-14-dev     # tests: ASan, UBSan and libFuzzer runtimes for clang 14
 )
 if [[ $(id -u) -ne 0 ]]; then
   echo "install-deps: run as root (apt-get install)" >&2

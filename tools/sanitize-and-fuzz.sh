@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The second half of the README's test command (CI): the whole test suite again, built with
+# clang, AddressSanitizer and UBSan (-fno-sanitize-recover=all) and with asserts on (Eigen's
+# index checks), then about a minute of libFuzzer on the scene loader from the committed seed
+# corpus. Any sanitizer report, assert or fuzzer finding fails it. docs/reliability.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# Debug for the asserts, at -O2: Eigen at -O1 made the physics tests some 30 times slower than
+# Release, which the CI time cannot afford.
+cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g" -DEFGSIM_SANITIZE=ON -DEFGSIM_FUZZ=ON >/dev/null
+# What the tests run, not the studies and benchmarks.
+cmake --build build-asan -j2 --target efgsim efgsim_tests efgsim_bad_scenes_test \
+  efgsim_fuzz_replay efgsim_scene_fuzzer
+ctest --test-dir build-asan --output-on-failure -j2
+bash tools/fuzz.sh "${EFGSIM_FUZZ_SECONDS:-60}"

@@ -1,0 +1,18 @@
+// Sanitizer runtime options compiled into every program of the sanitizer build (efgsim, the
+// tests, the fuzzer), so that they hold however a program is started, also as a child of a
+// test. abort_on_error: a report ends the process with SIGABRT, which no expected exit status
+// (efgsim's 1 output error, 2 bad input) can be mistaken for; ASan's default exit status 1
+// could.
+extern "C" const char* __asan_default_options() {
+  return "abort_on_error=1:detect_leaks=1:strict_string_checks=1:"
+         "detect_stack_use_after_return=1:check_initialization_order=1";
+}
+
+extern "C" const char* __ubsan_default_options() {
+  return "print_stacktrace=1:halt_on_error=1:abort_on_error=1";
+}
+
+// Leaks inside third-party libraries only; each entry is explained in the file.
+extern "C" const char* __lsan_default_options() {
+  return "suppressions=" EFGSIM_LSAN_SUPPRESSIONS ":print_suppressions=0";
+}
