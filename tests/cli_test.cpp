@@ -166,22 +166,25 @@ TEST(Cli, DynamicBlowUpExitsThreeAndKeepsAValidHistory) {
   fs::remove_all(out);
 }
 
-// The same scene and binary give a bit-identical history.
+// The same scene and binary give a bit-identical history: the joint with RK4 and end stops,
+// and the adaptive Dormand-Prince pair, whose step sizes depend on every bit of the state.
 TEST(Cli, HistoryIsBitIdenticalRunToRun) {
-  std::string first;
-  for (int run = 0; run < 2; ++run) {
-    const fs::path out = tempDir("det" + std::to_string(run));
-    const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("translational_joint.toml") +
-                                      " --set solver.t_end=1.5 --out " + out.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    std::ifstream in(out / "history.csv", std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    ASSERT_GT(bytes.size(), 1000u);
-    if (run == 0)
-      first = bytes;
-    else
-      EXPECT_TRUE(bytes == first) << "history.csv differs between two runs";
-    fs::remove_all(out);
+  for (const std::string args : {"translational_joint.toml --set solver.t_end=1.5",
+                                 "flying_spaghetti.toml --set solver.t_end=3 --set solver.integrator=dopri5"}) {
+    std::string first;
+    for (int run = 0; run < 2; ++run) {
+      const fs::path out = tempDir("det" + std::to_string(run));
+      const CommandResult r = runEfgsim("run " + efgsim::test::scenepath(args) + " --out " + out.string());
+      ASSERT_EQ(r.status, 0) << r.output;
+      std::ifstream in(out / "history.csv", std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      ASSERT_GT(bytes.size(), 1000u);
+      if (run == 0)
+        first = bytes;
+      else
+        EXPECT_TRUE(bytes == first) << "history.csv differs between two runs of " << args;
+      fs::remove_all(out);
+    }
   }
 }
 
