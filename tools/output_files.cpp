@@ -5,6 +5,8 @@
 #include <cstring>
 #include <unistd.h>
 
+#include "tools/interrupt.hpp"
+
 namespace efgsim {
 namespace fs = std::filesystem;
 
@@ -14,6 +16,8 @@ void removeIfEmpty(const fs::path& dir) {
 }
 
 bool prepareOutputDir(const fs::path& dir) {
+  // A Ctrl-C here must not leave the probe file behind: it is honoured at the next check.
+  DeferInterrupts defer;
   std::error_code ec;
   const bool existed = fs::exists(dir, ec);
   fs::create_directories(dir, ec);
