@@ -14,8 +14,9 @@ if(EFGSIM_FUZZ)
     message(FATAL_ERROR "EFGSIM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   # Coverage feedback from the loader (and toml++, compiled from its header in this build).
-  # Not from the engine: its comparison hooks made the physics tests of the same build about
-  # three times slower, and the model checks are reached through the loader anyway.
+  # Not from the engine: it would put a comparison hook into every loop of the physics tests
+  # of the same build (measured together with -O1: the suite took 8 min 48 s, against about
+  # 3 min without both), and the model checks are reached through the loader anyway.
   target_compile_options(efgsim_scene PRIVATE -fsanitize=fuzzer-no-link)
   add_executable(efgsim_scene_fuzzer scene_fuzz_target.cpp)
   target_compile_options(efgsim_scene_fuzzer PRIVATE -fsanitize=fuzzer)
