@@ -169,8 +169,9 @@ struct SmallTmpfs {
 }  // namespace
 
 // A full disk: writes fail with ENOSPC, for the history and then perhaps for summary.json too.
-TEST(OutputFaults, FullDiskKeepsTheCompleteHistoryRows) {
-  const fs::path dir = freshDir("full");
+namespace {
+
+void fullDiskCase(const fs::path& dir) {
   SmallTmpfs disk(dir / "disk", "64k");
   if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
   const fs::path out = disk.dir / "out";
@@ -190,6 +191,14 @@ TEST(OutputFaults, FullDiskKeepsTheCompleteHistoryRows) {
   } else {
     EXPECT_TRUE(has(e.output, "summary.json")) << e.output;
   }
+}
+
+}  // namespace
+
+TEST(OutputFaults, FullDiskKeepsTheCompleteHistoryRows) {
+  const fs::path dir = freshDir("full");
+  fullDiskCase(dir);  // unmounts the tmpfs before the directory goes
+  fs::remove_all(dir);
 }
 
 // A file-size limit on frames: the first PNG (or the movie) cannot be completed. Nothing is
