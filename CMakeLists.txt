@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EFGSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EFGSIM_WERROR "Treat compiler warnings as errors" OFF)
+option(EFGSIM_FUZZ "Build the libFuzzer target of the scene loader (clang, fuzz/)" OFF)
 option(EFGSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(EFGSIM_BUILD_TOOLS "Build the efgsim command and study tools" ${PROJECT_IS_TOP_LEVEL})
 
@@ -26,13 +27,21 @@ endif()
 if(EFGSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  # The runtime options (and LeakSanitizer's suppressions for third-party libraries) are
+  # compiled into every program: tools/sanitizers/defaults.cpp.
+  # An object library: from an archive the linker would never take them, since the runtime
+  # already defines weak defaults.
+  add_library(efgsim_sanitizer_defaults OBJECT tools/sanitizers/defaults.cpp)
+  target_compile_definitions(efgsim_sanitizer_defaults PRIVATE
+    EFGSIM_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp")
+  link_libraries(efgsim_sanitizer_defaults)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
 
-if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS)
+if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS OR EFGSIM_FUZZ)
   find_package(tomlplusplus REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(tools/scene)
@@ -49,4 +58,8 @@ if(EFGSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(EFGSIM_BUILD_TESTS OR EFGSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,5 +1,5 @@
 # The inspect session (no GL, no terminal): also linked by the tests.
-add_library(efgsim_inspect STATIC output_files.cpp overlay_data.cpp inspect/checkpoint.cpp
+add_library(efgsim_inspect STATIC interrupt.cpp output_files.cpp overlay_data.cpp inspect/checkpoint.cpp
                                   inspect/session.cpp inspect/state_report.cpp)
 target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
                                      nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)

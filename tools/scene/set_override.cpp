@@ -5,6 +5,8 @@
 #include <charconv>
 #include <vector>
 
+#include "tools/scene/toml_guard.hpp"
+
 namespace efgsim {
 namespace {
 
@@ -99,10 +101,20 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
   join(last);
   // Read VALUE as TOML; a bare word (fem, penalty) is taken as a string. Something that looks
   // like a number, array, table or quoted string but does not parse is an error, not a string.
-  try {
-    toml::table parsed = toml::parse("v = " + value, std::string_view(where));
-    cur->insert_or_assign(last, *parsed.get("v"));
-  } catch (const toml::parse_error& e) {
+  // (A non-ASCII character outside a string is not TOML, and toml++ must not see it:
+  // tools/scene/toml_guard.hpp.)
+  std::string notToml;
+  if (nonAsciiOutsideStrings(value)) {
+    notToml = "a non-ASCII character outside a string";
+  } else {
+    try {
+      toml::table parsed = toml::parse("v = " + value, std::string_view(where));
+      cur->insert_or_assign(last, *parsed.get("v"));
+    } catch (const toml::parse_error& e) {
+      notToml = std::string(e.description());
+    }
+  }
+  if (!notToml.empty()) {
     const bool bareWord = !value.empty() && value.find_first_of("[]{}\"'=,#") == std::string::npos &&
                           !(std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '-' ||
                             value[0] == '+' || value[0] == '.');
@@ -111,7 +123,7 @@ void applyOverride(toml::table& root, const std::string& assignment, SourceConte
     const std::string num = value.size() > 1 && value.back() == 'h' ? value.substr(0, value.size() - 1) : "";
     const bool spacings = !num.empty() && (std::strtod(num.c_str(), &end), end == num.c_str() + num.size());
     if (!bareWord && !spacings)
-      throw SceneError(where, path, "the value is not valid TOML: " + std::string(e.description()));
+      throw SceneError(where, path, "the value is not valid TOML: " + notToml);
     cur->insert_or_assign(last, value);
   }
   ctx.overrides[norm] = where;
