@@ -18,6 +18,7 @@ add_library(efgsim_engine STATIC
   shape_table.cpp
   simulator.cpp
   snapshot.cpp
+  step_limit.cpp
   static_solver.cpp
   strain_energy.cpp
 )

@@ -464,7 +464,7 @@ double Dynamics::stopFrequency(const Eigen::VectorXd& q, DynamicsWorkspace& ws) 
   return omega;
 }
 
-double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations) const {
+double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations, bool engagedStops) const {
   DynamicsWorkspace ws = workspace();
   expand(q, ws.full, ws);
   if (exact_ && !model_->joints.empty()) fillWoodbury(ws);
@@ -476,7 +476,7 @@ double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations) const {
         for (auto [j, w] : c.coeffs) trip.emplace_back(i, j, c.penalty * v * w);
   Eigen::SparseMatrix<double> K(model_->fullSize, model_->fullSize);
   K.setFromTriplets(trip.begin(), trip.end());
-  // Power iteration on M^-1 J' K J (plus the stop springs that are engaged).
+  // Power iteration on M^-1 J' K J (plus the stop springs that are engaged, if asked).
   Eigen::VectorXd x(size()), y(size()), jx(model_->fullSize), kjx(model_->fullSize);
   for (int i = 0; i < size(); ++i) x[i] = 1.0 + 0.37 * std::sin(1.7 * i + 0.3);
   auto applyK = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
@@ -484,7 +484,7 @@ double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations) const {
     kjx = K * jx;
     out.setZero();
     applyJT(kjx, out, ws);
-    for (std::size_t k = 0; k < model_->joints.size(); ++k)
+    for (std::size_t k = 0; k < model_->joints.size() && engagedStops; ++k)
       if (stopSide(static_cast<int>(k), q) != 0)
         out[model_->joints[k].xi] += model_->joints[k].stopStiffness * in[model_->joints[k].xi];
   };

@@ -97,8 +97,11 @@ public:
   // Load discontinuities and kinks in time, sorted.
   const std::vector<double>& breakpoints() const { return breakpoints_; }
 
-  // Largest omega^2 of M^-1 J' K J at state q (power iteration), for the RK stability limit.
-  double maxEigenvalue(const Eigen::VectorXd& q, int iterations = 300) const;
+  // Largest omega^2 of M^-1 J' K J at state q (power iteration), for the RK stability limit
+  // (engine/step_limit.hpp). The springs of engaged end stops are added only if asked: the
+  // simulator integrates an engaged stop in sub-steps, never with the base step.
+  double maxEigenvalue(const Eigen::VectorXd& q, int iterations = 300,
+                       bool engagedStops = false) const;
 
   // The generalized mass matrix as implemented (dense; for tests and diagnostics).
   Eigen::MatrixXd generalizedMass(const Eigen::VectorXd& q) const;

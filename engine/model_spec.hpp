@@ -91,6 +91,8 @@ struct SolverSpec {
   int maxIterations = 30;   // Newton iterations per load step
   double tolerance = 1e-9;  // relative residual for Newton convergence
   double dt = 1e-3;         // dynamic: time step [time] (initial step if adaptive)
+  bool autoDt = false;      // dt = "auto": the Simulator replaces dt by a fraction of the
+                            // stability limit at t = 0 (engine/step_limit.hpp)
   double tEnd = 1.0;        // dynamic: end time [time]
   enum class Integrator { Rk4, DormandPrince54 } integrator = Integrator::Rk4;
   double rtol = 1e-6;       // adaptive: relative tolerance

@@ -19,12 +19,38 @@ Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
   for (const Beam& b : dyn_.model().beams)
     size = std::max({size, b.length, b.start.norm(), b.reference(b.length).norm()});
   blowUp_ = 1e3 * std::max(size, 1e-300);
-  last_ = prev_ = dyn_.initialState();
+  last_ = prev_ = start_ = dyn_.initialState();
   ws_ = dyn_.workspace();
-  contacts_.reserve(1024);
   open_.assign(dyn_.model().joints.size(), -1);
-  a_ = z_ = Eigen::VectorXd::Zero(dyn_.size());
-  d0_ = d1_ = f0_ = f1_ = Eigen::VectorXd::Zero(dyn_.model().fullSize);
+  for (const Joint& j : dyn_.model().joints) stops_ = stops_ || j.stop;
+  // Contact records and the impulse split's buffers only where a stop can act.
+  if (stops_) contacts_.reserve(1024);
+  if (stops_ && spec_.stopIntegration == SolverSpec::StopIntegration::Impulse) {
+    a_ = z_ = Eigen::VectorXd::Zero(dyn_.size());
+    d0_ = d1_ = f0_ = f1_ = Eigen::VectorXd::Zero(dyn_.model().fullSize);
+  }
+  if (spec_.autoDt) {
+    const double dt = initialLimit().autoStep();
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw ModelError("solver.dt", "dt = \"auto\": the model has no finite stability limit to "
+                                    "take the step from; give solver.dt");
+    if (spec_.tEnd / dt > 1e10) {
+      std::ostringstream m;
+      m << "dt = \"auto\" is " << dt << " (highest frequency " << initialLimit().omegaMax
+        << " rad/time): more than 1e10 steps to t_end";
+      throw ModelError("solver.dt", m.str());
+    }
+    spec_.dt = dt;
+    h_ = dt;
+  }
+}
+
+const StepLimit& Simulator::initialLimit() const {
+  if (!haveLimit0_) {
+    limit0_ = stepLimit(dyn_, start_.q, spec_);
+    haveLimit0_ = true;
+  }
+  return limit0_;
 }
 
 // The stop spring alone on xi: xi'' = -omega^2 (xi - lo) below lo, -omega^2 (xi - hi) above
@@ -164,7 +190,7 @@ void Simulator::trackContacts(const State& before, const State& after) {
 
 void Simulator::rk4To(State& s, double target, int pieces) {
   const double t0 = s.t, h = (target - t0) / pieces;
-  const bool track = !dyn_.model().joints.empty();
+  const bool track = stops_;
   for (int p = 1; p <= pieces; ++p) {
     const double end = p == pieces ? target : t0 + p * h;
     double bp = nextBreakpoint(s.t);
@@ -194,12 +220,12 @@ bool Simulator::finite(const State& s) const {
          (s.q.size() == 0 || s.q.cwiseAbs().maxCoeff() < blowUp_);
 }
 
-double Simulator::stableStep(const State& s) const {
-  const double lambda = dyn_.maxEigenvalue(s.q);
-  return lambda > 0.0 ? 2.785 / std::sqrt(lambda) : INFINITY;
-}
+double Simulator::stableStep(const State& s) const { return stepLimit(dyn_, s.q, spec_).limit(); }
 
-bool Simulator::fail(State& s, const std::string& why) {
+// A blown-up state gives no useful tangent, so the suggestion comes from where the run
+// started: the automatic step there, or half the step that failed if that was no larger (an
+// automatic step fails where omega_max rose along the run more than kAutoStepSafety allows).
+bool Simulator::fail(State& s, const std::string& why, bool stepHint) {
   s.t = last_.t;
   s.q = last_.q;
   s.qdot = last_.qdot;
@@ -207,17 +233,33 @@ bool Simulator::fail(State& s, const std::string& why) {
   s.step = last_.step;
   failure_.t = s.t;
   failure_.step = s.step;
-  failure_.suggestedDt = 0.5 * stableStep(s);
+  failure_.suggestedDt = NAN;
   std::ostringstream m;
   m << why << " after step " << s.step << " at t = " << s.t;
-  if (std::isfinite(failure_.suggestedDt))
-    m << "; the RK4 stability limit there is about dt = " << 2.0 * failure_.suggestedDt
-      << ", try solver.dt = " << failure_.suggestedDt;
+  if (stepHint) {
+    const StepLimit& l = initialLimit();
+    failure_.suggestedDt = spec_.dt > l.autoStep() ? l.autoStep() : 0.5 * spec_.dt;
+    if (std::isfinite(l.limit()))
+      m << "; the " << (l.verlet ? "impulse split's" : "RK4") << " stability limit at t = "
+        << start_.t << " is dt = " << l.limit() << " (highest frequency " << l.omegaMax
+        << " rad/time), the step was " << spec_.dt << (spec_.autoDt ? " (auto)" : "");
+    if (std::isfinite(failure_.suggestedDt))
+      m << "; try solver.dt = " << failure_.suggestedDt;
+  }
   failure_.message = m.str();
   return false;
 }
 
 bool Simulator::advance(State& s) {
+  if (!started_) {
+    // A limit computed before the start at another configuration is recomputed on demand;
+    // the automatic step keeps the one it was taken from.
+    if (haveLimit0_ && !spec_.autoDt && s.q != start_.q) haveLimit0_ = false;
+    start_.t = s.t;
+    start_.q = s.q;
+    start_.qdot = s.qdot;
+    started_ = true;
+  }
   last_.t = s.t;
   last_.q = s.q;
   last_.qdot = s.qdot;
@@ -250,13 +292,13 @@ bool Simulator::advance(State& s) {
         rk4To(s, target, pieces());
       }
     };
-    if (stopsNear(s, target - s.t)) {
+    if (stops_ && stopsNear(s, target - s.t)) {
       integrateEngaged();
     } else {
       const std::size_t contactsBefore = contacts_.size();
       rk4To(s, target, 1);
       bool engaged = false;
-      for (std::size_t k = 0; k < joints.size(); ++k)
+      for (std::size_t k = 0; k < joints.size() && stops_; ++k)
         engaged = engaged || (joints[k].stop && dyn_.stopSide(static_cast<int>(k), s.q) != 0);
       if (engaged) {
         s.t = last_.t;
@@ -283,7 +325,7 @@ bool Simulator::advance(State& s) {
       if (err <= 1.0 && finite(s)) {
         if (std::abs(s.t - tEnd_) <= 1e-12 * std::max(1.0, tEnd_)) s.t = tEnd_;
         h_ = h * factor;
-        if (!dyn_.model().joints.empty()) trackContacts(prev_, s);
+        if (stops_) trackContacts(prev_, s);
         break;
       }
       rk_.restore(s);

@@ -7,13 +7,15 @@
 
 #include "engine/dynamics.hpp"
 #include "engine/runge_kutta.hpp"
+#include "engine/step_limit.hpp"
 
 namespace efgsim {
 
 struct StepFailure {
   double t = 0.0;            // time of the last good state
   long step = 0;             // steps completed before the failure
-  double suggestedDt = 0.0;  // from the RK4 stability limit at the last good state
+  double suggestedDt = 0.0;  // from the stability limit at t = 0; NaN if the failure is not
+                             // one of the step (a slider that left its rail)
   std::string message;
 };
 
@@ -28,6 +30,8 @@ struct Contact {
 
 class Simulator {
 public:
+  // With solver.autoDt the base step is kAutoStepSafety times the stability limit at the
+  // dynamics' initial state (engine/step_limit.hpp); ModelError("solver.dt") if it has none.
   Simulator(const Dynamics& dynamics, const SolverSpec& solver);
 
   // One step: constant-step methods advance to t = (n + 1) dt (split at load breakpoints
@@ -40,9 +44,14 @@ public:
   long rhsEvaluations() const { return rk_.rhsEvaluations(); }
   long rejectedSteps() const { return rejected_; }
   const ButcherTable& table() const { return rk_.table(); }
+  // The base step in use [time] (the initial step of the adaptive pair).
+  double dt() const { return spec_.dt; }
 
-  // Largest stable RK4 step at state s: 2.785 / omega_max (the real-axis limit, the smaller).
+  // Largest stable base step at state s (StepLimit::limit: 2 sqrt 2 / omega_max for RK4).
   double stableStep(const State& s) const;
+  // The stability limit where the run starts: at the first state advanced, or before that at
+  // the dynamics' initial state. Computed once, on first use (a power iteration).
+  const StepLimit& initialLimit() const;
 
   const std::vector<Contact>& contacts() const { return contacts_; }
   long substeps() const { return substeps_; }
@@ -59,7 +68,10 @@ private:
   bool stopFlow(int joint, double t0, double h, double omega, double& xi, double& u, bool record);
   bool stopsNear(const State& s, double h) const;
   void trackContacts(const State& before, const State& after);
-  bool fail(State& s, const std::string& why);
+  // Restores the last good state and records the failure; `stepHint`: the step size is the
+  // likely cause, so the message names the stability limit and suggests a step.
+  bool fail(State& s, const std::string& why, bool stepHint = true);
+
   double nextBreakpoint(double t) const;
 
   const Dynamics& dyn_;
@@ -68,6 +80,11 @@ private:
   double tEnd_;
   double h_;              // adaptive: current step proposal
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
+  bool stops_ = false;    // some joint has an end stop: only then is any stop evaluated
+  bool started_ = false;
+  State start_;           // the first state advanced (preallocated)
+  mutable StepLimit limit0_;
+  mutable bool haveLimit0_ = false;
   long rejected_ = 0;
   long substeps_ = 0;
   State last_;            // last good state (preallocated)

@@ -13,6 +13,7 @@ add_executable(efgsim_tests
   snapshot_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
+  step_limit_test.cpp
   test_support.cpp
   translational_joint_test.cpp
 )

@@ -105,11 +105,21 @@ struct Loader {
     s.maxIterations = static_cast<int>(r.integer("max_iterations", 1, 10000, 30));
     s.tolerance = r.number("tolerance", 1e-9);
     if (!(s.tolerance > 0.0 && s.tolerance <= 1e-2)) r.fail("tolerance", "must be in (0, 1e-2]");
-    s.dt = r.number("dt", 1e-3);
-    if (!(s.dt > 0.0)) r.fail("dt", "time step must be positive");
+    // dt: a positive step, or "auto" (a fraction of the stability limit at t = 0, taken when
+    // the run starts; docs/stability.md).
+    const toml::node* dt = r.get("dt");
+    if (dt && dt->is_string()) {
+      if (dt->as_string()->get() != "auto")
+        r.fail("dt", "expected a positive time step or \"auto\", got \"" +
+                         dt->as_string()->get() + "\"");
+      s.autoDt = true;
+    } else {
+      s.dt = r.number("dt", 1e-3);
+      if (!(s.dt > 0.0)) r.fail("dt", "time step must be positive (or \"auto\")");
+    }
     s.tEnd = r.number("t_end", 1.0);
     if (!(s.tEnd > 0.0)) r.fail("t_end", "end time must be positive");
-    if (s.tEnd / s.dt > 1e10) r.fail("dt", "more than 1e10 steps to t_end");
+    if (!s.autoDt && s.tEnd / s.dt > 1e10) r.fail("dt", "more than 1e10 steps to t_end");
     s.integrator = r.choice("integrator", {"rk4", "dopri5"}, "rk4") == "rk4"
                        ? SolverSpec::Integrator::Rk4
                        : SolverSpec::Integrator::DormandPrince54;
