@@ -404,7 +404,10 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   applyJT(ws.y, ws.rhs, ws);
   if (withStops)
     for (std::size_t k = 0; k < m.joints.size(); ++k)
-      ws.rhs[m.joints[k].xi] += stopForce(static_cast<int>(k), q);
+      if (const double f = stopForce(static_cast<int>(k), q); f != 0.0) {
+        ws.rhs[m.joints[k].xi] += f;
+        ws.stopEngaged = true;
+      }
   qdd = ws.rhs;
   if (exact_ && !m.joints.empty()) fillWoodbury(ws);
   solveMass(qdd, ws, !exact_);

@@ -42,6 +42,7 @@ struct DynamicsWorkspace {
   Eigen::MatrixXd capacitance;  // S^-1 + U' Z
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::VectorXd small, small2;
+  bool stopEngaged = false;  // set by acceleration() when an end stop acted; callers reset it
 };
 
 class Dynamics {
@@ -55,7 +56,8 @@ public:
   DynamicsWorkspace workspace() const;
 
   // qdd from (t, q, qdot); returns the external power f_ext(t) . ddot. `side` resolves load
-  // jumps at exactly t (see LoadHistory::factor). Allocates nothing.
+  // jumps at exactly t (see LoadHistory::factor). Sets ws.stopEngaged if an end stop acts at
+  // q. Allocates nothing.
   double acceleration(double t, int side, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                       Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true) const;
 

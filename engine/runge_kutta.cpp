@@ -58,6 +58,7 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
   v0_ = s.qdot;
   t0_ = s.t;
   w0_ = s.work;
+  ws_.stopEngaged = false;
   for (int i = 0; i < S; ++i) {
     // Stage values q_i = q + h sum_j a_ij kq_j, v_i = v + h sum_j a_ij kv_j.
     qi_ = q0_;

@@ -34,6 +34,9 @@ public:
   // Undo the last step (the adaptive controller rejects steps).
   void restore(State& s) const;
 
+  // Whether an end stop acted at any stage of the last step (an end state clear of the stops
+  // does not show a stage that went into one).
+  bool stopTouched() const { return ws_.stopEngaged; }
   long rhsEvaluations() const { return rhsEvals_; }
   void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
   const ButcherTable& table() const { return table_; }

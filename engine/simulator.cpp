@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace efgsim {
@@ -171,8 +172,11 @@ void Simulator::trackContacts(const State& before, const State& after) {
     const int sideBefore = dyn_.stopSide(j, before.q), sideAfter = dyn_.stopSide(j, after.q);
     // Where the clearance crossed zero inside the step, by linear interpolation.
     const double c0 = dyn_.stopClearance(j, before.q), c1 = dyn_.stopClearance(j, after.q);
+    // Engaged already before the step (a slider that starts inside the gap): from then.
     const double crossing =
-        c0 != c1 ? before.t + (after.t - before.t) * c0 / (c0 - c1) : after.t;
+        sideBefore != 0 && sideAfter == sideBefore ? before.t
+        : c0 != c1 ? before.t + (after.t - before.t) * c0 / (c0 - c1)
+                   : after.t;
     if (sideBefore != sideAfter && open_[k] >= 0) {
       contacts_[open_[k]].tEnd = crossing;
       open_[k] = -1;
@@ -191,18 +195,21 @@ void Simulator::trackContacts(const State& before, const State& after) {
 void Simulator::rk4To(State& s, double target, int pieces) {
   const double t0 = s.t, h = (target - t0) / pieces;
   const bool track = stops_;
+  touched_ = false;
   for (int p = 1; p <= pieces; ++p) {
     const double end = p == pieces ? target : t0 + p * h;
     double bp = nextBreakpoint(s.t);
     while (bp < end) {
       if (track) prev_.q = s.q, prev_.t = s.t;
       rk_.step(s, bp - s.t);
+      touched_ = touched_ || rk_.stopTouched();
       s.t = bp;
       if (track) trackContacts(prev_, s);
       bp = nextBreakpoint(s.t);
     }
     if (track) prev_.q = s.q, prev_.t = s.t;
     rk_.step(s, end - s.t);
+    touched_ = touched_ || rk_.stopTouched();
     s.t = end;
     if (track) trackContacts(prev_, s);
     if (pieces > 1) ++substeps_;
@@ -248,6 +255,17 @@ bool Simulator::fail(State& s, const std::string& why, bool stepHint) {
   }
   failure_.message = m.str();
   return false;
+}
+
+int Simulator::offRail(const State& s) const {
+  const auto& joints = dyn_.model().joints;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (joints[k].stop) continue;  // the stop's spring holds it; the rail is continued linearly
+    const double L = dyn_.model().beams[joints[k].rail].length;
+    const double x = joints[k].railX0 + s.q[joints[k].xi];
+    if (x < -1e-9 * L || x > L * (1.0 + 1e-9)) return static_cast<int>(k);
+  }
+  return -1;
 }
 
 bool Simulator::advance(State& s) {
@@ -297,7 +315,9 @@ bool Simulator::advance(State& s) {
     } else {
       const std::size_t contactsBefore = contacts_.size();
       rk4To(s, target, 1);
-      bool engaged = false;
+      // Redone with sub-steps if it ends engaged, or if a stage went into a stop (the stiff
+      // spring then acted at the base step, whatever the end state shows).
+      bool engaged = stops_ && touched_;
       for (std::size_t k = 0; k < joints.size() && stops_; ++k)
         engaged = engaged || (joints[k].stop && dyn_.stopSide(static_cast<int>(k), s.q) != 0);
       if (engaged) {
@@ -337,6 +357,20 @@ bool Simulator::advance(State& s) {
   ++s.step;
   if (!finite(s))
     return fail(s, s.q.allFinite() && s.qdot.allFinite() ? "the state blew up" : "NaN in the state");
+  // The joint (Eq. 26) holds on the rail only: without an end stop, a slider that passes a
+  // rail's end has left the model (beyond the ends the rail's shape is only continued).
+  if (const int k = offRail(s); k >= 0) {
+    const Joint& j = dyn_.model().joints[k];
+    const Beam& N = dyn_.model().beams[j.rail];
+    const double x = j.railX0 + s.q[j.xi];
+    std::ostringstream m;
+    const double past = x < 0.0 ? -x : x - N.length;
+    m << "joint '" << j.name << "': the slider left its rail '" << N.name << "', " << past
+      << " past its " << (x < 0.0 ? "start" : "end") << " (s = " << std::setprecision(12) << x
+      << " of [0, " << N.length << "]); the joint has no end stop ([joint.end_stop])"
+      << std::setprecision(6);
+    return fail(s, m.str(), false);
+  }
   return true;
 }
 

@@ -71,7 +71,8 @@ private:
   // Restores the last good state and records the failure; `stepHint`: the step size is the
   // likely cause, so the message names the stability limit and suggests a step.
   bool fail(State& s, const std::string& why, bool stepHint = true);
-
+  // Index of a joint without an end stop whose slider has left its rail, or -1.
+  int offRail(const State& s) const;
   double nextBreakpoint(double t) const;
 
   const Dynamics& dyn_;
@@ -81,6 +82,7 @@ private:
   double h_;              // adaptive: current step proposal
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
   bool stops_ = false;    // some joint has an end stop: only then is any stop evaluated
+  bool touched_ = false;  // a stage of the latest rk4To went into a stop
   bool started_ = false;
   State start_;           // the first state advanced (preallocated)
   mutable StepLimit limit0_;

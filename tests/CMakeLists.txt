@@ -4,6 +4,7 @@ add_executable(efgsim_tests
   cli_test.cpp
   dynamics_test.cpp
   flying_spaghetti_test.cpp
+  joint_extremes_test.cpp
   fem_shape_test.cpp
   mls_shape_test.cpp
   modified_shape_test.cpp
