@@ -277,3 +277,63 @@ TEST(Cli, CompareExitCodes) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+namespace {
+
+nlohmann::json readSummary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string dtSet(double dt) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " --set solver.dt=%.17g", dt);
+  return buf;
+}
+
+}  // namespace
+
+// solver.dt = "auto": summary.json records the step used (0.7 of the limit at t = 0, which it
+// records too) and that it was automatic; a fixed step 1 % above that limit is warned about on
+// stderr before the run, naming the estimate, and the run then stops with the blow-up error
+// (exit 3, the history free of NaN); 1 % below it runs the whole scene without a warning.
+TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
+  const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml");
+  const fs::path out = tempDir("auto");
+  CommandResult r = runEfgsim("run " + scene + " --set solver.dt=auto --set solver.t_end=0.1 --out " +
+                              out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("solver.dt = \"auto\": dt = "), std::string::npos) << r.output;
+  const auto j = readSummary(out);
+  const double limit = j["stable_dt_at_start"].get<double>(), dt = j["dt"].get<double>();
+  EXPECT_TRUE(j["dt_auto"].get<bool>());
+  EXPECT_DOUBLE_EQ(dt, 0.7 * limit);
+  EXPECT_NEAR(limit * j["omega_max_at_start"].get<double>(), 2.0 * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(j["steps"].get<long>(), static_cast<long>(std::ceil(0.1 / dt)));
+
+  r = runEfgsim("run " + scene + dtSet(1.01 * limit) + " --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  char named[64];
+  std::snprintf(named, sizeof named, "stability limit dt = %.6g estimated at t = 0", limit);
+  const auto warning = r.output.find("warning: solver.dt = ");
+  ASSERT_NE(warning, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+  EXPECT_LT(warning, r.output.find("the run failed: the state blew up")) << r.output;
+  std::vector<std::string> header;
+  for (const auto& row : readCsv(out / "history.csv", header))
+    for (double v : row) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_EQ(readSummary(out)["status"], "failed");
+
+  r = runEfgsim("run " + scene + dtSet(0.99 * limit) + " --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  EXPECT_FALSE(readSummary(out)["dt_auto"].get<bool>());
+  fs::remove_all(out);
+
+  // render says the same before it simulates
+  const fs::path frames = tempDir("autor");
+  r = runEfgsim("render " + scene + dtSet(1.01 * limit) + " --at 0 --size 160x90 -o " + frames.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+  fs::remove_all(frames);
+}

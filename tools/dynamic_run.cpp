@@ -12,8 +12,10 @@
 #include "tools/output_files.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/static_report.hpp"
+#include "tools/step_report.hpp"
 
 #include <algorithm>
+#include <memory>
 
 namespace efgsim {
 namespace {
@@ -58,15 +60,19 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   } catch (const ModelError& e) {
     throw locate(scene, e);
   }
-  const SolverSpec& spec = model.solver;
-  Simulator sim(dyn, spec);
+  std::unique_ptr<Simulator> simulator;
+  try {
+    simulator = std::make_unique<Simulator>(dyn, model.solver);
+  } catch (const ModelError& e) {
+    throw locate(scene, e);
+  }
+  Simulator& sim = *simulator;
+  // The spec with the step in use (solver.dt = "auto" resolved).
+  SolverSpec spec = model.solver;
+  spec.dt = sim.dt();
   State s = dyn.initialState();
-  const double stableDt = sim.stableStep(s);
-  if (spec.integrator == SolverSpec::Integrator::Rk4 && spec.dt > stableDt)
-    fmt::print(stderr,
-               "efgsim: warning: solver.dt = {:g} exceeds the RK4 stability limit {:.3g} of the "
-               "initial state (highest frequency {:.4g} rad/time)\n",
-               spec.dt, stableDt, 2.785 / stableDt);
+  reportStep(sim, model.solver);
+  const StepLimit limit = sim.initialLimit();
 
   prepareOutputDir(out);
   HistoryWriter history(out, model);
@@ -127,7 +133,8 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   j["kind"] = "dynamic";
   j["status"] = ok ? "completed" : "failed";
   j["integrator"] = sim.table().name;
-  j["dt"] = spec.dt;
+  j["dt"] = spec.dt;  // the step used, also when solver.dt = "auto"
+  j["dt_auto"] = model.solver.autoDt;
   if (spec.integrator != SolverSpec::Integrator::Rk4) {
     j["rtol"] = spec.rtol;
     j["atol"] = spec.atol;
@@ -139,7 +146,10 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   j["t_end"] = s.t;
   j["wall_s"] = wall;
   j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
-  j["stable_dt_rk4_at_start"] = stableDt;
+  // The base step's stability limit at t = 0 (engine/step_limit.hpp) and its frequency.
+  auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["stable_dt_at_start"] = finiteOrNull(limit.limit());
+  j["omega_max_at_start"] = finiteOrNull(limit.omegaMax);
   j["history_rows"] = history.rows();
   j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.strain}, {"E_stop", last.stop},
                 {"W_ext", last.work},     {"E_total", last.total()}};

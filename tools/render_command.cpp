@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <memory>
 
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
@@ -17,6 +18,7 @@
 #include "render/scene_drawer.hpp"
 #include "tools/output_files.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/step_report.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -77,7 +79,14 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   } catch (const ModelError& e) {
     throw locate(scene, e);
   }
-  Simulator sim(dyn, model.solver);
+  std::unique_ptr<Simulator> simulator;
+  try {
+    simulator = std::make_unique<Simulator>(dyn, model.solver);
+  } catch (const ModelError& e) {
+    throw locate(scene, e);
+  }
+  Simulator& sim = *simulator;
+  reportStep(sim, model.solver);
   State s = dyn.initialState();
   // Simulate first, keeping a snapshot at every frame time (the first step at or after it),
   // so that the view can frame the whole motion and stay fixed.
@@ -113,7 +122,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   ProgressBar bar("efgsim render");
   auto due = [&] {
     return static_cast<long>(frames.size()) < nFrames &&
-           s.t >= times[frames.size()] - 1e-9 * model.solver.dt;
+           s.t >= times[frames.size()] - 1e-9 * sim.dt();
   };
   while (due()) capture();
   bool ok = true;
