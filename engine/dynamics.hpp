@@ -108,6 +108,8 @@ public:
   // The generalized mass matrix as implemented (dense; for tests and diagnostics).
   Eigen::MatrixXd generalizedMass(const Eigen::VectorXd& q) const;
   const Eigen::SparseMatrix<double>& fullMass() const { return fullMass_; }
+  // Half-bandwidth of the factored constant part of the mass matrix (the solve costs O(n b)).
+  int massHalfBandwidth() const { return massFactor_.halfBandwidth(); }
   bool exactJointMass() const { return exact_; }
 
 private:

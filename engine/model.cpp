@@ -147,6 +147,11 @@ Model Model::build(const ModelSpec& spec) {
       }
     }
   }
+  // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
+  // for the equations of motion); the static solver has no use for it.
+  if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)
+    throw ModelError(spec.joints.front().key, "a joint needs solver.kind = \"dynamic\": scenes "
+                                              "with joints are solved as motion");
   for (const JointSpec& js : spec.joints) buildJoint(m, js);
   for (int& f : m.freeIndex)
     if (f >= 0) f = m.freeSize++;
@@ -168,6 +173,21 @@ int Model::lagrangeCount() const {
   int n = 0;
   for (const auto& c : constraints) n += c.method == BoundaryMethod::Lagrange;
   return n;
+}
+
+Model::BeamDofs Model::dofs(int beam) const {
+  BeamDofs d;
+  const Beam& b = beams[beam];
+  for (int i = b.offset; i < b.offset + b.params(); ++i) {
+    d.free += freeIndex[i] >= 0;
+    d.fixed += freeIndex[i] == -1;
+    d.dependent += freeIndex[i] == -2;
+  }
+  return d;
+}
+
+bool Model::anyStop() const {
+  return std::any_of(joints.begin(), joints.end(), [](const Joint& j) { return j.stop; });
 }
 
 int Model::beamIndex(const std::string& name) const {

@@ -55,6 +55,15 @@ public:
 
   int lagrangeCount() const;
   int beamIndex(const std::string& name) const;  // -1 if absent
+
+  // A beam's parameters by what became of them: unknowns, fixed by supports, dependent (a
+  // slider point, given by its joint's xi and the rail).
+  struct BeamDofs {
+    int free = 0, fixed = 0, dependent = 0;
+  };
+  BeamDofs dofs(int beam) const;
+  // Only then are end stops evaluated anywhere (forces, frequencies, sub-steps, contacts).
+  bool anyStop() const;
 };
 
 }  // namespace efgsim

@@ -23,7 +23,7 @@ Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
   last_ = prev_ = start_ = dyn_.initialState();
   ws_ = dyn_.workspace();
   open_.assign(dyn_.model().joints.size(), -1);
-  for (const Joint& j : dyn_.model().joints) stops_ = stops_ || j.stop;
+  stops_ = dyn_.model().anyStop();
   // Contact records and the impulse split's buffers only where a stop can act.
   if (stops_) contacts_.reserve(1024);
   if (stops_ && spec_.stopIntegration == SolverSpec::StopIntegration::Impulse) {

@@ -9,9 +9,7 @@ StepLimit stepLimit(const Dynamics& dyn, const Eigen::VectorXd& q, const SolverS
   const double lambda = dyn.maxEigenvalue(q);  // end stops excluded (see the header)
   // A state far from equilibrium (a blown-up run) can give no finite estimate: NaN then.
   l.omegaMax = std::isfinite(lambda) ? std::sqrt(std::max(lambda, 0.0)) : NAN;
-  bool stops = false;
-  for (const Joint& j : dyn.model().joints) stops = stops || j.stop;
-  if (stops && solver.stopIntegration == SolverSpec::StopIntegration::Impulse) {
+  if (dyn.model().anyStop() && solver.stopIntegration == SolverSpec::StopIntegration::Impulse) {
     l.bound = kVerletBound;
     l.verlet = true;
   }

@@ -7,6 +7,7 @@ add_executable(efgsim_tests
   joint_extremes_test.cpp
   fem_shape_test.cpp
   mls_shape_test.cpp
+  model_contents_test.cpp
   modified_shape_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp

@@ -85,7 +85,59 @@ TEST(Cli, CheckPrintsTheModel) {
   const CommandResult r = runEfgsim("check " + efgsim::test::scenepath("cantilever.toml"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("30 free parameters"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("3 parameters fixed by supports"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("30 of its 33 parameters (u, v, psi per node), 3 fixed by supports"),
+            std::string::npos) << r.output;
+}
+
+// check prints the model each scene builds: its unknowns by beam and joint, what a run
+// evaluates and what it leaves out (a static scene has no mass matrix, a scene without joints
+// no sliding coordinates, no end stop is evaluated where no joint has one), and for dynamics
+// the step against its limit. It builds what run would, so it refuses what run would.
+TEST(Cli, CheckReportsWhatEachSceneModels) {
+  auto check = [](const std::string& scene, const std::string& sets = "") {
+    return runEfgsim("check " + efgsim::test::scenepath(scene) + sets);
+  };
+  auto has = [](const CommandResult& r, const std::string& text) {
+    return r.output.find(text) != std::string::npos;
+  };
+  CommandResult r = check("cantilever.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "not built: mass matrix (static), sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_FALSE(has(r, "stability:")) << r.output;
+
+  r = check("flying_spaghetti.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 33 of its 33 parameters")) << r.output;
+  EXPECT_TRUE(has(r, "consistent mass matrix 33 x 33, banded LDL^T")) << r.output;
+  EXPECT_TRUE(has(r, "not built: sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_TRUE(has(r, "RK4 limit dt = 0.00694475; dt = 0.001 is 0.144 of it")) << r.output;
+
+  r = check("translational_joint.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 11 of its 15 parameters (u, v, psi per node), 2 fixed by supports, "
+                     "2 dependent (the slider point of joint 'B')")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 26 of its 27 parameters (u, v, psi per node), 1 fixed by supports\n")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 1 sliding coordinate xi")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 38 = 37 free parameters + 1 sliding coordinate\n")) << r.output;
+  EXPECT_TRUE(has(r, "M(q) by a rank-5 Woodbury update")) << r.output;
+  EXPECT_TRUE(has(r, "its end stop's force")) << r.output;
+  EXPECT_FALSE(has(r, "not built")) << r.output;
+
+  r = check("translational_joint.toml", " --set joint.B.end_stop.enabled=false");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "not built: end stops (no joint has one)")) << r.output;
+  EXPECT_FALSE(has(r, "its end stop's force")) << r.output;
+
+  r = check("translational_joint.toml", " --set solver.dt=auto");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "solver: dynamic, RK4, dt = 0.00504148 (auto)")) << r.output;
+
+  r = check("translational_joint.toml", " --set solver.kind=static");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r, "joint.B: a joint needs solver.kind = \"dynamic\"")) << r.output;
+  r = check("flying_spaghetti.toml", " --set beam.spaghetti.rhoI=0");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r, "beam.spaghetti.rhoI: a dynamic scene needs rhoI > 0")) << r.output;
 }
 
 TEST(Cli, HelpIsCompleteForEachSubcommand) {

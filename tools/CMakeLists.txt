@@ -1,6 +1,7 @@
 add_executable(efgsim efgsim.cpp dynamic_run.cpp history_writer.cpp output_files.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
-                      static_report.cpp step_report.cpp)
+                      static_report.cpp step_report.cpp
+                      model_report.cpp)
 target_link_libraries(efgsim PRIVATE efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <memory>
 
 #include "render/offscreen_gl.hpp"
 #include "tools/compare_command.hpp"
 #include "tools/dynamic_run.hpp"
+#include "tools/model_report.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
@@ -22,71 +24,6 @@ using namespace efgsim;
 namespace fs = std::filesystem;
 
 constexpr int kExitOutput = 1, kExitInput = 2, kExitSolver = 3;
-
-const char* methodName(ShapeMethod m, BoundaryMethod b) {
-  if (m == ShapeMethod::Fem) return "FEM, 2-node linear elements";
-  switch (b) {
-    case BoundaryMethod::Modified: return "EFG, modified shape function N* (physical end values)";
-    case BoundaryMethod::Penalty: return "EFG, plain MLS shape functions, penalty method";
-    case BoundaryMethod::Lagrange: return "EFG, plain MLS shape functions, Lagrange multipliers";
-  }
-  return "";
-}
-
-void printModel(const Scene& scene, const Model& model) {
-  fmt::print("scene {}{}\n", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")");
-  const auto& s = model.solver;
-  if (s.kind == SolverKind::Static)
-    fmt::print("solver: static, {}\n",
-               s.linear ? "linear (linearised Timoshenko beam)"
-                        : fmt::format("geometrically nonlinear, Newton, {} load steps",
-                                      s.loadSteps));
-  else
-    fmt::print("solver: dynamic, {}, dt = {}, t_end = {}\n",
-               s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)", s.dt,
-               s.tEnd);
-  for (std::size_t i = 0; i < model.beams.size(); ++i) {
-    const Beam& b = model.beams[i];
-    const auto& d = scene.spec.beams[i].disc;
-    fmt::print("beam '{}': L = {:g}, phi0 = {:g} rad, EA = {:g}, GA = {:g}, EI = {:g}\n", b.name,
-               b.length, b.phi0, b.section.EA, b.section.GA, b.section.EI);
-    fmt::print("  {}\n", methodName(d.method, b.boundary));
-    fmt::print("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear\n",
-               b.nodes(), b.bending->points(), d.gauss, b.membrane->points());
-    if (d.method == ShapeMethod::Efg)
-      fmt::print("  support radius r = {:g} (r/L = {:g}), at most {} nodes per point\n", d.support,
-                 d.support / b.length, b.shape->maxSupport());
-    if (b.boundary == BoundaryMethod::Penalty) fmt::print("  penalty factor {:g}\n", b.penalty);
-    fmt::print("  {} parameters (u, v, psi per node)\n", b.params());
-  }
-  int fixed = 0, dependent = 0;
-  for (int f : model.freeIndex) {
-    fixed += f == -1;
-    dependent += f == -2;
-  }
-  const int xis = static_cast<int>(model.joints.size());
-  fmt::print("unknowns: {} ({} free parameters, {} sliding coordinates); {} parameters fixed by "
-             "supports, {} dependent (slider points); {} Lagrange multipliers, {} penalty "
-             "constraints\n",
-             model.freeSize + model.lagrangeCount(), model.freeSize - xis, xis, fixed, dependent,
-             model.lagrangeCount(), static_cast<int>(model.constraints.size()) - model.lagrangeCount());
-  for (const Joint& j : model.joints) {
-    const Beam& M = model.beams[j.slider];
-    const Beam& N = model.beams[j.rail];
-    fmt::print("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' from x = {:g}; "
-               "its u, v are eliminated and xi is an unknown\n",
-               j.name, j.sliderX, M.name, N.name, j.railX0);
-    if (j.stop)
-      fmt::print("  end stops: k = {:g} within {:g} of either end of '{}' ({})\n", j.stopStiffness,
-                 j.stopGap, N.name,
-                 s.stopIntegration == SolverSpec::StopIntegration::Substeps ? "RK4 sub-steps"
-                                                                            : "impulse split");
-    fmt::print("  mass matrix: {}\n", s.jointMass == SolverSpec::JointMass::Exact
-                                           ? "exact M(q) = J' M J with velocity-quadratic terms"
-                                           : "the paper's constant M(q0)");
-  }
-  fmt::print("loads: {}\n", model.loads.size());
-}
 
 int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool createdOut) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -182,8 +119,17 @@ int main(int argc, char** argv) {
     const Scene scene = loadScene(scenePath, sets);
     const Model model = buildModel(scene);
     if (*check) {
-      printModel(scene, model);
-      fmt::print("ok\n");
+      // A dynamic scene builds its dynamics too (the mass matrix, the step): check then
+      // finds what run would refuse, and reports the step against its stability limit.
+      std::unique_ptr<Dynamics> dyn;
+      std::unique_ptr<Simulator> sim;
+      if (model.solver.kind == SolverKind::Dynamic) try {
+          dyn = std::make_unique<Dynamics>(Dynamics::build(model));
+          sim = std::make_unique<Simulator>(*dyn, model.solver);
+        } catch (const ModelError& e) {
+          throw locate(scene, e);
+        }
+      fmt::print("{}ok\n", modelReport(scene, model, dyn.get(), sim.get()));
       return 0;
     }
     if (*render) {
