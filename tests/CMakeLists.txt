@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(efgsim_tests
   cli_test.cpp
   dynamics_test.cpp
+  extremes_test.cpp
   flying_spaghetti_test.cpp
   joint_extremes_test.cpp
   fem_shape_test.cpp

@@ -119,3 +119,55 @@ TEST(JointExtremes, SliderLeavingARailWithoutStopIsAFailure) {
   EXPECT_GE(x, -1e-9 * b->model.beams[1].length) << "the state kept is still on the rail";
   EXPECT_LT(s.t, 0.1);
 }
+
+// End-stop stiffness from 1e6 to 1e12 at the paper's base step, through the first contact
+// (one run to t = 1.345 shared by all: the stop does not act before). Each is stable, the
+// contact starts at the same time, and the slider bounces as a mass m_eff on the spring:
+// the contact lasts pi / omega_stop (1.2 ms at 1e6, 1.2 us at 1e12) and is far shorter than
+// the beams' motion, so the peak force is v sqrt(k m_eff): F / sqrt(k) is the same for every
+// k that stops the slider fast (measured 2.618 at 1e6 and 2.644 from 1e8 on with sub-steps;
+// 2.611 and 2.677 with the impulse split, whose contact steps are second order). Sub-steps
+// cost sqrt(k): 1e12 needs 1e5 RK4 sub-steps for this contact (docs/stability.md), so they
+// run to 1e10 here, the impulse split (the stop's exact flow at any k) to 1e12.
+TEST(JointExtremes, EndStopStiffnessFrom1e6To1e12) {
+  const auto base = build({});
+  SolverSpec pre = base->model.solver;
+  pre.tEnd = 1.345;
+  Simulator warm(base->dyn, pre);
+  State s0 = base->dyn.initialState();
+  while (!warm.finished(s0)) ASSERT_TRUE(warm.advance(s0)) << warm.failure().message;
+  ASSERT_TRUE(warm.contacts().empty());
+  for (const char* mode : {"substeps", "impulse"}) {
+    std::vector<double> ratio;
+    for (double k : {1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12}) {
+      if (std::string(mode) == "substeps" && k > 1e10) continue;
+      char ks[64];
+      std::snprintf(ks, sizeof ks, "joint.B.end_stop.stiffness=%g", k);
+      const auto b = build({ks, std::string("solver.end_stop_integration=") + mode});
+      SolverSpec spec = b->model.solver;
+      spec.tEnd = 1.352;
+      Simulator sim(b->dyn, spec);
+      State s = s0;
+      const double e0 = observe(b->dyn, s).total();
+      double worst = 0.0;
+      while (!sim.finished(s)) {
+        ASSERT_TRUE(sim.advance(s)) << mode << " k = " << k << ": " << sim.failure().message;
+        worst = std::max(worst, std::abs(observe(b->dyn, s).total() - e0));
+      }
+      ASSERT_EQ(sim.contacts().size(), 1u) << mode << " k = " << k;
+      const Contact& c = sim.contacts().front();
+      EXPECT_NEAR(c.tStart, 1.349915, 5e-6) << mode << " k = " << k;
+      EXPECT_GT(c.tEnd, c.tStart);
+      ratio.push_back(c.peakForce / std::sqrt(k));
+      // the slider rebounds: it leaves the stop, moving away from the rail's start
+      EXPECT_GT(s.qdot[b->model.joints[0].xi], 0.0) << mode << " k = " << k;
+      // the balance over the contact: measured 3e-5 of the work with sub-steps, 3e-3 with the split
+      const double tol = std::string(mode) == "substeps" ? 1e-4 : 5e-3;
+      EXPECT_LT(worst, tol * std::abs(s.work)) << mode << " k = " << k;
+    }
+    // within 3 % of the stiffest for all, 0.2 % from 1e8 on (the softest stops' contacts
+    // last as long as a base step and feel the beams)
+    for (std::size_t i = 0; i < ratio.size(); ++i)
+      EXPECT_NEAR(ratio[i], ratio.back(), (i < 2 ? 0.03 : 0.002) * ratio.back()) << mode << " " << i;
+  }
+}
