@@ -430,6 +430,16 @@ double Dynamics::potentialEnergy(const Eigen::VectorXd& q) const {
   return strainEnergy(*model_, full, false, nullptr, nullptr) + addPenalty(*model_, full, nullptr);
 }
 
+double Dynamics::mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                  DynamicsWorkspace& ws) const {
+  expand(q, ws.full, ws);
+  expandVelocity(qdot, ws.fullVel, ws);
+  ws.fullForce.noalias() = fullMass_ * ws.fullVel;
+  const double kinetic = 0.5 * ws.fullVel.dot(ws.fullForce);
+  return kinetic + strainEnergy(*model_, ws.full, false, nullptr, nullptr) +
+         addPenalty(*model_, ws.full, nullptr) + stopEnergy(q);
+}
+
 double Dynamics::jointResidual(int k, const Eigen::VectorXd& q) const {
   const Joint& j = model_->joints[k];
   Eigen::VectorXd full(model_->fullSize);

@@ -83,6 +83,9 @@ public:
   double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
   // Strain energy of the beams plus the energy stored in penalty constraints.
   double potentialEnergy(const Eigen::VectorXd& q) const;
+  // E_kin + E_strain + E_penalty + E_stop at (q, qdot) (Eq. 38, 39); allocates nothing.
+  double mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                          DynamicsWorkspace& ws) const;
   // Energy in the end-stop springs, and the force of joint j's stop on xi (+ pushes s up).
   double stopEnergy(const Eigen::VectorXd& q) const;
   double stopForce(int joint, const Eigen::VectorXd& q) const;

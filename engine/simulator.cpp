@@ -276,7 +276,10 @@ bool Simulator::advance(State& s) {
     start_.t = s.t;
     start_.q = s.q;
     start_.qdot = s.qdot;
+    start_.work = s.work;
     started_ = true;
+    energy0_ = dyn_.mechanicalEnergy(s.q, s.qdot, ws_);
+    maxWork_ = 0.0;
   }
   last_.t = s.t;
   last_.q = s.q;
@@ -370,6 +373,21 @@ bool Simulator::advance(State& s) {
       << " of [0, " << N.length << "]); the joint has no end stop ([joint.end_stop])"
       << std::setprecision(6);
     return fail(s, m.str(), false);
+  }
+  // An instability need not show in the displacements: in a mechanism whose motion is bounded
+  // the energy of a growing high mode saturates in place. Exact motion keeps E - W_ext
+  // constant and RK4 within its limit only dissipates; creating more energy than the run was
+  // given is a blow-up.
+  if (s.step % kEnergyCheckSteps == 0 || finished(s)) {
+    const double work = s.work - start_.work;
+    maxWork_ = std::max(maxWork_, std::abs(work));
+    const double created = dyn_.mechanicalEnergy(s.q, s.qdot, ws_) - work - energy0_;
+    if (created > 0.0 && created > energy0_ + maxWork_) {
+      std::ostringstream m;
+      m << "energy was created: E_kin + E_strain + E_stop - W_ext grew by " << created
+        << ", more than all the energy put in (" << energy0_ + maxWork_ << ")";
+      return fail(s, m.str());
+    }
   }
   return true;
 }

@@ -55,6 +55,9 @@ public:
 
   const std::vector<Contact>& contacts() const { return contacts_; }
   long substeps() const { return substeps_; }
+  // Every this many steps the energy balance is checked: a run that creates more energy
+  // than was put in (the initial energy plus the largest |W_ext|) is unstable.
+  static constexpr long kEnergyCheckSteps = 8;
   // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
   static constexpr double kStopStepFactor = 0.1;
 
@@ -82,6 +85,8 @@ private:
   double h_;              // adaptive: current step proposal
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
   bool stops_ = false;    // some joint has an end stop: only then is any stop evaluated
+  double energy0_ = 0.0;  // mechanical energy at the start
+  double maxWork_ = 0.0;  // largest |W_ext| since the start, at the energy checks
   bool touched_ = false;  // a stage of the latest rk4To went into a stop
   bool started_ = false;
   State start_;           // the first state advanced (preallocated)

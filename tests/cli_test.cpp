@@ -370,7 +370,7 @@ TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
   const auto warning = r.output.find("warning: solver.dt = ");
   ASSERT_NE(warning, std::string::npos) << r.output;
   EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
-  EXPECT_LT(warning, r.output.find("the run failed: the state blew up")) << r.output;
+  EXPECT_LT(warning, r.output.find("the run failed: ")) << r.output;
   std::vector<std::string> header;
   for (const auto& row : readCsv(out / "history.csv", header))
     for (double v : row) ASSERT_TRUE(std::isfinite(v));

@@ -6,6 +6,7 @@
 
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
+#include "engine/step_limit.hpp"
 #include "tests/test_support.hpp"
 #include "tools/scene/scene_loader.hpp"
 
@@ -60,6 +61,40 @@ TEST(JointExtremes, AStageIntoAStopIsRedoneWithTheStopResolved) {
     EXPECT_GE(sim.contacts().size(), 10u) << "dt = " << dt;
     EXPECT_LT(bal.worst, 0.25 * bal.work) << "dt = " << dt;
     EXPECT_LT(residual, 1e-13);
+  }
+}
+
+// In the joint an unstable step does not blow the displacements up: the mechanism bounds them
+// and the growing high mode's energy saturates in place. At dt = the limit estimated at t = 0
+// the run used to complete with E_kin + E_strain + E_stop - W_ext = 17710, 25 times the work
+// (the highest frequency rises 14 % above its t = 0 value along the run). The energy check
+// stops it at t = 0.34, with the limit and a step that works; 0.85 of the limit runs through
+// the free motion (to 1.3) with the balance only dissipating.
+TEST(JointExtremes, AnInstabilityThatSaturatesIsCaughtByTheEnergyBalance) {
+  const auto probe = build({});
+  const StepLimit l = stepLimit(probe->dyn, probe->dyn.initialState().q, probe->model.solver);
+  for (double f : {1.0, 0.85}) {
+    char dt[64];
+    std::snprintf(dt, sizeof dt, "solver.dt=%.17g", f * l.limit());
+    const auto b = build({dt, "solver.t_end=1.3"});
+    Simulator sim(b->dyn, b->model.solver);
+    State s = b->dyn.initialState();
+    bool ok = true;
+    double worst = -INFINITY;
+    while (ok && !sim.finished(s)) {
+      ok = sim.advance(s);
+      worst = std::max(worst, observe(b->dyn, s).total());
+    }
+    if (f == 1.0) {
+      ASSERT_FALSE(ok) << "the limit at t = 0 ran through";
+      const std::string& m = sim.failure().message;
+      EXPECT_NE(m.find("energy was created"), std::string::npos) << m;
+      EXPECT_NE(m.find("try solver.dt"), std::string::npos) << m;
+      EXPECT_LT(s.t, 0.5);
+    } else {
+      EXPECT_TRUE(ok) << sim.failure().message;
+      EXPECT_LE(worst, 1e-9);
+    }
   }
 }
 

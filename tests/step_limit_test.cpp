@@ -88,7 +88,9 @@ TEST(StepLimit, EstimateIsTheLargestEigenvalueOfTheTangent) {
 // the clear error (not NaN): a simply supported beam given a kick at one node (every mode,
 // the highest included, is excited), 1 % either side of 2 sqrt 2 / omega_max. Below, RK4
 // multiplies each mode's energy by |R|^2 < 1 every step, so the energy cannot grow; above,
-// the highest mode grows by |R(2.857 i)| = 1.07 per step (the blow-up is caught at step 572). The ±1 % pins the estimate and the
+// the highest mode grows by |R(2.857 i)| = 1.07 per step: the energy check catches it at step
+// 287, when it has created more energy than the kick gave (the displacements pass their bound
+// at step 572). The ±1 % pins the estimate and the
 // bound (the real axis's 2.785 is 1.5 % lower: "just above" it would run stably).
 TEST(StepLimit, JustBelowTheLimitIsStableJustAboveIsDetected) {
   const Model m = Model::build(simplySupported(21));
@@ -114,8 +116,9 @@ TEST(StepLimit, JustBelowTheLimitIsStableJustAboveIsDetected) {
     ASSERT_FALSE(ok) << "dt = 1.01 x the limit ran 3000 steps";
     const StepFailure& fail = sim.failure();
     EXPECT_TRUE(s.q.allFinite() && s.qdot.allFinite());  // the last good state
-    EXPECT_NE(fail.message.find("blew up"), std::string::npos) << fail.message;
+    EXPECT_NE(fail.message.find("energy was created"), std::string::npos) << fail.message;
     EXPECT_NE(fail.message.find("stability limit"), std::string::npos) << fail.message;
+    EXPECT_LT(fail.step, 400) << "before the displacements blow up (step 572)";
     EXPECT_DOUBLE_EQ(fail.suggestedDt, kAutoStepSafety * limit.limit());
     // the suggestion runs as long without failing
     spec.dt = fail.suggestedDt;
