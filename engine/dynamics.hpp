@@ -56,7 +56,8 @@ public:
   DynamicsWorkspace workspace() const;
 
   // qdd from (t, q, qdot); returns the external power f_ext(t) . ddot. `side` resolves load
-  // jumps at exactly t (see LoadHistory::factor). Allocates nothing.
+  // jumps at exactly t (see LoadHistory::factor). Counts ws.stopHits if an end stop acts at
+  // q. Allocates nothing.
   double acceleration(double t, int side, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                       Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true) const;
 
@@ -82,6 +83,9 @@ public:
   double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
   // Strain energy of the beams plus the energy stored in penalty constraints.
   double potentialEnergy(const Eigen::VectorXd& q) const;
+  // E_kin + E_strain + E_penalty + E_stop at (q, qdot) (Eq. 38, 39); allocates nothing.
+  double mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                          DynamicsWorkspace& ws) const;
   // Energy in the end-stop springs, and the force of joint j's stop on xi (+ pushes s up).
   double stopEnergy(const Eigen::VectorXd& q) const;
   double stopForce(int joint, const Eigen::VectorXd& q) const;
@@ -98,12 +102,17 @@ public:
   // Load discontinuities and kinks in time, sorted.
   const std::vector<double>& breakpoints() const { return breakpoints_; }
 
-  // Largest omega^2 of M^-1 J' K J at state q (power iteration), for the RK stability limit.
-  double maxEigenvalue(const Eigen::VectorXd& q, int iterations = 300) const;
+  // Largest omega^2 of M^-1 J' K J at state q (power iteration), for the RK stability limit
+  // (engine/step_limit.hpp). The springs of engaged end stops are added only if asked: the
+  // simulator integrates an engaged stop in sub-steps, never with the base step.
+  double maxEigenvalue(const Eigen::VectorXd& q, int iterations = 300,
+                       bool engagedStops = false) const;
 
   // The generalized mass matrix as implemented (dense; for tests and diagnostics).
   Eigen::MatrixXd generalizedMass(const Eigen::VectorXd& q) const;
   const Eigen::SparseMatrix<double>& fullMass() const { return fullMass_; }
+  // Half-bandwidth of the factored constant part of the mass matrix (the solve costs O(n b)).
+  int massHalfBandwidth() const { return massFactor_.halfBandwidth(); }
   bool exactJointMass() const { return exact_; }
 
 private:

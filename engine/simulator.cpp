@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,12 +21,38 @@ Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
   for (const Beam& b : dyn_.model().beams)
     size = std::max({size, b.length, b.start.norm(), b.reference(b.length).norm()});
   blowUp_ = 1e3 * std::max(size, 1e-300);
-  last_ = prev_ = dyn_.initialState();
+  last_ = prev_ = start_ = dyn_.initialState();
   ws_ = dyn_.workspace();
-  contacts_.reserve(1024);
   open_.assign(dyn_.model().joints.size(), -1);
-  a_ = z_ = Eigen::VectorXd::Zero(dyn_.size());
-  d0_ = d1_ = f0_ = f1_ = Eigen::VectorXd::Zero(dyn_.model().fullSize);
+  stops_ = dyn_.model().anyStop();
+  // Contact records and the impulse split's buffers only where a stop can act.
+  if (stops_) contacts_.reserve(1024);
+  if (stops_ && spec_.stopIntegration == SolverSpec::StopIntegration::Impulse) {
+    a_ = z_ = Eigen::VectorXd::Zero(dyn_.size());
+    d0_ = d1_ = f0_ = f1_ = Eigen::VectorXd::Zero(dyn_.model().fullSize);
+  }
+  if (spec_.autoDt) {
+    const double dt = initialLimit().autoStep();
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw ModelError("solver.dt", "dt = \"auto\": the model has no finite stability limit to "
+                                    "take the step from; give solver.dt");
+    if (spec_.tEnd / dt > 1e10) {
+      std::ostringstream m;
+      m << "dt = \"auto\" is " << dt << " (highest frequency " << initialLimit().omegaMax
+        << " rad/time): more than 1e10 steps to t_end";
+      throw ModelError("solver.dt", m.str());
+    }
+    spec_.dt = dt;
+    h_ = dt;
+  }
+}
+
+const StepLimit& Simulator::initialLimit() const {
+  if (!haveLimit0_) {
+    limit0_ = stepLimit(dyn_, start_.q, spec_);
+    haveLimit0_ = true;
+  }
+  return limit0_;
 }
 
 // The stop spring alone on xi: xi'' = -omega^2 (xi - lo) below lo, -omega^2 (xi - hi) above
@@ -146,8 +173,11 @@ void Simulator::trackContacts(const State& before, const State& after) {
     const int sideBefore = dyn_.stopSide(j, before.q), sideAfter = dyn_.stopSide(j, after.q);
     // Where the clearance crossed zero inside the step, by linear interpolation.
     const double c0 = dyn_.stopClearance(j, before.q), c1 = dyn_.stopClearance(j, after.q);
+    // Engaged already before the step (a slider that starts inside the gap): from then.
     const double crossing =
-        c0 != c1 ? before.t + (after.t - before.t) * c0 / (c0 - c1) : after.t;
+        sideBefore != 0 && sideAfter == sideBefore ? before.t
+        : c0 != c1 ? before.t + (after.t - before.t) * c0 / (c0 - c1)
+                   : after.t;
     if (sideBefore != sideAfter && open_[k] >= 0) {
       contacts_[open_[k]].tEnd = crossing;
       open_[k] = -1;
@@ -165,7 +195,7 @@ void Simulator::trackContacts(const State& before, const State& after) {
 
 void Simulator::rk4To(State& s, double target, int pieces) {
   const double t0 = s.t, h = (target - t0) / pieces;
-  const bool track = !dyn_.model().joints.empty();
+  const bool track = stops_;
   for (int p = 1; p <= pieces; ++p) {
     const double end = p == pieces ? target : t0 + p * h;
     double bp = nextBreakpoint(s.t);
@@ -217,12 +247,12 @@ bool Simulator::finite(const State& s) const {
          (s.q.size() == 0 || s.q.cwiseAbs().maxCoeff() < blowUp_);
 }
 
-double Simulator::stableStep(const State& s) const {
-  const double lambda = dyn_.maxEigenvalue(s.q);
-  return lambda > 0.0 ? 2.785 / std::sqrt(lambda) : INFINITY;
-}
+double Simulator::stableStep(const State& s) const { return stepLimit(dyn_, s.q, spec_).limit(); }
 
-bool Simulator::fail(State& s, const std::string& why) {
+// A blown-up state gives no useful tangent, so the suggestion comes from where the run
+// started: the automatic step there, or half the step that failed if that was no larger (an
+// automatic step fails where omega_max rose along the run more than kAutoStepSafety allows).
+bool Simulator::fail(State& s, const std::string& why, bool stepHint) {
   s.t = last_.t;
   s.q = last_.q;
   s.qdot = last_.qdot;
@@ -230,12 +260,19 @@ bool Simulator::fail(State& s, const std::string& why) {
   s.step = last_.step;
   failure_.t = s.t;
   failure_.step = s.step;
-  failure_.suggestedDt = 0.5 * stableStep(s);
+  failure_.suggestedDt = NAN;
   std::ostringstream m;
   m << why << " after step " << s.step << " at t = " << s.t;
-  if (std::isfinite(failure_.suggestedDt))
-    m << "; the RK4 stability limit there is about dt = " << 2.0 * failure_.suggestedDt
-      << ", try solver.dt = " << failure_.suggestedDt;
+  if (stepHint) {
+    const StepLimit& l = initialLimit();
+    failure_.suggestedDt = spec_.dt > l.autoStep() ? l.autoStep() : 0.5 * spec_.dt;
+    if (std::isfinite(l.limit()))
+      m << "; the " << (l.verlet ? "impulse split's" : "RK4") << " stability limit at t = "
+        << start_.t << " is dt = " << l.limit() << " (highest frequency " << l.omegaMax
+        << " rad/time), the step was " << spec_.dt << (spec_.autoDt ? " (auto)" : "");
+    if (std::isfinite(failure_.suggestedDt))
+      m << "; try solver.dt = " << failure_.suggestedDt;
+  }
   failure_.message = m.str();
   return false;
 }
@@ -247,6 +284,10 @@ void Simulator::save(SimulatorMemo& m) const {
   m.rejected = rejected_;
   m.substeps = substeps_;
   m.rhsEvaluations = rk_.rhsEvaluations();
+  m.started = started_;
+  m.energy0 = energy0_;
+  m.maxWork = maxWork_;
+  m.startWork = start_.work;
   m.contacts = contacts_;
   m.open = open_;
 }
@@ -267,11 +308,38 @@ void Simulator::restore(const SimulatorMemo& m) {
   rejected_ = m.rejected;
   substeps_ = m.substeps;
   rk_.setEvaluations(m.rhsEvaluations);
+  started_ = m.started;
+  energy0_ = m.energy0;
+  maxWork_ = m.maxWork;
+  start_.work = m.startWork;
   contacts_ = m.contacts;
   open_ = m.open;
 }
 
+int Simulator::offRail(const State& s) const {
+  const auto& joints = dyn_.model().joints;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (joints[k].stop) continue;  // the stop's spring holds it; the rail is continued linearly
+    const double L = dyn_.model().beams[joints[k].rail].length;
+    const double x = joints[k].railX0 + s.q[joints[k].xi];
+    if (x < -1e-9 * L || x > L * (1.0 + 1e-9)) return static_cast<int>(k);
+  }
+  return -1;
+}
+
 bool Simulator::advance(State& s) {
+  if (!started_) {
+    // A limit computed before the start at another configuration is recomputed on demand;
+    // the automatic step keeps the one it was taken from.
+    if (haveLimit0_ && !spec_.autoDt && s.q != start_.q) haveLimit0_ = false;
+    start_.t = s.t;
+    start_.q = s.q;
+    start_.qdot = s.qdot;
+    start_.work = s.work;
+    started_ = true;
+    energy0_ = dyn_.mechanicalEnergy(s.q, s.qdot, ws_);
+    maxWork_ = 0.0;
+  }
   last_.t = s.t;
   last_.q = s.q;
   last_.qdot = s.qdot;
@@ -307,7 +375,7 @@ bool Simulator::advance(State& s) {
       }
     };
     const std::size_t landingBefore = nextLanding_;
-    if (stopsNear(s, target - s.t)) {
+    if (stops_ && stopsNear(s, target - s.t)) {
       integrateEngaged();
     } else {
       const std::size_t contactsBefore = contacts_.size();
@@ -316,8 +384,8 @@ bool Simulator::advance(State& s) {
       // Redo with sub-steps if a stop acted anywhere in the step: in one of its stages (the
       // slider accelerated into the gap although its speed did not predict it), at a split
       // inside it (a contact was recorded), or engaged at its end.
-      bool engaged = rk_.stopHits() != hitsBefore || contacts_.size() != contactsBefore;
-      for (std::size_t k = 0; k < joints.size(); ++k)
+      bool engaged = stops_ && (rk_.stopHits() != hitsBefore || contacts_.size() != contactsBefore);
+      for (std::size_t k = 0; k < joints.size() && stops_; ++k)
         engaged = engaged || (joints[k].stop && dyn_.stopSide(static_cast<int>(k), s.q) != 0);
       if (engaged && !joints.empty()) {
         s.t = last_.t;
@@ -345,7 +413,7 @@ bool Simulator::advance(State& s) {
       if (err <= 1.0 && finite(s)) {
         if (std::abs(s.t - tEnd_) <= 1e-12 * std::max(1.0, tEnd_)) s.t = tEnd_;
         h_ = h * factor;
-        if (!dyn_.model().joints.empty()) trackContacts(prev_, s);
+        if (stops_) trackContacts(prev_, s);
         if (!landing_.empty()) visitLandings(s);
         break;
       }
@@ -358,6 +426,35 @@ bool Simulator::advance(State& s) {
   ++s.step;
   if (!finite(s))
     return fail(s, s.q.allFinite() && s.qdot.allFinite() ? "the state blew up" : "NaN in the state");
+  // The joint (Eq. 26) holds on the rail only: without an end stop, a slider that passes a
+  // rail's end has left the model (beyond the ends the rail's shape is only continued).
+  if (const int k = offRail(s); k >= 0) {
+    const Joint& j = dyn_.model().joints[k];
+    const Beam& N = dyn_.model().beams[j.rail];
+    const double x = j.railX0 + s.q[j.xi];
+    std::ostringstream m;
+    const double past = x < 0.0 ? -x : x - N.length;
+    m << "joint '" << j.name << "': the slider left its rail '" << N.name << "', " << past
+      << " past its " << (x < 0.0 ? "start" : "end") << " (s = " << std::setprecision(12) << x
+      << " of [0, " << N.length << "]); the joint has no end stop ([joint.end_stop])"
+      << std::setprecision(6);
+    return fail(s, m.str(), false);
+  }
+  // An instability need not show in the displacements: in a mechanism whose motion is bounded
+  // the energy of a growing high mode saturates in place. Exact motion keeps E - W_ext
+  // constant and RK4 within its limit only dissipates; creating more energy than the run was
+  // given is a blow-up.
+  if (s.step % kEnergyCheckSteps == 0 || finished(s)) {
+    const double work = s.work - start_.work;
+    maxWork_ = std::max(maxWork_, std::abs(work));
+    const double created = dyn_.mechanicalEnergy(s.q, s.qdot, ws_) - work - energy0_;
+    if (created > 0.0 && created > energy0_ + maxWork_) {
+      std::ostringstream m;
+      m << "energy was created: E_kin + E_strain + E_stop - W_ext grew by " << created
+        << ", more than all the energy put in (" << energy0_ + maxWork_ << ")";
+      return fail(s, m.str());
+    }
+  }
   return true;
 }
 

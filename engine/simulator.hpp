@@ -8,13 +8,15 @@
 
 #include "engine/dynamics.hpp"
 #include "engine/runge_kutta.hpp"
+#include "engine/step_limit.hpp"
 
 namespace efgsim {
 
 struct StepFailure {
   double t = 0.0;            // time of the last good state
   long step = 0;             // steps completed before the failure
-  double suggestedDt = 0.0;  // from the RK4 stability limit at the last good state
+  double suggestedDt = 0.0;  // from the stability limit at t = 0; NaN if the failure is not
+                             // one of the step (a slider that left its rail)
   std::string message;
 };
 
@@ -34,12 +36,16 @@ struct SimulatorMemo {
   double tBase = 0.0;      // constant steps count from here: step n ends at tBase + (n - stepBase) dt
   long stepBase = 0;
   long rejected = 0, substeps = 0, rhsEvaluations = 0;
+  bool started = false;    // the energy check's reference: set at the first step
+  double energy0 = 0.0, maxWork = 0.0, startWork = 0.0;
   std::vector<Contact> contacts;
   std::vector<int> open;   // per joint: index of its open contact, or -1
 };
 
 class Simulator {
 public:
+  // With solver.autoDt the base step is kAutoStepSafety times the stability limit at the
+  // dynamics' initial state (engine/step_limit.hpp); ModelError("solver.dt") if it has none.
   Simulator(const Dynamics& dynamics, const SolverSpec& solver);
 
   // One step: constant-step methods advance to t = (n + 1) dt (split at load breakpoints
@@ -52,9 +58,14 @@ public:
   long rhsEvaluations() const { return rk_.rhsEvaluations(); }
   long rejectedSteps() const { return rejected_; }
   const ButcherTable& table() const { return rk_.table(); }
+  // The base step in use [time] (the initial step of the adaptive pair).
+  double dt() const { return spec_.dt; }
 
-  // Largest stable RK4 step at state s: 2.785 / omega_max (the real-axis limit, the smaller).
+  // Largest stable base step at state s (StepLimit::limit: 2 sqrt 2 / omega_max for RK4).
   double stableStep(const State& s) const;
+  // The stability limit where the run starts: at the first state advanced, or before that at
+  // the dynamics' initial state. Computed once, on first use (a power iteration).
+  const StepLimit& initialLimit() const;
 
   const std::vector<Contact>& contacts() const { return contacts_; }
   // Copies into / restores from `m` (reusing its storage). restore() checks the sizes.
@@ -67,6 +78,9 @@ public:
   // Constant steps continue from s with the current dt (after a change of solver.dt).
   void rebase(const State& s) { tBase_ = s.t, stepBase_ = s.step; }
   long substeps() const { return substeps_; }
+  // Every this many steps the energy balance is checked: a run that creates more energy
+  // than was put in (the initial energy plus the largest |W_ext|) is unstable.
+  static constexpr long kEnergyCheckSteps = 8;
   // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
   static constexpr double kStopStepFactor = 0.1;
 
@@ -80,7 +94,11 @@ private:
   bool stopFlow(int joint, double t0, double h, double omega, double& xi, double& u, bool record);
   bool stopsNear(const State& s, double h) const;
   void trackContacts(const State& before, const State& after);
-  bool fail(State& s, const std::string& why);
+  // Restores the last good state and records the failure; `stepHint`: the step size is the
+  // likely cause, so the message names the stability limit and suggests a step.
+  bool fail(State& s, const std::string& why, bool stepHint = true);
+  // Index of a joint without an end stop whose slider has left its rail, or -1.
+  int offRail(const State& s) const;
   double nextBreakpoint(double t) const;
 
   const Dynamics& dyn_;
@@ -91,6 +109,13 @@ private:
   double tBase_ = 0.0;    // constant steps: step n ends at tBase_ + (n + 1 - stepBase_) dt
   long stepBase_ = 0;
   double blowUp_;         // displacement bound beyond which the run has blown up [length]
+  bool stops_ = false;    // some joint has an end stop: only then is any stop evaluated
+  double energy0_ = 0.0;  // mechanical energy at the start
+  double maxWork_ = 0.0;  // largest |W_ext| since the start, at the energy checks
+  bool started_ = false;
+  State start_;           // the first state advanced (preallocated)
+  mutable StepLimit limit0_;
+  mutable bool haveLimit0_ = false;
   long rejected_ = 0;
   long substeps_ = 0;
   State last_;            // last good state (preallocated)
@@ -101,7 +126,7 @@ private:
   std::vector<int> open_;
   std::vector<double> landing_;  // sorted landing times
   std::size_t nextLanding_ = 0;
-  std::function<void(std::size_t, const State&)> visit_;  // per joint: index of its open contact, or -1
+  std::function<void(std::size_t, const State&)> visit_;
   Eigen::VectorXd a_, z_, d0_, d1_, f0_, f1_;  // impulse-step buffers
   StepFailure failure_;
 };

@@ -5,10 +5,13 @@ add_executable(efgsim_tests
   child_process.cpp
   cli_test.cpp
   dynamics_test.cpp
+  extremes_test.cpp
   flying_spaghetti_test.cpp
+  joint_extremes_test.cpp
   fem_shape_test.cpp
   inspect_session_test.cpp
   mls_shape_test.cpp
+  model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp
   quadrature_test.cpp
@@ -17,6 +20,7 @@ add_executable(efgsim_tests
   snapshot_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
+  step_limit_test.cpp
   study_test.cpp
   test_support.cpp
   translational_joint_test.cpp

@@ -85,7 +85,59 @@ TEST(Cli, CheckPrintsTheModel) {
   const CommandResult r = runEfgsim("check " + efgsim::test::scenepath("cantilever.toml"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("30 free parameters"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("3 parameters fixed by supports"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("30 of its 33 parameters (u, v, psi per node), 3 fixed by supports"),
+            std::string::npos) << r.output;
+}
+
+// check prints the model each scene builds: its unknowns by beam and joint, what a run
+// evaluates and what it leaves out (a static scene has no mass matrix, a scene without joints
+// no sliding coordinates, no end stop is evaluated where no joint has one), and for dynamics
+// the step against its limit. It builds what run would, so it refuses what run would.
+TEST(Cli, CheckReportsWhatEachSceneModels) {
+  auto check = [](const std::string& scene, const std::string& sets = "") {
+    return runEfgsim("check " + efgsim::test::scenepath(scene) + sets);
+  };
+  auto has = [](const CommandResult& r, const std::string& text) {
+    return r.output.find(text) != std::string::npos;
+  };
+  CommandResult r = check("cantilever.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "not built: mass matrix (static), sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_FALSE(has(r, "stability:")) << r.output;
+
+  r = check("flying_spaghetti.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 33 of its 33 parameters")) << r.output;
+  EXPECT_TRUE(has(r, "consistent mass matrix 33 x 33, banded LDL^T")) << r.output;
+  EXPECT_TRUE(has(r, "not built: sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_TRUE(has(r, "RK4 limit dt = 0.00694475; dt = 0.001 is 0.144 of it")) << r.output;
+
+  r = check("translational_joint.toml");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 11 of its 15 parameters (u, v, psi per node), 2 fixed by supports, "
+                     "2 dependent (the slider point of joint 'B')")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 26 of its 27 parameters (u, v, psi per node), 1 fixed by supports\n")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 1 sliding coordinate xi")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 38 = 37 free parameters + 1 sliding coordinate\n")) << r.output;
+  EXPECT_TRUE(has(r, "M(q) by a rank-5 Woodbury update")) << r.output;
+  EXPECT_TRUE(has(r, "its end stop's force")) << r.output;
+  EXPECT_FALSE(has(r, "not built")) << r.output;
+
+  r = check("translational_joint.toml", " --set joint.B.end_stop.enabled=false");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "not built: end stops (no joint has one)")) << r.output;
+  EXPECT_FALSE(has(r, "its end stop's force")) << r.output;
+
+  r = check("translational_joint.toml", " --set solver.dt=auto");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r, "solver: dynamic, RK4, dt = 0.00504148 (auto)")) << r.output;
+
+  r = check("translational_joint.toml", " --set solver.kind=static");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r, "joint.B: a joint needs solver.kind = \"dynamic\"")) << r.output;
+  r = check("flying_spaghetti.toml", " --set beam.spaghetti.rhoI=0");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r, "beam.spaghetti.rhoI: a dynamic scene needs rhoI > 0")) << r.output;
 }
 
 TEST(Cli, HelpIsCompleteForEachSubcommand) {
@@ -279,4 +331,64 @@ TEST(Cli, CompareExitCodes) {
   EXPECT_EQ(runEfgsim("compare " + a.string() + "/t_1.35.png " + b.string() + "/none.png").status, 2);
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+namespace {
+
+nlohmann::json readSummary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string dtSet(double dt) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " --set solver.dt=%.17g", dt);
+  return buf;
+}
+
+}  // namespace
+
+// solver.dt = "auto": summary.json records the step used (0.7 of the limit at t = 0, which it
+// records too) and that it was automatic; a fixed step 1 % above that limit is warned about on
+// stderr before the run, naming the estimate, and the run then stops with the blow-up error
+// (exit 3, the history free of NaN); 1 % below it runs the whole scene without a warning.
+TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
+  const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml");
+  const fs::path out = tempDir("auto");
+  CommandResult r = runEfgsim("run " + scene + " --set solver.dt=auto --set solver.t_end=0.1 --out " +
+                              out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("solver.dt = \"auto\": dt = "), std::string::npos) << r.output;
+  const auto j = readSummary(out);
+  const double limit = j["stable_dt_at_start"].get<double>(), dt = j["dt"].get<double>();
+  EXPECT_TRUE(j["dt_auto"].get<bool>());
+  EXPECT_DOUBLE_EQ(dt, 0.7 * limit);
+  EXPECT_NEAR(limit * j["omega_max_at_start"].get<double>(), 2.0 * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(j["steps"].get<long>(), static_cast<long>(std::ceil(0.1 / dt)));
+
+  r = runEfgsim("run " + scene + dtSet(1.01 * limit) + " --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  char named[64];
+  std::snprintf(named, sizeof named, "stability limit dt = %.6g estimated at t = 0", limit);
+  const auto warning = r.output.find("warning: solver.dt = ");
+  ASSERT_NE(warning, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+  EXPECT_LT(warning, r.output.find("the run failed: ")) << r.output;
+  std::vector<std::string> header;
+  for (const auto& row : readCsv(out / "history.csv", header))
+    for (double v : row) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_EQ(readSummary(out)["status"], "failed");
+
+  r = runEfgsim("run " + scene + dtSet(0.99 * limit) + " --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  EXPECT_FALSE(readSummary(out)["dt_auto"].get<bool>());
+  fs::remove_all(out);
+
+  // render says the same before it simulates
+  const fs::path frames = tempDir("autor");
+  r = runEfgsim("render " + scene + dtSet(1.01 * limit) + " --at 0 --size 160x90 -o " + frames.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+  fs::remove_all(frames);
 }

@@ -113,6 +113,12 @@ TEST(InspectSession, SetKeepsTheStateUnlessTheDiscretizationChanges) {
   s.set("solver.dt", "5e-4");
   s.step(2);
   EXPECT_NEAR(s.state().t, t0 + 1e-3, 1e-12);
+  // dt = "auto" resolves to the simulator's step and continues from the current time too.
+  const double t1 = s.state().t;
+  s.set("solver.dt", "\"auto\"");
+  EXPECT_GT(s.simulator().dt(), 1e-3);
+  s.step(1);
+  EXPECT_NEAR(s.state().t, t1 + s.simulator().dt(), 1e-12);
   // A bad path changes nothing.
   const State kept = s.state();
   EXPECT_THROW(s.set("load.torque.momnet", "1"), SceneError);

@@ -82,6 +82,10 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
                     {"rejected", c.memo.rejected},
                     {"substeps", c.memo.substeps},
                     {"rhs_evaluations", c.memo.rhsEvaluations},
+                    {"started", c.memo.started},
+                    {"energy0", hex(c.memo.energy0)},
+                    {"max_work", hex(c.memo.maxWork)},
+                    {"start_work", hex(c.memo.startWork)},
                     {"contacts", contacts},
                     {"open", c.memo.open}};
   j["energy_history"] = {{"stride", c.energyStride},
@@ -126,6 +130,11 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     c.memo.rejected = integer(m, "rejected");
     c.memo.substeps = integer(m, "substeps");
     c.memo.rhsEvaluations = integer(m, "rhs_evaluations");
+    if (!field(m, "started").is_boolean()) throw CheckpointError("simulator.started: expected true or false");
+    c.memo.started = field(m, "started").get<bool>();
+    c.memo.energy0 = unhex(field(m, "energy0"), "simulator.energy0");
+    c.memo.maxWork = unhex(field(m, "max_work"), "simulator.max_work");
+    c.memo.startWork = unhex(field(m, "start_work"), "simulator.start_work");
     for (const json& k : field(m, "contacts")) {
       Contact ct;
       ct.joint = static_cast<int>(integer(k, "joint"));

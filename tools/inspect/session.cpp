@@ -185,8 +185,10 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
   const SolverSpec &was = model_->solver, &now = b.model->solver;
   SimulatorMemo memo;
   sim_->save(memo);
-  if (now.integrator != was.integrator) memo.h = now.dt;
-  const bool rebase = now.dt != was.dt || now.integrator != was.integrator;
+  // The step in use (dt = "auto" resolves it in the simulator).
+  const double oldDt = sim_->dt(), newDt = b.sim->dt();
+  if (now.integrator != was.integrator) memo.h = newDt;
+  const bool rebase = newDt != oldDt || now.integrator != was.integrator;
   sets_ = std::move(sets);
   adopt(std::move(b));
   if (!change.empty()) {
