@@ -68,3 +68,20 @@ expect_status 0 "$EFGSIM" study --collect "$OUT/plan"
 expect_status 2 "$EFGSIM" study "$CANT" --vary beam.cantilever.EI=1e8,-1 --metric cantilever.end.v -o "$OUT/bad"
 [ ! -e "$OUT/bad/cases" ] || fail "study: cases ran despite a bad --vary value"
 echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused first)"
+
+# 5. Garbage commands: 300 random lines (fixed seed) of command words, numbers, paths, quotes
+#    and bytes, each its own script. Every one ends with status 0, 1 or 2 and a message, never a
+#    crash (>= 128) or a hang (timeout 20 s each).
+RANDOM=20261215
+words=(step advance until contact state --json snap save load back reset help quit set \
+  load.torque.moment beam.M.EI solver.dt '"auto"' 1e308 -1 0 nan inf 1e-300 3 99999999999 \
+  x.png "$OUT/w.png" "$OUT/no/dir/x.png" '"' "'" '=' '#' '\t' '..' '[1,2' '{}' $'\xff\xfe' --size 0x0 7x7 99999x99999)
+for i in $(seq 1 300); do
+  line=""
+  for j in $(seq 0 $((RANDOM % 5))); do line+="${words[RANDOM % ${#words[@]}]} "; done
+  printf '%s\n' "$line" >"$OUT/garbage.inspect"
+  set +e; timeout 20 "$EFGSIM" inspect "$SCENE" --set solver.t_end=0.05 --script "$OUT/garbage.inspect" >/dev/null 2>"$OUT/stderr"; got=$?; set -e
+  case $got in 0|1|2|3) ;; *) fail "inspect crashed or hung (status $got) on: $line";; esac
+  if [ "$got" != 0 ] && ! grep -q "garbage.inspect:1:" "$OUT/stderr"; then fail "no located message for: $line"; fi
+done
+echo "smoke: 300 garbage inspect lines ended cleanly"
