@@ -70,8 +70,8 @@ expect_status 2 "$EFGSIM" study "$CANT" --vary beam.cantilever.EI=1e8,-1 --metri
 echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused first)"
 
 # 5. Garbage commands: 300 random lines (fixed seed) of command words, numbers, paths, quotes
-#    and bytes, each its own script. Every one ends with status 0, 1 or 2 and a message, never a
-#    crash (>= 128) or a hang (timeout 20 s each).
+#    and bytes, each its own script. Every one ends with status 0 to 3 and a located message,
+#    never a crash (>= 128), a hang (timeout 20 s each) or an internal error.
 RANDOM=20261215
 words=(step advance until contact state --json snap save load back reset help quit set \
   load.torque.moment beam.M.EI solver.dt '"auto"' 1e308 -1 0 nan inf 1e-300 3 99999999999 \
@@ -83,5 +83,6 @@ for i in $(seq 1 300); do
   set +e; timeout 20 "$EFGSIM" inspect "$SCENE" --set solver.t_end=0.05 --script "$OUT/garbage.inspect" >/dev/null 2>"$OUT/stderr"; got=$?; set -e
   case $got in 0|1|2|3) ;; *) fail "inspect crashed or hung (status $got) on: $line";; esac
   if [ "$got" != 0 ] && ! grep -q "garbage.inspect:1:" "$OUT/stderr"; then fail "no located message for: $line"; fi
+  if grep -q "internal error" "$OUT/stderr"; then fail "internal error on: $line: $(cat "$OUT/stderr")"; fi
 done
 echo "smoke: 300 garbage inspect lines ended cleanly"

@@ -135,6 +135,11 @@ public:
       return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
     } catch (const render::RenderError& e) {
       return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
+    } catch (const std::bad_alloc&) {
+      return complain(kOutput, fmt::format("{}: out of memory", cmd));
+    } catch (const std::exception& e) {
+      // Not expected: say so, keep the session (the state is that before the command).
+      return complain(kOutput, fmt::format("{}: internal error: {}", cmd, e.what()));
     }
   }
 
@@ -284,7 +289,8 @@ private:
         value = rest.substr(eq + 1);
       } else if (space != std::string::npos) {
         path = rest.substr(0, space);
-        value = rest.substr(rest.find_first_not_of(" \t", space));
+        const auto v = rest.find_first_not_of(" \t\r", space);
+        if (v != std::string::npos) value = rest.substr(v);
       }
       while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
       if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
