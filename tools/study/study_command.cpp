@@ -136,7 +136,7 @@ int runStudy(const StudyOptions& o) {
   if (o.out.empty()) throw SceneError("study", "", "-o DIR is needed");
   const StudyPlan p = makePlan(o);
   const fs::path dir = fs::absolute(o.out).lexically_normal();
-  if (o.only >= 0) return runOne(p, o.only, dir);
+  if (o.only != StudyOptions::kNoCase) return runOne(p, o.only, dir);
   validate(p);
   if (!(o.jobs >= 1 && o.jobs <= 256)) throw SceneError("--jobs", "", "must be 1 to 256");
   if (!o.plan && o.plots && findGnuplot().empty())

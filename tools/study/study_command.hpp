@@ -14,7 +14,8 @@ struct StudyOptions {
   int jobs = 1;
   std::string out;
   bool plan = false;
-  long only = -1;
+  long only = kNoCase;  // --only K
+  static constexpr long kNoCase = -9223372036854775807L - 1;
   std::string collect;
   bool plots = true;
 };
