@@ -7,6 +7,7 @@ cd "$(dirname "$0")/../.."
 BUILD=${1:-build}
 EFGSIM="$BUILD/tools/efgsim"
 OUT=$(mktemp -d)
+BEFORE=$(ls -A)  # the smoke steps write nothing into the tree
 trap 'rm -rf "$OUT"' EXIT
 fail() { echo "smoke: FAILED: $*" >&2; exit 1; }
 expect_status() {  # expect_status WANT CMD...
@@ -73,6 +74,9 @@ echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused
 #    and bytes, each its own script. Every one ends with status 0 to 3 and a located message,
 #    never a crash (>= 128), a hang (timeout 20 s each) or an internal error.
 RANDOM=20261215
+ROOT=$(pwd)
+EFGSIM=$(cd "$(dirname "$EFGSIM")" && pwd)/efgsim
+mkdir -p "$OUT/scratch"
 words=(step advance until contact state --json snap save load back reset help quit set \
   load.torque.moment beam.M.EI solver.dt '"auto"' 1e308 -1 0 nan inf 1e-300 3 99999999999 \
   x.png "$OUT/w.png" "$OUT/no/dir/x.png" '"' "'" '=' '#' '\t' '..' '[1,2' '{}' $'\xff\xfe' --size 0x0 7x7 99999x99999)
@@ -80,9 +84,12 @@ for i in $(seq 1 300); do
   line=""
   for j in $(seq 0 $((RANDOM % 5))); do line+="${words[RANDOM % ${#words[@]}]} "; done
   printf '%s\n' "$line" >"$OUT/garbage.inspect"
-  set +e; timeout 20 "$EFGSIM" inspect "$SCENE" --set solver.t_end=0.05 --script "$OUT/garbage.inspect" >/dev/null 2>"$OUT/stderr"; got=$?; set -e
+  # In a scratch directory: `save step` or `snap =` write files named after the random words.
+  set +e; (cd "$OUT/scratch" && timeout 20 "$EFGSIM" inspect "$ROOT/$SCENE" --set solver.t_end=0.05 \
+    --script "$OUT/garbage.inspect" >/dev/null 2>"$OUT/stderr"); got=$?; set -e
   case $got in 0|1|2|3) ;; *) fail "inspect crashed or hung (status $got) on: $line";; esac
   if [ "$got" != 0 ] && ! grep -q "garbage.inspect:1:" "$OUT/stderr"; then fail "no located message for: $line"; fi
   if grep -q "internal error" "$OUT/stderr"; then fail "internal error on: $line: $(cat "$OUT/stderr")"; fi
 done
 echo "smoke: 300 garbage inspect lines ended cleanly"
+[ "$(ls -A)" = "$BEFORE" ] || fail "the smoke steps left files in the tree: $(comm -13 <(echo "$BEFORE") <(ls -A) | tr '\n' ' ')"
