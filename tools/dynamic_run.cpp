@@ -8,6 +8,7 @@
 #include "engine/dynamics.hpp"
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
+#include "tools/scene/run_setup.hpp"
 #include "tools/history_writer.hpp"
 #include "tools/interrupt.hpp"
 #include "tools/output_files.hpp"
@@ -55,18 +56,9 @@ struct OutputSchedule {
 
 int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out,
                std::vector<double> shapeTimes) {
-  Dynamics dyn;
-  try {
-    dyn = Dynamics::build(model);
-  } catch (const ModelError& e) {
-    throw locate(scene, e);
-  }
-  std::unique_ptr<Simulator> simulator;
-  try {
-    simulator = std::make_unique<Simulator>(dyn, model.solver);
-  } catch (const ModelError& e) {
-    throw locate(scene, e);
-  }
+  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const Dynamics& dyn = *dynamics;
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
   Simulator& sim = *simulator;
   // The spec with the step in use (solver.dt = "auto" resolved).
   SolverSpec spec = model.solver;

@@ -18,6 +18,7 @@
 #include "tools/model_report.hpp"
 #include "tools/render_command.hpp"
 #include "tools/output_files.hpp"
+#include "tools/scene/run_setup.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/static_report.hpp"
 
@@ -166,12 +167,10 @@ int main(int argc, char** argv) {
       // finds what run would refuse, and reports the step against its stability limit.
       std::unique_ptr<Dynamics> dyn;
       std::unique_ptr<Simulator> sim;
-      if (model.solver.kind == SolverKind::Dynamic) try {
-          dyn = std::make_unique<Dynamics>(Dynamics::build(model));
-          sim = std::make_unique<Simulator>(*dyn, model.solver);
-        } catch (const ModelError& e) {
-          throw locate(scene, e);
-        }
+      if (model.solver.kind == SolverKind::Dynamic) {
+        dyn = buildDynamics(scene, model);
+        sim = buildSimulator(scene, *dyn);
+      }
       fmt::print("{}ok\n", modelReport(scene, model, dyn.get(), sim.get()));
       return 0;
     }

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "engine/simulator.hpp"
+#include "tools/scene/run_setup.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"
 #include "render/image_output.hpp"
@@ -57,18 +58,9 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   } else {
     prepareOutputDir(o.out);
   }
-  Dynamics dyn;
-  try {
-    dyn = Dynamics::build(model);
-  } catch (const ModelError& e) {
-    throw locate(scene, e);
-  }
-  std::unique_ptr<Simulator> simulator;
-  try {
-    simulator = std::make_unique<Simulator>(dyn, model.solver);
-  } catch (const ModelError& e) {
-    throw locate(scene, e);
-  }
+  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const Dynamics& dyn = *dynamics;
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
   Simulator& sim = *simulator;
   reportStep(sim, model.solver);
   State s = dyn.initialState();

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "tools/scene/run_setup.hpp"
+
 namespace efgsim {
 namespace {
 
@@ -59,12 +61,8 @@ InspectSession::Built InspectSession::build(const std::vector<std::string>& sets
   if (b.model->solver.kind != SolverKind::Dynamic)
     throw SceneError(b.scene->ctx.locate("solver.kind", nullptr), "solver.kind",
                      "inspect needs a dynamic scene (solver.kind = \"dynamic\")");
-  try {
-    b.dyn = std::make_unique<Dynamics>(Dynamics::build(*b.model));
-  } catch (const ModelError& e) {
-    throw locate(*b.scene, e);
-  }
-  b.sim = std::make_unique<Simulator>(*b.dyn, b.model->solver);
+  b.dyn = buildDynamics(*b.scene, *b.model);
+  b.sim = buildSimulator(*b.scene, *b.dyn);
   return b;
 }
 
@@ -170,7 +168,7 @@ long InspectSession::back(long n) {
 }
 
 void InspectSession::reset() {
-  sim_ = std::make_unique<Simulator>(*dyn_, model_->solver);
+  sim_ = buildSimulator(*scene_, *dyn_);
   s_ = dyn_->initialState();
   clearHistory();
   track_.clear();

@@ -1,6 +1,7 @@
 # The scene loader: TOML (toml++) to the engine's ModelSpec and Model. A target of its own so
 # that the engine stays free of file formats; the tools and the tests link it.
 add_library(efgsim_scene STATIC
+  run_setup.cpp
   scene_loader.cpp
   set_override.cpp
   toml_guard.cpp

@@ -10,6 +10,7 @@
 #include "engine/simulator.hpp"
 #include "engine/static_solver.hpp"
 #include "tools/history_writer.hpp"
+#include "tools/scene/run_setup.hpp"
 
 namespace efgsim {
 namespace {
@@ -72,12 +73,11 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
     r.wallBuild = since(tb);
     return runStaticCase(scene, model, metrics, std::move(r));
   }
-  Dynamics dyn;
-  try {
-    dyn = Dynamics::build(model);
-  } catch (const ModelError& e) {
-    throw locate(scene, e);
-  }
+  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const Dynamics& dyn = *dynamics;
+  // The simulator (with dt = "auto" its stability estimate) is part of the build cost.
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
+  Simulator& sim = *simulator;
   r.wallBuild = since(tb);
   r.unknowns = dyn.size();
   const double tEnd = model.solver.tEnd;
@@ -121,7 +121,6 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
     for (const Slot& sl : slots)
       if (sl.t == t) r.values[sl.metric][sl.sample] = v[sl.column];
   };
-  Simulator sim(dyn, model.solver);
   State s = dyn.initialState();
   fill(0.0, s);
   std::vector<double> times;
