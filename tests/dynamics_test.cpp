@@ -131,13 +131,7 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
   const Model m = Model::build(spec);
   const Dynamics dyn = Dynamics::build(m);
   // Discrete eigenmodes of K0 x = w^2 M x on the free unknowns.
-  std::vector<Eigen::Triplet<double>> trip;
-  strainEnergy(m, Eigen::VectorXd::Zero(m.fullSize), true, nullptr, &trip);
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m.freeSize, m.freeSize);
-  for (const auto& t : trip) {
-    const int i = m.freeIndex[t.row()], j = m.freeIndex[t.col()];
-    if (i >= 0 && j >= 0) K(i, j) += t.value();
-  }
+  const Eigen::MatrixXd K = test::freeStiffness(m);
   const Eigen::MatrixXd M = dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize));
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
   const int mode = m.freeSize - 3;  // a high mode, so that the decay is measurable

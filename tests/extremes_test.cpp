@@ -190,13 +190,7 @@ struct SlenderSpan {
 
 // Lowest nonzero frequency of K0 x = w^2 M x on the free unknowns (the model's own matrices).
 double firstFrequency(const Model& m, const Dynamics& dyn) {
-  std::vector<Eigen::Triplet<double>> trip;
-  strainEnergy(m, Eigen::VectorXd::Zero(m.fullSize), true, nullptr, &trip);
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m.freeSize, m.freeSize);
-  for (const auto& t : trip) {
-    const int i = m.freeIndex[t.row()], j = m.freeIndex[t.col()];
-    if (i >= 0 && j >= 0) K(i, j) += t.value();
-  }
+  const Eigen::MatrixXd K = test::freeStiffness(m);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize)));
   for (int k = 0; k < eig.eigenvalues().size(); ++k)
     if (eig.eigenvalues()[k] > 1e-12) return std::sqrt(eig.eigenvalues()[k]);

@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <Eigen/SparseCore>
+
+#include "engine/strain_energy.hpp"
+
 namespace efgsim::test {
 
 std::string scenepath(const std::string& name) {
@@ -27,6 +31,17 @@ BeamSpec straightBeam(const std::string& name, double L, double angle, int nodes
   b.disc.support = supportFactor * L / (nodes - 1);
   b.disc.gauss = 3;
   return b;
+}
+
+Eigen::MatrixXd freeStiffness(const Model& m) {
+  std::vector<Eigen::Triplet<double>> trip;
+  strainEnergy(m, Eigen::VectorXd::Zero(m.fullSize), true, nullptr, &trip);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m.freeSize, m.freeSize);
+  for (const auto& t : trip) {
+    const int i = m.freeIndex[t.row()], j = m.freeIndex[t.col()];
+    if (i >= 0 && j >= 0) K(i, j) += t.value();
+  }
+  return K;
 }
 
 }  // namespace efgsim::test

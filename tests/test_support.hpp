@@ -13,6 +13,10 @@ std::string scenepath(const std::string& name);  // scenes/<name>
 BeamSpec straightBeam(const std::string& name, double L, double angle, int nodes,
                       ShapeMethod method, double supportFactor, Section section);
 
+// The linear stiffness K0 (Eq. 39 linearised at the reference state) on the free unknowns,
+// dense (for eigenvalue checks against the model's own matrices).
+Eigen::MatrixXd freeStiffness(const Model& m);
+
 // Regularly spaced points 0..L.
 std::vector<double> regularPoints(int n, double L);
 
