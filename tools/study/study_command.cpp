@@ -15,10 +15,10 @@
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
+#include "tools/study/spawn_logged.hpp"
 #include "tools/study/study_plan.hpp"
 #include "tools/study/study_report.hpp"
 
-extern char** environ;
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -103,31 +103,12 @@ int runOne(const StudyPlan& p, long k, const fs::path& dir) {
 pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::path& dir) {
   const fs::path cd = caseDir(dir.string(), k);
   fs::create_directories(cd);
-  const std::string log = (cd / "log.txt").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<std::string> args = p.caseArgs(k, dir.string());
-  args.insert(args.begin(), exe);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  int rc = 0;
+  const pid_t pid = spawnLogged(exe, p.caseArgs(k, dir.string()), (cd / "log.txt").string(), rc);
   if (rc != 0) throw OutputError(fmt::format("cannot start case {}: {}", k, std::strerror(rc)));
   return pid;
 }
 
-std::string readLog(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  std::string t = s.str();
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  return t;
-}
 
 }  // namespace
 
@@ -180,7 +161,7 @@ int runStudy(const StudyOptions& o) {
     const long k = it->second;
     running.erase(it);
     ++done;
-    const std::string log = readLog(fs::path(caseDir(dir.string(), k)) / "log.txt");
+    const std::string log = readLog((fs::path(caseDir(dir.string(), k)) / "log.txt").string());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 0) {
       fmt::print("[{}/{}] {}\n", done, n, log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));

@@ -19,9 +19,9 @@
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
+#include "tools/study/spawn_logged.hpp"
 #include "tools/study/study_plan.hpp"
 
-extern char** environ;
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -104,21 +104,12 @@ std::string g(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "
 void runGnuplot(const fs::path& script, const fs::path& log) {
   const std::string exe = findGnuplot();
   if (exe.empty()) throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::string a0 = exe, a1 = script.string();
-  char* argv[] = {a0.data(), a1.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
+  int error = 0;
+  const pid_t pid = spawnLogged(exe, {script.string()}, log.string(), error);
   int status = 0;
-  if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::ifstream in(log);
-    std::stringstream msg;
-    msg << in.rdbuf();
-    throw OutputError("gnuplot failed on " + script.string() + ": " + msg.str());
+  if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string msg = pid < 0 ? std::strerror(error) : readLog(log.string());
+    throw OutputError("gnuplot failed on " + script.string() + ": " + msg);
   }
 }
 
