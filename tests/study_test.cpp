@@ -75,8 +75,16 @@ TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
   const CaseResult r = runCase(scene, {Metric::parse("cantilever.end.v"), Metric::parse("cantilever.end.phi")});
   ASSERT_TRUE(r.ok);
   EXPECT_NEAR(r.values[0][0], scene.reference.at("cantilever.end.v"), 1e-9);
-  // The rotation is not nodally exact with 11 nodes: 0.5 % off, converging at second order.
-  EXPECT_NEAR(r.values[1][0] / scene.reference.at("cantilever.end.phi"), 1.005, 1e-9);
+  // The rotation is not nodally exact: it converges to the scene's closed form at second
+  // order (the error falls 4x from 11 to 21 nodes), from below 1 % at 11 nodes.
+  const double psi = scene.reference.at("cantilever.end.phi");
+  const Scene finer = loadScene(test::scenepath("cantilever.toml"),
+                                {"beam.cantilever.discretization.method=fem", "beam.cantilever.discretization.nodes=21"});
+  const CaseResult f = runCase(finer, {Metric::parse("cantilever.end.phi")});
+  ASSERT_TRUE(f.ok);
+  const double e11 = std::abs(r.values[1][0] - psi), e21 = std::abs(f.values[0][0] - psi);
+  EXPECT_LT(e11, 0.01 * std::abs(psi));
+  EXPECT_NEAR(e11 / e21, 4.0, 0.2) << e11 << " " << e21;
 }
 
 TEST(Study, MetricsThatDoNotFitTheSceneAreInputErrors) {
