@@ -18,13 +18,11 @@ target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_scene ef
 add_executable(cantilever_study cantilever_study.cpp)
 target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)
 
-# Benchmarks (Google Benchmark, shipped with the machine image; not part of the tests).
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(efgsim_bench bench_step.cpp)
-  target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
-  target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+# Benchmarks (Google Benchmark, installed by tools/install-deps.sh; not part of the tests).
+find_package(benchmark REQUIRED)
+add_executable(efgsim_bench bench_step.cpp)
+target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
+target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(history_compare history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)

@@ -9,6 +9,7 @@ packages=(
   libfmt-dev             # formatting
   nlohmann-json3-dev     # summary.json
   libgtest-dev           # the test suite
+  libbenchmark-dev       # efgsim_bench, efgsim_bench_render (Google Benchmark)
   libosmesa6-dev         # render: headless OpenGL (Mesa llvmpipe)
   libimgui-dev           # render: Dear ImGui overlay
   libpng-dev             # render: PNG frames
