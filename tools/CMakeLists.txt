@@ -5,7 +5,8 @@ target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
                                      nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
 
 # A study's cases and plan (no processes, no charts): also linked by the tests.
-add_library(efgsim_study STATIC history_writer.cpp study/case_run.cpp study/metric.cpp study/study_plan.cpp)
+add_library(efgsim_study STATIC history_writer.cpp study/case_run.cpp study/chart_names.cpp study/closed_form.cpp
+            study/metric.cpp study/study_plan.cpp)
 target_link_libraries(efgsim_study PUBLIC efgsim_inspect PRIVATE efgsim_warnings)
 
 add_executable(efgsim efgsim.cpp dynamic_run.cpp

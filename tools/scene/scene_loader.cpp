@@ -370,16 +370,22 @@ Scene parseScene(const std::string& text, const std::string& file,
     if (!(scene.view.width > 0.0)) vr.fail("width", "must be positive");
     vr.finish();
   }
-  // [reference]: closed-form values of study metrics, e.g. "cantilever.end.v" = -625.04.
+  // [reference]: a closed form computed from each study case's data (closed_form = NAME), or
+  // values of study metrics for the file's own data, e.g. "cantilever.end.v" = -625.04.
   if (const toml::table* ref = r.table("reference")) {
     TableReader rr(*ref, "reference", scene.ctx);
     for (const auto& [k, v] : *ref) {
       const std::string key(k.str());
       if (key == "source")
         scene.referenceSource = rr.string("source");
+      else if (key == "closed_form")
+        scene.referenceClosedForm = rr.choice("closed_form", {"timoshenko_cantilever"});
       else
         scene.reference[key] = rr.number(key);
     }
+    // A computed closed form and values written for the file's own data do not mix.
+    if (!scene.referenceClosedForm.empty() && !scene.reference.empty())
+      rr.fail(scene.reference.begin()->first, "give closed_form or values, not both");
     rr.finish();
   }
   r.finish();

@@ -27,7 +27,9 @@ struct Scene {
   std::string file;   // path as given
   std::string title;  // optional `title`
   ViewSpec view;
-  // `[reference]`: closed-form values of study metrics (efgsim study), with their source.
+  // `[reference]` (efgsim study, tools/study/closed_form.hpp): a closed form computed from
+  // each case's data, or values of metrics for this file's own data, with their source.
+  std::string referenceClosedForm;  // "timoshenko_cantilever", or empty
   std::map<std::string, double> reference;
   std::string referenceSource;
   ModelSpec spec;

@@ -1,5 +1,6 @@
 #include "tools/study/study_command.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
@@ -14,7 +15,9 @@
 
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
+#include "tools/scene/set_override.hpp"
 #include "tools/study/case_run.hpp"
+#include "tools/study/closed_form.hpp"
 #include "tools/study/spawn_logged.hpp"
 #include "tools/study/study_plan.hpp"
 #include "tools/study/study_report.hpp"
@@ -40,8 +43,37 @@ StudyPlan makePlan(const StudyOptions& o) {
     p.metrics.push_back(m);
   }
   if (!o.reference.empty()) p.reference = o.reference;
+  p.check();
   if (p.caseCount() > 100000) throw SceneError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
   return p;
+}
+
+// The scene keys a --vary sets (by entry name and by index): two --vary that address one key
+// differently (beam.0.EI, beam.cantilever.EI) would leave the first without effect.
+std::vector<std::string> keysOf(const toml::table& scene, const StudyPlan& p, const Variation& v) {
+  toml::table root = scene;
+  SourceContext ctx;
+  for (const auto& s : p.sets) applyOverride(root, s, ctx);
+  const std::string where = "--set " + v.path + "=" + v.values.front();
+  applyOverride(root, v.path + "=" + v.values.front(), ctx);
+  const auto depth = std::count(v.path.begin(), v.path.end(), '.');
+  std::vector<std::string> keys;
+  for (const auto& [key, by] : ctx.overrides)
+    if (by == where && std::count(key.begin(), key.end(), '.') == depth) keys.push_back(key);
+  return keys;
+}
+
+void checkDistinctKeys(const std::string& text, const StudyPlan& p) {
+  const toml::table scene = toml::parse(text, std::string_view(p.scene));
+  std::vector<std::vector<std::string>> keys;
+  for (std::size_t i = 0; i < p.vary.size(); ++i) {
+    keys.push_back(keysOf(scene, p, p.vary[i]));
+    for (std::size_t j = 0; j < i; ++j)
+      for (const auto& k : keys[i])
+        if (std::find(keys[j].begin(), keys[j].end(), k) != keys[j].end())
+          throw SceneError("--vary " + p.vary[i].path, k,
+                           fmt::format("the same scene key as --vary {}: vary each setting once", p.vary[j].path));
+  }
 }
 
 // Every case's scene must parse: a bad --vary value is found before anything runs.
@@ -54,6 +86,7 @@ void validate(const StudyPlan& p) {
       throw SceneError(fmt::format("case {} ({})", k, fmt::join(p.caseSets(k), " ")), "", e.what());
     }
   }
+  checkDistinctKeys(text, p);  // the text parsed above, so toml++ may read it
 }
 
 std::string self() {
@@ -119,6 +152,11 @@ int runStudy(const StudyOptions& o) {
   const fs::path dir = fs::absolute(o.out).lexically_normal();
   if (o.only != StudyOptions::kNoCase) return runOne(p, o.only, dir);
   validate(p);
+  if (p.reference == "closed") {  // refused before the cases run, not after
+    std::vector<Metric> metrics;
+    for (const auto& m : p.metrics) metrics.push_back(Metric::parse(m));
+    if (const ClosedReference c = closedReference(p, metrics); !c.applies()) throw closedRefused(c);
+  }
   if (!(o.jobs >= 1 && o.jobs <= 256)) throw SceneError("--jobs", "", "must be 1 to 256");
   if (!o.plan && o.plots && findGnuplot().empty())
     throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 #include "tools/scene/scene_error.hpp"
 
 namespace efgsim {
@@ -18,8 +20,27 @@ std::string quote(const std::string& s) {
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  for (const auto& x : v) s.append(s.empty() ? "" : sep).append(x);
   return s;
+}
+
+bool number(const std::string& s, double& x) {
+  char* end = nullptr;
+  x = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+// A value given twice would be two cases of the same setting, and two equal refinements make
+// an order of convergence 0/0: every value of a variation is distinct, as text and as number.
+void checkValues(const Variation& v, const std::string& where) {
+  if (v.values.empty()) throw SceneError(where, v.path, "no values");
+  for (std::size_t i = 0; i < v.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      double a = 0, b = 0;
+      if (v.values[i] == v.values[j] || (number(v.values[i], a) && number(v.values[j], b) && a == b))
+        throw SceneError(where, v.path, fmt::format("values {} ({}) and {} ({}) are the same: give each value once",
+                                                    j + 1, v.values[j], i + 1, v.values[i]));
+    }
 }
 
 }  // namespace
@@ -27,23 +48,43 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 std::string caseDir(const std::string& dir, long k) { return fmt::format("{}/cases/case_{:04d}", dir, k); }
 
 Variation StudyPlan::parseVary(const std::string& text) {
+  const std::string where = "--vary " + text;
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw SceneError("--vary " + text, "", "expected PATH=V1,V2,..., e.g. solver.dt=2e-3,1e-3,5e-4");
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(where, "", "expected PATH=V1,V2,..., e.g. solver.dt=2e-3,1e-3,5e-4");
   Variation v;
   v.path = text.substr(0, eq);
-  std::string rest = text.substr(eq + 1);
+  if (v.path.find_first_of(" \t\n\r") != std::string::npos || v.path.front() == '.' || v.path.back() == '.' ||
+      v.path.find("..") != std::string::npos)
+    throw SceneError(where, v.path, "a key path is dotted keys without spaces, e.g. solver.dt");
+  if (eq + 1 == text.size()) throw SceneError(where, v.path, "no values after '=': give V1,V2,...");
+  const std::string rest = text.substr(eq + 1);
   std::size_t start = 0;
   while (true) {
     const auto comma = rest.find(',', start);
     const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty()) throw SceneError("--vary " + text, "", "an empty value in the list");
+    if (item.empty()) throw SceneError(where, v.path, fmt::format("value {} of the list is empty", v.values.size() + 1));
+    if (v.values.size() == 10000) throw SceneError(where, v.path, "more than 10000 values");
     v.values.push_back(item);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (v.values.size() > 10000) throw SceneError("--vary " + text, "", "more than 10000 values");
+  checkValues(v, where);
   return v;
+}
+
+void StudyPlan::check() const {
+  for (std::size_t i = 0; i < vary.size(); ++i) {
+    const std::string where = fmt::format("--vary {}={}", vary[i].path, join(vary[i].values, ","));
+    checkValues(vary[i], where);
+    for (std::size_t j = 0; j < i; ++j)
+      if (vary[j].path == vary[i].path)
+        throw SceneError(where, vary[i].path, fmt::format("also varied by --vary {}={}: vary each setting once, "
+                                                          "with all its values", vary[j].path, join(vary[j].values, ",")));
+  }
+  for (std::size_t i = 0; i < metrics.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (metrics[i] == metrics[j]) throw SceneError("--metric " + metrics[i], "", "given twice");
 }
 
 long StudyPlan::caseCount() const {
@@ -80,7 +121,7 @@ std::vector<std::string> StudyPlan::caseArgs(long k, const std::string& dir) con
 
 std::string StudyPlan::caseCommand(long k, const std::string& exe, const std::string& dir) const {
   std::string c = quote(exe);
-  for (const auto& a : caseArgs(k, dir)) c += " " + quote(a);
+  for (const auto& a : caseArgs(k, dir)) c.append(" ").append(quote(a));
   return c;
 }
 
@@ -107,6 +148,7 @@ StudyPlan StudyPlan::fromJson(const nlohmann::json& j) {
     p.vary.push_back({v.at("path").get<std::string>(), v.at("values").get<std::vector<std::string>>()});
   p.metrics = j.at("metrics").get<std::vector<std::string>>();
   p.reference = j.at("reference").get<std::string>();
+  p.check();
   return p;
 }
 

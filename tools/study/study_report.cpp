@@ -19,6 +19,8 @@
 #include "tools/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
+#include "tools/study/chart_names.hpp"
+#include "tools/study/closed_form.hpp"
 #include "tools/study/spawn_logged.hpp"
 #include "tools/study/study_plan.hpp"
 
@@ -49,6 +51,30 @@ CaseResult readCase(const fs::path& file) {
     return caseFromJson(readJson(file));
   } catch (const SceneError&) {
     throw;
+  } catch (const std::exception& e) {
+    throw SceneError(file.string(), "", std::string("not a case result: ") + e.what());
+  }
+}
+
+// A case.json in DIR/cases/case_K must be case K's result for this plan: its case number,
+// overrides and metrics are the plan's (a file copied from another case or study is refused).
+CaseResult readPlanCase(const fs::path& file, const StudyPlan& plan, long k) {
+  const nlohmann::json j = readJson(file);
+  const auto field = [&](const char* name) -> const nlohmann::json& {
+    if (!j.is_object() || !j.contains(name))
+      throw SceneError(file.string(), name, "missing: the file is not a case result of efgsim study --only");
+    return j[name];
+  };
+  if (field("case") != nlohmann::json(k))
+    throw SceneError(file.string(), "case", fmt::format("is {}: this is not the result of case {}", field("case").dump(), k));
+  if (field("sets") != nlohmann::json(plan.caseSets(k)))
+    throw SceneError(file.string(), "sets", fmt::format("are {}, but case {} of {} has {}", field("sets").dump(), k,
+                                                        plan.scene, nlohmann::json(plan.caseSets(k)).dump()));
+  if (field("metrics") != nlohmann::json(plan.metrics))
+    throw SceneError(file.string(), "metrics", fmt::format("are {}, but the study measures {}", field("metrics").dump(),
+                                                           nlohmann::json(plan.metrics).dump()));
+  try {
+    return caseFromJson(j);
   } catch (const std::exception& e) {
     throw SceneError(file.string(), "", std::string("not a case result: ") + e.what());
   }
@@ -86,17 +112,6 @@ double spacing(const std::string& path, double v) {
         path.compare(path.size() - std::string(count).size(), std::string::npos, count) == 0)
       return 1.0 / v;
   return v;
-}
-
-// A varied setting that changes the numerical method only (a closed form stays valid).
-bool numericalSetting(const std::string& path) {
-  return path.rfind("solver.", 0) == 0 || path.find(".discretization.") != std::string::npos;
-}
-
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return o;
 }
 
 std::string g(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "-"; }
@@ -141,8 +156,7 @@ int collectStudy(const CollectOptions& o) {
       missing.push_back(k);
       continue;
     }
-    CaseResult& c = cases[static_cast<std::size_t>(k)] = readCase(f);
-    if (c.values.size() != metrics.size()) throw SceneError(f.string(), "", "its metrics are not the plan's");
+    CaseResult& c = cases[static_cast<std::size_t>(k)] = readPlanCase(f, plan, k);
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       const std::size_t want = metrics[m].kind == Metric::Kind::Rms ? kRmsIntervals + 1 : 1;
       if (c.missing[m].empty() && c.values[m].size() != want)
@@ -159,28 +173,19 @@ int collectStudy(const CollectOptions& o) {
 
   // The reference: a closed form in the scene, the finest (last) case, a given case or file.
   const std::string refSpec = o.reference.empty() ? plan.reference : o.reference;
-  const Scene scene = loadScene(plan.scene, plan.sets);
   std::vector<std::vector<double>> ref(metrics.size());
   std::string refText;
   long refCase = -1;
   bool closed = refSpec == "closed";
-  if (refSpec == "auto") {
-    closed = !scene.reference.empty();
-    for (const Metric& m : metrics) closed = closed && scene.reference.count(m.text) > 0;
-    for (const auto& v : plan.vary) closed = closed && numericalSetting(v.path);
+  ClosedReference closedRef;
+  if (refSpec == "auto" || closed) {
+    closedRef = closedReference(plan, metrics);
+    if (closed && !closedRef.applies())
+      throw closedRefused(closedRef);
+    closed = closedRef.applies();
   }
   if (closed) {
-    for (const auto& v : plan.vary)
-      if (!numericalSetting(v.path))
-        throw SceneError("--reference closed", "",
-                         "--vary " + v.path + " changes the physics, so the scene's closed form does not hold for every case");
-    for (std::size_t k = 0; k < metrics.size(); ++k) {
-      const auto it = scene.reference.find(metrics[k].text);
-      if (it == scene.reference.end())
-        throw SceneError("--reference closed", "", plan.scene + " has no [reference] value for " + metrics[k].text);
-      ref[k] = {it->second};
-    }
-    refText = "closed form in the scene: " + (scene.referenceSource.empty() ? std::string("[reference]") : scene.referenceSource);
+    refText = "the scene's closed form, " + closedRef.source;
   } else if (refSpec == "auto" || refSpec == "finest" || refSpec.rfind("case:", 0) == 0) {
     refCase = n - 1;
     if (refSpec.rfind("case:", 0) == 0) {
@@ -194,6 +199,8 @@ int collectStudy(const CollectOptions& o) {
     ref = r.values;
     refText = fmt::format("case {} ({}){}", refCase, fmt::join(plan.caseValues(refCase), ", "),
                           refCase == n - 1 ? ", the finest: the last case of the cross product" : "");
+    if (refSpec == "auto" && closedRef.inScene)
+      refText += fmt::format(" (the scene's closed form does not apply: {})", closedRef.why);
   } else {
     fs::path f = refSpec;
     if (fs::is_directory(f)) f /= "case.json";
@@ -235,7 +242,9 @@ int collectStudy(const CollectOptions& o) {
     const CaseResult& r = cases[static_cast<std::size_t>(k)];
     cost[static_cast<std::size_t>(k)] = r.wallBuild + r.wallRun;
     for (std::size_t m = 0; m < M; ++m)
-      if (r.missing[m].empty()) err[static_cast<std::size_t>(k)][m] = error(metrics[m], r.values[m], ref[m]);
+      if (r.missing[m].empty())
+        err[static_cast<std::size_t>(k)][m] =
+            error(metrics[m], r.values[m], closed ? std::vector<double>{closedRef.values[static_cast<std::size_t>(k)][m]} : ref[m]);
   }
 
   // study.csv
@@ -332,7 +341,7 @@ int collectStudy(const CollectOptions& o) {
         const auto fit = s.label.rfind("(fit");
         md += fmt::format("\n- {} against {}{}: {}{}", metrics[m].text, plan.vary[d].path,
                           others.empty() ? "" : " (" + others + ")", orders.empty() ? "too few points above round-off" : orders,
-                          fit == std::string::npos ? "" : " " + s.label.substr(fit));
+                          fit == std::string::npos ? std::string() : fmt::format(" {}", s.label.substr(fit)));
         convergence[{m, d}].push_back(std::move(s));
       }
     }
@@ -386,7 +395,7 @@ int collectStudy(const CollectOptions& o) {
     fs::create_directories(tmp);
     std::string charts;
     for (std::size_t m = 0; m < M; ++m) {
-      const std::string name = "pareto_" + slug(metrics[m].text) + ".png";
+      const std::string name = paretoChartName(m, metrics[m].text);
       std::ofstream all(tmp / fmt::format("pareto_{}.dat", m)), front(tmp / fmt::format("front_{}.dat", m));
       for (long k = 0; k < n; ++k) {
         const Error& e = err[static_cast<std::size_t>(k)][m];
@@ -413,7 +422,7 @@ int collectStudy(const CollectOptions& o) {
     }
     for (const auto& [key, series] : convergence) {
       const auto [m, d] = key;
-      const std::string name = "convergence_" + slug(metrics[m].text) + "_" + slug(plan.vary[d].path) + ".png";
+      const std::string name = convergenceChartName(m, metrics[m].text, d, plan.vary[d].path);
       std::ofstream dat(tmp / "conv.dat");
       std::string plot;
       int index = 0;
