@@ -21,6 +21,8 @@ add_executable(efgsim_tests
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
   step_limit_test.cpp
+  study_cli_test.cpp
+  study_reference_test.cpp
   study_test.cpp
   test_support.cpp
   translational_joint_test.cpp

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "engine/dynamics.hpp"
 #include "engine/simulator.hpp"
 #include "test_support.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
+#include "tools/study/chart_names.hpp"
+#include "tools/study/closed_form.hpp"
 #include "tools/study/study_plan.hpp"
 
 namespace efgsim {
@@ -71,13 +74,14 @@ TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
   // FEM with reduced integration is nodally exact for the Timoshenko cantilever; the scene's
   // [reference] value must be that closed form.
   const Scene scene = loadScene(test::scenepath("cantilever.toml"), {"beam.cantilever.discretization.method=fem"});
-  ASSERT_EQ(scene.reference.count("cantilever.end.v"), 1u);
+  const ClosedForm closed = closedFormOf(scene, loadScene(test::scenepath("cantilever.toml")));
+  ASSERT_TRUE(closed.applies()) << closed.why;
   const CaseResult r = runCase(scene, {Metric::parse("cantilever.end.v"), Metric::parse("cantilever.end.phi")});
   ASSERT_TRUE(r.ok);
-  EXPECT_NEAR(r.values[0][0], scene.reference.at("cantilever.end.v"), 1e-9);
+  EXPECT_NEAR(r.values[0][0], closed.values.at("cantilever.end.v"), 1e-9);
   // The rotation is not nodally exact: it converges to the scene's closed form at second
   // order (the error falls 4x from 11 to 21 nodes), from below 1 % at 11 nodes.
-  const double psi = scene.reference.at("cantilever.end.phi");
+  const double psi = closed.values.at("cantilever.end.phi");
   const Scene finer = loadScene(test::scenepath("cantilever.toml"),
                                 {"beam.cantilever.discretization.method=fem", "beam.cantilever.discretization.nodes=21"});
   const CaseResult f = runCase(finer, {Metric::parse("cantilever.end.phi")});
@@ -113,6 +117,65 @@ TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
   EXPECT_EQ(q.caseSets(3), p.caseSets(3));
 }
 
+
+TEST(Study, AVaryThatIsNotAListOfDistinctValuesIsAnInputErrorNamingIt) {
+  for (const char* bad : {"", "=", "=1,2", "a", "a=", "a=,", "a=1,", "a=,1", "a=1,,2", "a b=1", "a..b=1", ".a=1",
+                          "a.=1", "a=11,11", "a=11,11.0", "a=1e-3,0.001", "a=x,y,x"}) {
+    try {
+      StudyPlan::parseVary(bad);
+      ADD_FAILURE() << "accepted --vary " << bad;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.location, std::string("--vary ") + bad);
+    }
+  }
+  EXPECT_EQ(StudyPlan::parseVary("a.b=1,x,2.5h").values, (std::vector<std::string>{"1", "x", "2.5h"}));
+}
+
+TEST(Study, APlanVariesEachSettingOnceAndMeasuresEachMetricOnce) {
+  StudyPlan p;
+  p.metrics = {"x@1"};
+  p.vary = {StudyPlan::parseVary("a=11,21"), StudyPlan::parseVary("b=1")};
+  EXPECT_NO_THROW(p.check());
+  p.vary.push_back(StudyPlan::parseVary("a=31"));  // the second would silently win in every case
+  try {
+    p.check();
+    ADD_FAILURE() << "two --vary of a";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("--vary a=31"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--vary a=11,21"), std::string::npos) << e.what();
+  }
+  p.vary.pop_back();
+  p.metrics.push_back("x@1");
+  EXPECT_THROW(p.check(), SceneError);
+  // A study.json edited by hand is checked as the command line is.
+  p.metrics.pop_back();
+  nlohmann::json j = p.toJson();
+  j["vary"][0]["values"] = {"11", "11"};
+  EXPECT_THROW(StudyPlan::fromJson(j), SceneError);
+}
+
+TEST(Study, DistinctChartsNeverShareAFileName) {
+  // Texts that look alike once reduced to file-name characters, and a very long one.
+  const std::vector<std::string> metrics{"x@1e-1", "x@1e+1", "x@1e_1", "x_1e_1", "x@1e:1", "x@1e/1",
+                                         std::string(1000, 'm') + "@1", std::string(1000, 'm') + "@2"};
+  const std::vector<std::string> paths{"solver.dt", "solver_dt", "solver/dt", "a"};
+  std::set<std::string> names;
+  std::size_t charts = 0;
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    names.insert(paretoChartName(m, metrics[m]));
+    ++charts;
+    for (std::size_t d = 0; d < paths.size(); ++d) {
+      names.insert(convergenceChartName(m, metrics[m], d, paths[d]));
+      ++charts;
+    }
+  }
+  EXPECT_EQ(names.size(), charts);
+  for (const auto& n : names) {
+    EXPECT_LT(n.size(), 255u) << n;                         // a file name, not a path
+    EXPECT_EQ(n.find('/'), std::string::npos) << n;
+    EXPECT_EQ(n.substr(n.size() - 4), ".png") << n;
+  }
+}
 }  // namespace
 }  // namespace efgsim
 
