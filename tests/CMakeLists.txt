@@ -14,6 +14,8 @@ add_executable(efgsim_tests
   model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp
+  png_fixtures.cpp
+  png_read_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp
   scene_loader_test.cpp
