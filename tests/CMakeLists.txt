@@ -4,6 +4,7 @@ add_executable(efgsim_tests
   banded_ldlt_test.cpp
   child_process.cpp
   cli_test.cpp
+  compare_test.cpp
   dynamics_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp

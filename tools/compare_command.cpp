@@ -1,18 +1,38 @@
 #include "tools/compare_command.hpp"
 
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
+#include <new>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <stdexcept>
 
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
+#include "tools/interrupt.hpp"
+#include "tools/output_files.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr int kExitDiffer = 1, kExitOutput = 1, kExitInput = 2;
+
+// A missing, unreadable or mismatched input (exit 2); output problems are OutputError (exit 1).
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Pair {
+  fs::path ref, test;
+  bool operator<(const Pair& o) const { return ref < o.ref; }
+};
 
 struct Result {
   std::string name;
@@ -21,22 +41,175 @@ struct Result {
   bool match = false;
 };
 
-Result compareOne(const fs::path& a, const fs::path& b, const CompareOptions& o) {
-  const render::Image ra = render::readPng(a), rb = render::readPng(b);
+// Every filesystem call here takes an error_code: none may throw (docs/reliability.md).
+fs::file_type typeOf(const fs::path& p) {
+  std::error_code ec;
+  const fs::file_status s = fs::status(p, ec);
+  if (s.type() == fs::file_type::not_found) return s.type();
+  if (ec) throw InputError(p.string() + ": " + ec.message());
+  return s.type();
+}
+
+std::vector<Pair> directoryPairs(const CompareOptions& o) {
+  std::vector<Pair> pairs;
+  std::error_code ec;
+  for (fs::directory_iterator it(o.ref, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".png")
+      pairs.push_back({it->path(), fs::path(o.test) / it->path().filename()});
+  if (ec) throw InputError(o.ref + ": cannot list the directory: " + ec.message());
+  if (pairs.empty()) throw InputError(o.ref + ": no PNG files");
+  std::sort(pairs.begin(), pairs.end());
+  for (const Pair& p : pairs)
+    if (typeOf(p.test) == fs::file_type::not_found)
+      throw InputError(p.test.string() + ": missing (it is in " + o.ref + ")");
+  return pairs;
+}
+
+std::vector<Pair> inputPairs(const CompareOptions& o) {
+  const fs::file_type ref = typeOf(o.ref), test = typeOf(o.test);
+  for (const auto& [path, type] : {std::pair{o.ref, ref}, std::pair{o.test, test}})
+    if (type == fs::file_type::not_found) throw InputError(path + ": no such file or directory");
+  if (ref == fs::file_type::directory) {
+    if (test != fs::file_type::directory)
+      throw InputError(o.test + ": expected a directory like " + o.ref);
+    return directoryPairs(o);
+  }
+  if (test == fs::file_type::directory)
+    throw InputError(o.test + ": a directory, but " + o.ref + " is a file");
+  return {{o.ref, o.test}};
+}
+
+// The absolute path with every existing symbolic link, `.` and `..` resolved.
+fs::path resolved(const fs::path& p, const std::string& what) {
+  std::error_code ec;
+  fs::path r = fs::absolute(p, ec);
+  if (!ec) r = fs::weakly_canonical(r, ec);
+  if (ec) throw OutputError(what + ": cannot resolve '" + p.string() + "': " + ec.message());
+  if (!r.has_filename() && r.has_relative_path()) r = r.parent_path();  // "a/b/.." is "a/"
+  return r;
+}
+
+// The diff directory, resolved, after checking that no diff image would land on an input: it
+// must not be (or hold) an input, nor may a diff's name there reach an input file (a symbolic
+// link to it, a hard link). REF and TEST may be the same directory; the diff is then neither.
+fs::path checkedDiffDir(const std::string& dir, const std::vector<Pair>& pairs) {
+  const std::string opt = "--diff '" + dir + "'";
+  const fs::path d = resolved(dir, opt);
+  std::set<fs::path> files, dirs;  // the inputs as named and as resolved, and their directories
+  for (const Pair& p : pairs)
+    for (const fs::path& in : {p.ref, p.test}) {
+      const fs::path named =
+          resolved(in.parent_path().empty() ? "." : in.parent_path(), opt) / in.filename();
+      for (const fs::path& f : {named, resolved(in, opt)}) {
+        files.insert(f);
+        dirs.insert(f.parent_path());
+      }
+    }
+  if (files.count(d) || dirs.count(d))
+    throw OutputError(opt + ": is " + (files.count(d) ? "an input" : "a directory of the inputs") +
+                      " (" + d.string() + "): the diff images would replace the inputs");
+  std::set<std::pair<dev_t, ino_t>> inodes;
+  for (const Pair& p : pairs)
+    for (const fs::path& in : {p.ref, p.test})
+      if (struct stat st{}; ::stat(in.c_str(), &st) == 0) inodes.emplace(st.st_dev, st.st_ino);
+  for (const Pair& p : pairs) {
+    const fs::path target = d / p.test.filename();
+    struct stat st {};
+    if (files.count(target) ||
+        (::stat(target.c_str(), &st) == 0 && inodes.count({st.st_dev, st.st_ino})))
+      throw OutputError(opt + ": " + target.string() + " is an input");
+  }
+  return d;
+}
+
+// Diff images, all or none: each is written by writePng under a temporary name in the
+// directory and renamed when every comparison is done. Until commit() the destructor removes
+// the temporaries and the directories this run created.
+class DiffOutput {
+ public:
+  // `dir` resolved (checkedDiffDir), `option` as given, for the messages.
+  DiffOutput(fs::path dir, std::string option) : dir_(std::move(dir)), opt_(std::move(option)) {}
+  ~DiffOutput();
+  DiffOutput(const DiffOutput&) = delete;
+  DiffOutput& operator=(const DiffOutput&) = delete;
+  void create();
+  void add(const std::string& name, const render::Image& diff);
+  void commit();
+
+ private:
+  fs::path dir_;
+  std::string opt_;
+  std::vector<fs::path> created_;  // outermost first
+  std::optional<StagedOutput> staged_;
+  int count_ = 0;
+};
+
+DiffOutput::~DiffOutput() {
+  staged_.reset();  // removes uncommitted temporaries
+  std::error_code ec;
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) fs::remove(*it, ec);  // if empty
+}
+
+void DiffOutput::create() {
+  std::vector<fs::path> missing;
+  for (fs::path p = dir_;; p = p.parent_path()) {
+    std::error_code ec;
+    const fs::file_status s = fs::symlink_status(p, ec);
+    if (s.type() == fs::file_type::directory) break;
+    if (s.type() != fs::file_type::not_found)
+      throw OutputError(opt_ + ": " + p.string() +
+                        (ec ? ": " + ec.message() : std::string(" exists and is not a directory")));
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    std::error_code ec;
+    fs::create_directory(*it, ec);
+    if (ec) throw OutputError(opt_ + ": cannot create " + it->string() + ": " + ec.message());
+    created_.push_back(*it);
+  }
+  staged_.emplace(dir_);
+}
+
+void DiffOutput::add(const std::string& name, const render::Image& diff) {
+  // A short temporary name: the image's own name may already be as long as a name can be.
+  const fs::path tmp = dir_ / (".efgsim-diff-" + std::to_string(::getpid()) + "-" +
+                               std::to_string(count_++) + ".png");
+  std::error_code ec;
+  const fs::file_status s = fs::symlink_status(dir_ / name, ec);
+  if (s.type() != fs::file_type::not_found && s.type() != fs::file_type::regular)
+    throw OutputError(opt_ + ": " + (dir_ / name).string() + " exists and is not a regular file");
+  try {
+    render::writePngTopDown(tmp, diff);
+  } catch (const render::RenderError& e) {
+    throw OutputError(opt_ + ": the diff of " + name + ": " + e.what());
+  }
+  staged_->adopt(tmp, name);
+}
+
+void DiffOutput::commit() {
+  staged_->commit();
+  created_.clear();
+}
+
+Result compareOne(const Pair& pair, const CompareOptions& o, DiffOutput* diffs) {
+  const render::Image ra = render::readPng(pair.ref), rb = render::readPng(pair.test);
   if (ra.width != rb.width || ra.height != rb.height)
-    throw render::RenderError(fmt::format("{}: size {}x{} differs from {}: {}x{}", b.string(), rb.width,
-                                          rb.height, a.string(), ra.width, ra.height));
+    throw InputError(fmt::format("{}: size {}x{} differs from {}: {}x{}", pair.test.string(),
+                                 rb.width, rb.height, pair.ref.string(), ra.width, ra.height));
   Result r;
-  r.name = b.filename().string();
+  r.name = pair.test.filename().string();
   render::Image diff = ra;
   for (std::size_t p = 0; p < ra.rgba.size(); p += 4) {
     int d = 0;
-    for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(ra.rgba[p + c]) - int(rb.rgba[p + c])));
+    for (int c = 0; c < 4; ++c)
+      d = std::max(d, std::abs(int(ra.rgba[p + c]) - int(rb.rgba[p + c])));
     r.maxDiff = std::max(r.maxDiff, d);
     const bool differs = d > o.threshold;
     r.differing += differs;
     // The diff image: the reference faded, differing pixels in red.
-    for (int c = 0; c < 3; ++c) diff.rgba[p + c] = static_cast<std::uint8_t>(192 + ra.rgba[p + c] / 4);
+    for (int c = 0; c < 3; ++c)
+      diff.rgba[p + c] = static_cast<std::uint8_t>(192 + ra.rgba[p + c] / 4);
     if (differs) {
       diff.rgba[p] = 255;
       diff.rgba[p + 1] = diff.rgba[p + 2] = 0;
@@ -44,52 +217,69 @@ Result compareOne(const fs::path& a, const fs::path& b, const CompareOptions& o)
     diff.rgba[p + 3] = 255;
   }
   r.match = r.differing <= o.maxPixels;
-  if (!o.diffDir.empty()) {
-    fs::create_directories(o.diffDir);
-    render::writePngTopDown(fs::path(o.diffDir) / r.name, diff);
-  }
+  if (diffs) diffs->add(r.name, diff);
   return r;
+}
+
+void report(const std::vector<Result>& results, const CompareOptions& o) {
+  if (!o.json) {
+    for (const Result& r : results)
+      fmt::print("{} {}: {} pixels differ by more than {} (largest difference {})\n",
+                 r.match ? "match " : "DIFFER", r.name, r.differing, o.threshold, r.maxDiff);
+    return;
+  }
+  nlohmann::json j = nlohmann::json::array();
+  for (const Result& r : results)
+    j.push_back({{"image", r.name},
+                 {"match", r.match},
+                 {"differing_pixels", r.differing},
+                 {"max_channel_difference", r.maxDiff},
+                 {"threshold", o.threshold}});
+  // A file name need not be UTF-8: replaced, not an exception.
+  fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+// Compares every pair; the diff images appear only if all of them could be compared.
+int compareAll(const CompareOptions& o) {
+  const std::vector<Pair> pairs = inputPairs(o);
+  std::optional<DeferInterrupts> defer;  // a Ctrl-C stops at the next image, no diff written
+  std::optional<DiffOutput> diffs;       // destroyed first: its clean-up is not interrupted
+  if (!o.diffDir.empty()) {
+    defer.emplace();
+    diffs.emplace(checkedDiffDir(o.diffDir, pairs), "--diff '" + o.diffDir + "'");
+    diffs->create();
+  }
+  std::vector<Result> results;
+  for (const Pair& p : pairs) {
+    results.push_back(compareOne(p, o, diffs ? &*diffs : nullptr));
+    if (interrupted()) {
+      fmt::print(stderr, "efgsim compare: interrupted; no diff image was written\n");
+      return kExitInterrupted;
+    }
+  }
+  if (diffs) diffs->commit();
+  report(results, o);
+  const bool all =
+      std::all_of(results.begin(), results.end(), [](const Result& r) { return r.match; });
+  return all ? 0 : kExitDiffer;
 }
 
 }  // namespace
 
 int runCompare(const CompareOptions& o) {
   try {
-    std::vector<std::pair<fs::path, fs::path>> pairs;
-    if (fs::is_directory(o.ref)) {
-      if (!fs::is_directory(o.test))
-        throw render::RenderError(o.test + ": expected a directory like " + o.ref);
-      for (const auto& e : fs::directory_iterator(o.ref))
-        if (e.path().extension() == ".png") {
-          const fs::path t = fs::path(o.test) / e.path().filename();
-          if (!fs::exists(t)) throw render::RenderError(t.string() + ": missing (it is in " + o.ref + ")");
-          pairs.emplace_back(e.path(), t);
-        }
-      std::sort(pairs.begin(), pairs.end());
-      if (pairs.empty()) throw render::RenderError(o.ref + ": no PNG files");
-    } else {
-      for (const auto& f : {o.ref, o.test})
-        if (!fs::exists(f)) throw render::RenderError(f + ": no such file");
-      pairs.emplace_back(o.ref, o.test);
-    }
-    bool all = true;
-    nlohmann::json j = nlohmann::json::array();
-    for (const auto& [a, b] : pairs) {
-      const Result r = compareOne(a, b, o);
-      all = all && r.match;
-      if (o.json)
-        j.push_back({{"image", r.name}, {"match", r.match}, {"differing_pixels", r.differing},
-                     {"max_channel_difference", r.maxDiff}, {"threshold", o.threshold}});
-      else
-        fmt::print("{} {}: {} pixels differ by more than {} (largest difference {})\n",
-                   r.match ? "match " : "DIFFER", r.name, r.differing, o.threshold, r.maxDiff);
-    }
-    if (o.json) fmt::print("{}\n", j.dump());
-    return all ? 0 : 1;
-  } catch (const render::RenderError& e) {
+    return compareAll(o);
+  } catch (const InputError& e) {
     fmt::print(stderr, "efgsim compare: {}\n", e.what());
-    return 2;
+  } catch (const render::RenderError& e) {  // readPng: an unreadable input
+    fmt::print(stderr, "efgsim compare: {}\n", e.what());
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "efgsim compare: out of memory reading the images\n");
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "efgsim compare: {}\n", e.what());
+    return kExitOutput;
   }
+  return kExitInput;
 }
 
 }  // namespace efgsim
