@@ -268,3 +268,18 @@ TEST(Compare, HugeHeaderAndNonUtf8NamesAreHandled) {
   fs::remove_all(dir);
   fs::remove(log);
 }
+
+// The verdict is an output: standard output that cannot take it (here a file-size limit on it)
+// is exit 1, not SIGABRT from fmt's exception, nor exit 0 with the lines lost.
+TEST(Compare, ReportThatCannotBeWrittenIsAnOutputError) {
+  const fs::path dir = scratch("report"), log = dir / "../cmp-report.log";
+  for (int k = 0; k < 120; ++k)
+    writeTestPng(dir / ("image_with_a_long_name_" + std::to_string(k) + ".png"), blackAndWhite(),
+                 {});
+  const Ended e = compare({dir.string(), dir.string()}, log, 1);
+  EXPECT_TRUE(e.exited) << "signal " << e.signal;
+  EXPECT_EQ(e.status, 1);
+  EXPECT_LE(e.output.size(), 1024u);
+  fs::remove_all(dir);
+  fs::remove(log);
+}

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <new>
@@ -11,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <system_error>
 
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
@@ -40,6 +43,11 @@ struct Result {
   int maxDiff = 0;
   bool match = false;
 };
+
+// A message on stderr; never throws (fmt::print does when stderr cannot be written either).
+void complain(const char* what) noexcept {
+  std::fprintf(stderr, "efgsim compare: %s\n", what);
+}
 
 // Every filesystem call here takes an error_code: none may throw (docs/reliability.md).
 fs::file_type typeOf(const fs::path& p) {
@@ -253,12 +261,18 @@ int compareAll(const CompareOptions& o) {
   for (const Pair& p : pairs) {
     results.push_back(compareOne(p, o, diffs ? &*diffs : nullptr));
     if (interrupted()) {
-      fmt::print(stderr, "efgsim compare: interrupted; no diff image was written\n");
+      complain("interrupted; no diff image was written");
       return kExitInterrupted;
     }
   }
   if (diffs) diffs->commit();
-  report(results, o);
+  try {  // the verdict is an output too: fmt::print throws when stdout cannot take it
+    report(results, o);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout))
+      throw std::system_error(errno, std::generic_category());
+  } catch (const std::system_error& e) {
+    throw OutputError(std::string("cannot write the report to standard output: ") + e.what());
+  }
   const bool all =
       std::all_of(results.begin(), results.end(), [](const Result& r) { return r.match; });
   return all ? 0 : kExitDiffer;
@@ -270,13 +284,13 @@ int runCompare(const CompareOptions& o) {
   try {
     return compareAll(o);
   } catch (const InputError& e) {
-    fmt::print(stderr, "efgsim compare: {}\n", e.what());
+    complain(e.what());
   } catch (const render::RenderError& e) {  // readPng: an unreadable input
-    fmt::print(stderr, "efgsim compare: {}\n", e.what());
+    complain(e.what());
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "efgsim compare: out of memory reading the images\n");
+    complain("out of memory reading the images");
   } catch (const OutputError& e) {
-    fmt::print(stderr, "efgsim compare: {}\n", e.what());
+    complain(e.what());
     return kExitOutput;
   }
   return kExitInput;
