@@ -4,6 +4,7 @@ add_executable(efgsim_tests
   banded_ldlt_test.cpp
   child_process.cpp
   cli_test.cpp
+  compare_test.cpp
   dynamics_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp
@@ -14,6 +15,8 @@ add_executable(efgsim_tests
   model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp
+  png_fixtures.cpp
+  png_read_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp
   scene_loader_test.cpp
