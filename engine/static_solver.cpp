@@ -1,14 +1,28 @@
 #include "engine/static_solver.hpp"
 
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "engine/loads.hpp"
 #include "engine/strain_energy.hpp"
 
 namespace efgsim {
 namespace {
+
+// The force scales a residual is measured against.
+struct Scales {
+  // max(|f_int|, lambda |f_ext|): the beam's own internal forces (which carry the reactions)
+  // and the loads. Newton's convergence is measured against this, never against the penalty
+  // terms: alpha ~ 1e7 max(EA, GA, EI/h^2)/h would let a load increment pass untouched.
+  double physical = 0.0;
+  // Also the penalty terms alpha |g| summed term by term: the round-off a residual evaluated
+  // in double precision carries (for the linear solve's conditioning check).
+  double roundoff = 0.0;
+};
 
 // Unknowns z = [free parameters; Lagrange multipliers]. Residual and Jacobian of
 //   P^T (f_int(d) + sum_pen alpha g g^T d + G^T mu - lambda f_ext) = 0,   G d = 0.
@@ -17,14 +31,16 @@ struct System {
   Eigen::VectorXd fext;
   int nFree, nLag;
 
-  // Returns the scale of the force terms that were summed (internal, penalty, external), the
-  // measure that round-off in the residual is relative to.
-  double residual(const Eigen::VectorXd& d, const Eigen::VectorXd& mu, double lambda,
+  // Returns the force scales of the terms that were summed (internal, penalty, external).
+  Scales residual(const Eigen::VectorXd& d, const Eigen::VectorXd& mu, double lambda,
                   Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) const {
     Eigen::VectorXd f = Eigen::VectorXd::Zero(m.fullSize);
     std::vector<Eigen::Triplet<double>> trip;
     strainEnergy(m, d, m.solver.linear, &f, J ? &trip : nullptr);
-    double scale = std::max(f.norm(), lambda * fext.norm());
+    Scales scale;
+    scale.physical = std::max(f.norm(), lambda * fext.norm());
+    double& roundoff = scale.roundoff;
+    roundoff = scale.physical;
     f -= lambda * fext;
     Eigen::VectorXd fpen = Eigen::VectorXd::Zero(m.fullSize);
     std::vector<Eigen::Triplet<double>> out;
@@ -38,7 +54,7 @@ struct System {
       }
       if (c.method == BoundaryMethod::Penalty) {
         // g is computed with round-off eps * gabs, which the penalty amplifies.
-        scale = std::max(scale, c.penalty * gabs);
+        roundoff = std::max(roundoff, c.penalty * gabs);
         for (auto [i, v] : c.coeffs) {
           fpen[i] += c.penalty * v * g;
           if (J)
@@ -59,7 +75,7 @@ struct System {
         ++lag;
       }
     }
-    scale = std::max(scale, fpen.norm());
+    roundoff = std::max(roundoff, fpen.norm());
     f += fpen;
     for (int i = 0; i < m.fullSize; ++i)
       if (m.freeIndex[i] >= 0) r[m.freeIndex[i]] = f[i];
@@ -75,6 +91,64 @@ struct System {
   }
 };
 
+// The relative residual |r| / scale, guarded against a zero scale (no load, no deformation).
+double relative(const Eigen::VectorXd& r, double scale) { return r.norm() / std::max(scale, 1e-300); }
+
+// Records the relative residual of the step's measure and the floor round-off puts under it.
+// (Called as measure(r, sys.residual(..., r, ...)): the residual is evaluated first.)
+void measure(const Eigen::VectorXd& r, const Scales& s, bool linear, StaticResult& res) {
+  const double scale = linear ? s.roundoff : s.physical;
+  res.residual = relative(r, scale);
+  res.residualFloor = std::numeric_limits<double>::epsilon() * s.roundoff / std::max(scale, 1e-300);
+}
+
+// Adds the Newton correction dz to the free parameters and the multipliers; returns the largest
+// correction and the largest parameter, the measures of the increment test.
+std::pair<double, double> update(const System& sys, const Eigen::VectorXd& dz, StaticResult& res) {
+  double dmax = 0.0, dnorm = 0.0;
+  for (int i = 0; i < sys.m.fullSize; ++i)
+    if (const int fi = sys.m.freeIndex[i]; fi >= 0) {
+      res.d[i] += dz[fi];
+      dmax = std::max(dmax, std::abs(dz[fi]));
+      dnorm = std::max(dnorm, std::abs(res.d[i]));
+    }
+  for (int k = 0; k < sys.nLag; ++k) res.multipliers[k] += dz[sys.nFree + k];
+  return {dmax, dnorm};
+}
+
+enum class StepOutcome { Converged, NotConverged, Singular };
+
+// One load step at load factor lambda. Linear: one factorisation plus one step of iterative
+// refinement, whose residual sits at round-off (which penalty rows scale by alpha), so it is
+// judged against the round-off scale. Nonlinear: Newton until the residual is within the
+// tolerance of the physical force scale, or the correction is far below the tolerance
+// relative to d (the residual then is at its round-off floor, which penalty terms raise).
+StepOutcome loadStep(const System& sys, double lambda, StaticResult& res,
+                     Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu) {
+  const Model& model = sys.m;
+  const bool linear = model.solver.linear;
+  const int maxIt = linear ? 2 : std::max(1, model.solver.maxIterations);
+  const double tol = model.solver.tolerance;
+  Eigen::VectorXd r;
+  Eigen::SparseMatrix<double> J;
+  for (int it = 0; it < maxIt; ++it) {
+    measure(r, sys.residual(res.d, res.multipliers, lambda, r, &J), linear, res);
+    if (res.residual <= tol && !linear) return StepOutcome::Converged;
+    if (it == 0 || !linear) lu.compute(J);
+    if (lu.info() != Eigen::Success) return StepOutcome::Singular;
+    const Eigen::VectorXd dz = lu.solve(-r);
+    ++res.iterations;
+    const auto [dmax, dnorm] = update(sys, dz, res);
+    if (!std::isfinite(dmax)) break;
+    if ((linear && it == 1) || dmax <= 1e-2 * tol * std::max(dnorm, 1e-300)) {
+      measure(r, sys.residual(res.d, res.multipliers, lambda, r, nullptr), linear, res);
+      return !linear || res.residual <= 1e-6 ? StepOutcome::Converged : StepOutcome::NotConverged;
+    }
+  }
+  measure(r, sys.residual(res.d, res.multipliers, lambda, r, nullptr), linear, res);
+  return StepOutcome::NotConverged;
+}
+
 }  // namespace
 
 StaticResult solveStatic(const Model& model) {
@@ -88,60 +162,24 @@ StaticResult solveStatic(const Model& model) {
   res.multipliers = Eigen::VectorXd::Zero(sys.nLag);
   const bool linear = model.solver.linear;
   const int steps = linear ? 1 : std::max(1, model.solver.loadSteps);
-  const int maxIt = linear ? 2 : std::max(1, model.solver.maxIterations);
-  const double tol = model.solver.tolerance;
-  Eigen::VectorXd r, dz;
-  Eigen::SparseMatrix<double> J;
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   for (int step = 1; step <= steps; ++step) {
     const double lambda = static_cast<double>(step) / steps;
-    bool ok = false;
-    for (int it = 0; it < maxIt; ++it) {
-      const double scale = sys.residual(res.d, res.multipliers, lambda, r, &J);
-      res.residual = r.norm() / std::max(scale, 1e-300);
-      if (res.residual <= tol && !linear) {
-        ok = true;
-        break;
-      }
-      if (it == 0 || !linear) lu.compute(J);
-      if (lu.info() != Eigen::Success) {
-        res.message = "the tangent stiffness is singular (is the structure supported?)";
-        return res;
-      }
-      dz = lu.solve(-r);
-      ++res.iterations;
-      double dmax = 0.0, dnorm = 0.0;
-      for (int i = 0; i < model.fullSize; ++i)
-        if (model.freeIndex[i] >= 0) {
-          res.d[i] += dz[model.freeIndex[i]];
-          dmax = std::max(dmax, std::abs(dz[model.freeIndex[i]]));
-          dnorm = std::max(dnorm, std::abs(res.d[i]));
-        }
-      for (int k = 0; k < sys.nLag; ++k) res.multipliers[k] += dz[sys.nFree + k];
-      if (!std::isfinite(dmax)) break;
-      // A linear problem is solved by one factorisation (plus one step of iterative
-      // refinement); its residual then sits at round-off, which penalty rows scale by alpha.
-      // Newton also stops when the increment is far below the tolerance relative to d.
-      if ((linear && it == 1) || dmax <= 1e-2 * tol * std::max(dnorm, 1e-300)) {
-        const double s2 = sys.residual(res.d, res.multipliers, lambda, r, nullptr);
-        res.residual = r.norm() / std::max(s2, 1e-300);
-        ok = !linear || res.residual <= 1e-6;
-        break;
-      }
+    const StepOutcome outcome = loadStep(sys, lambda, res, lu);
+    if (outcome == StepOutcome::Singular) {
+      res.message = "the tangent stiffness is singular (is the structure supported?)";
+      return res;
     }
-    if (!ok) {
-      const double scale = sys.residual(res.d, res.multipliers, lambda, r, nullptr);
-      res.residual = r.norm() / std::max(scale, 1e-300);
+    if (outcome == StepOutcome::NotConverged) {
       std::ostringstream s;
-      if (linear) {
+      if (linear)
         s << "the linear system is ill-conditioned: relative residual " << res.residual
           << " after one step of iterative refinement";
-        res.message = s.str();
-        return res;
-      }
-      s << "Newton did not converge in load step " << step << " of " << steps
-        << " (load factor " << lambda << ") after " << maxIt
-        << " iterations; relative residual " << res.residual << " > tolerance " << tol;
+      else
+        s << "Newton did not converge in load step " << step << " of " << steps
+          << " (load factor " << lambda << ") after " << std::max(1, model.solver.maxIterations)
+          << " iterations; relative residual " << res.residual << " > tolerance "
+          << model.solver.tolerance;
       res.message = s.str();
       return res;
     }

@@ -14,7 +14,14 @@ struct StaticResult {
   bool converged = false;
   int loadStepsDone = 0;        // completed load steps
   int iterations = 0;           // Newton iterations in all
-  double residual = 0.0;        // last relative residual
+  // Last relative residual |r| / scale. Nonlinear: scale = max(|f_int|, lambda |f_ext|), the
+  // physical forces (Newton's convergence measure). Linear: the largest force term summed,
+  // penalty terms alpha |g| included (the measure of the round-off the solve leaves).
+  double residual = 0.0;
+  // eps (largest force term summed, penalty terms included) / scale: the relative residual
+  // round-off allows. Newton also stops when its correction is below 1e-2 tolerance times the
+  // largest parameter, which happens when the residual sits at this floor.
+  double residualFloor = 0.0;
   std::string message;          // why it stopped, when it did not converge
 };
 

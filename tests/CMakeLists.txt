@@ -18,6 +18,7 @@ add_executable(efgsim_tests
   reissner_beam_test.cpp
   scene_loader_test.cpp
   snapshot_test.cpp
+  static_boundary_methods_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
   step_limit_test.cpp
