@@ -20,6 +20,7 @@ add_library(efgsim_engine STATIC
   snapshot.cpp
   step_limit.cpp
   static_solver.cpp
+  static_stability.cpp
   strain_energy.cpp
 )
 target_include_directories(efgsim_engine PUBLIC ${PROJECT_SOURCE_DIR})

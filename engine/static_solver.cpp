@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "engine/loads.hpp"
+#include "engine/static_stability.hpp"
 #include "engine/strain_energy.hpp"
 
 namespace efgsim {
@@ -92,7 +93,9 @@ struct System {
 };
 
 // The relative residual |r| / scale, guarded against a zero scale (no load, no deformation).
-double relative(const Eigen::VectorXd& r, double scale) { return r.norm() / std::max(scale, 1e-300); }
+double relative(const Eigen::VectorXd& r, double scale) {
+  return r.norm() / std::max(scale, 1e-300);
+}
 
 // Records the relative residual of the step's measure and the floor round-off puts under it.
 // (Called as measure(r, sys.residual(..., r, ...)): the residual is evaluated first.)
@@ -151,6 +154,17 @@ StepOutcome loadStep(const System& sys, double lambda, StaticResult& res,
 
 }  // namespace
 
+StaticTangent staticTangent(const Model& model, const Eigen::VectorXd& d) {
+  const System sys{model, externalLoad(model), model.freeSize, model.lagrangeCount()};
+  Eigen::VectorXd r;
+  Eigen::SparseMatrix<double> J;
+  sys.residual(d, Eigen::VectorXd::Zero(sys.nLag), 1.0, r, &J);
+  StaticTangent t;
+  t.K = J.topLeftCorner(sys.nFree, sys.nFree);
+  t.G = J.block(sys.nFree, 0, sys.nLag, sys.nFree);
+  return t;
+}
+
 StaticResult solveStatic(const Model& model) {
   StaticResult res;
   if (!model.joints.empty()) {
@@ -186,6 +200,8 @@ StaticResult solveStatic(const Model& model) {
     res.loadStepsDone = step;
   }
   res.converged = true;
+  const StaticTangent t = staticTangent(model, res.d);
+  res.negativePivots = negativePivots(t.K, t.G);
   return res;
 }
 

@@ -21,6 +21,7 @@ add_executable(efgsim_tests
   static_boundary_methods_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
+  static_stability_test.cpp
   step_limit_test.cpp
   study_test.cpp
   test_support.cpp

@@ -40,8 +40,9 @@ Eigen::Vector3d solvedTip(BoundaryMethod bm, int nodes, const LoadSpec& load) {
 constexpr BoundaryMethod kMethods[] = {BoundaryMethod::Modified, BoundaryMethod::Lagrange,
                                        BoundaryMethod::Penalty};
 const char* name(BoundaryMethod bm) {
-  return bm == BoundaryMethod::Modified ? "modified" : bm == BoundaryMethod::Lagrange ? "lagrange"
-                                                                                       : "penalty";
+  return bm == BoundaryMethod::Modified   ? "modified"
+         : bm == BoundaryMethod::Lagrange ? "lagrange"
+                                          : "penalty";
 }
 
 }  // namespace
@@ -64,8 +65,8 @@ TEST(BoundaryMethods, AllRollAFullCircleWithErrorFallingUnderRefinement) {
                        std::abs(t[2] - exact[2]) / exact[2]);
     }
     for (std::size_t k = 1; k < errors.size(); ++k)
-      EXPECT_LT(errors[k], errors[k - 1] / 3.0) << name(bm) << ": errors " << errors[k - 1]
-                                                << " then " << errors[k];
+      EXPECT_LT(errors[k], errors[k - 1] / 3.0)
+          << name(bm) << ": errors " << errors[k - 1] << " then " << errors[k];
     EXPECT_LT(errors.back(), 2e-3) << name(bm);
   }
 }
@@ -94,10 +95,11 @@ TEST(BoundaryMethods, SmallTipForceConvergesToTimoshenko) {
   const double exact = -(1e-4 * kL * kL * kL / (3.0 * kEI) + 1e-4 * kL / kGA);
   for (BoundaryMethod bm : kMethods) {
     std::vector<double> errors;
-    for (int n : {21, 41, 81, 161}) errors.push_back(std::abs(solvedTip(bm, n, load)[1] / exact - 1.0));
+    for (int n : {21, 41, 81, 161})
+      errors.push_back(std::abs(solvedTip(bm, n, load)[1] / exact - 1.0));
     for (std::size_t k = 1; k < errors.size(); ++k)
-      EXPECT_LT(errors[k], errors[k - 1] / 3.0) << name(bm) << ": errors " << errors[k - 1]
-                                                << " then " << errors[k];
+      EXPECT_LT(errors[k], errors[k - 1] / 3.0)
+          << name(bm) << ": errors " << errors[k - 1] << " then " << errors[k];
     EXPECT_LT(errors.back(), 1e-4) << name(bm);
   }
 }

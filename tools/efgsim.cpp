@@ -49,6 +49,8 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
     fmt::print(stderr, "efgsim: interrupted after the results were written\n");
     return kExitInterrupted;
   }
+  if (const std::string w = stabilityWarning(model, r); !w.empty())
+    fmt::print(stderr, "efgsim: {}: warning: {}\n", scene.file, w);
   for (const Beam& b : model.beams) {
     const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
     fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1],

@@ -19,6 +19,24 @@ nlohmann::json endProbes(const Model& model, const Eigen::VectorXd& d) {
   return probes;
 }
 
+std::string stabilityMatrix(const Model& model) {
+  return model.lagrangeCount() > 0
+             ? "tangent stiffness on the free parameters, reduced to the null space of the "
+               "Lagrange constraints"
+             : "tangent stiffness on the free parameters";
+}
+
+std::string stabilityWarning(const Model& model, const StaticResult& r) {
+  if (r.negativePivots == 0) return "";
+  if (r.negativePivots < 0)
+    return "the stability of the equilibrium is undetermined: the " + stabilityMatrix(model) +
+           " has a zero pivot (a critical point: singular tangent)";
+  return fmt::format(
+      "the equilibrium found is unstable: the {} has {} negative pivot{} (negative "
+      "eigenvalues); a stable equilibrium, e.g. a buckled shape, may exist",
+      stabilityMatrix(model), r.negativePivots, r.negativePivots == 1 ? "" : "s");
+}
+
 nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
                              const StaticResult& r, double wallSeconds) {
   nlohmann::json j;
@@ -31,6 +49,12 @@ nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
   j["load_steps"] = r.loadStepsDone;
   j["newton_iterations"] = r.iterations;
   j["relative_residual"] = r.residual;
+  j["relative_residual_floor"] = r.residualFloor;
+  // Stability: the negative pivots of the tangent's LDL^T on the admissible variations.
+  j["stability_matrix"] = stabilityMatrix(model);
+  j["negative_pivots"] =
+      r.negativePivots >= 0 ? nlohmann::json(r.negativePivots) : nlohmann::json();
+  j["stable"] = r.negativePivots >= 0 ? nlohmann::json(r.negativePivots == 0) : nlohmann::json();
   j["wall_s"] = wallSeconds;
   j["strain_energy"] = strainEnergy(model, r.d, model.solver.linear, nullptr, nullptr);
   j["external_work"] = externalLoad(model).dot(r.d);

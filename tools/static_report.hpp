@@ -13,6 +13,11 @@ namespace efgsim {
 // "<beam>.start" and "<beam>.end".
 nlohmann::json endProbes(const Model& model, const Eigen::VectorXd& d);
 
+// What the stability count is taken of (summary.json "stability_matrix").
+std::string stabilityMatrix(const Model& model);
+// Empty when the equilibrium is stable (no negative pivot); otherwise the warning for stderr.
+std::string stabilityWarning(const Model& model, const StaticResult& result);
+
 nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
                              const StaticResult& result, double wallSeconds);
 
