@@ -51,7 +51,8 @@ const char* name(BoundaryMethod bm) {
 // R = EI / M = L / (2 pi), unstretched and unsheared; the tip comes back to the root (u = -L,
 // v = 0) turned by phi = 2 pi. The linear-basis EFG converges as h^2 (see
 // NonlinearStatics.TipMomentRollsTheBeamIntoACircle), so each halving of h must cut the error
-// by at least 3 (4 asymptotically), and the finest error is bounded by the measured h^2 rate.
+// by at least 3 (4 asymptotically), and the error is below 0.5 (h/L)^2 (second order with a
+// modest constant; 0.09 (h/L)^2 is measured).
 TEST(BoundaryMethods, AllRollAFullCircleWithErrorFallingUnderRefinement) {
   LoadSpec load;
   load.at = kL;
@@ -67,27 +68,30 @@ TEST(BoundaryMethods, AllRollAFullCircleWithErrorFallingUnderRefinement) {
     for (std::size_t k = 1; k < errors.size(); ++k)
       EXPECT_LT(errors[k], errors[k - 1] / 3.0)
           << name(bm) << ": errors " << errors[k - 1] << " then " << errors[k];
-    EXPECT_LT(errors.back(), 2e-3) << name(bm);
+    const double h = kL / 80.0;
+    EXPECT_LT(errors.back(), 0.5 * h * h / (kL * kL)) << name(bm);
   }
 }
 
 // The three methods solve the same nonlinear problem: N* and the multipliers restrict the
 // trial space to the same subspace u^h(0) = 0 (docs/results/cantilever.md), so they agree to
-// the Newton tolerance; the penalty's constraint violation is of order 1/alpha.
+// the Newton tolerance (1e-9 L); the penalty solution differs by the order of the largest
+// stiffness over alpha, 1e-7 with the default alpha (10 times that is allowed).
 TEST(BoundaryMethods, AgreeWithEachOtherOnTheRollUp) {
   LoadSpec load;
   load.at = kL;
   load.moment = 2.0 * std::numbers::pi * kEI / kL;
   for (int n : {21, 41, 81}) {
     const Eigen::Vector3d ref = solvedTip(BoundaryMethod::Modified, n, load);
-    EXPECT_LT((solvedTip(BoundaryMethod::Lagrange, n, load) - ref).norm(), 1e-7) << n;
-    EXPECT_LT((solvedTip(BoundaryMethod::Penalty, n, load) - ref).norm(), 1e-5) << n;
+    EXPECT_LT((solvedTip(BoundaryMethod::Lagrange, n, load) - ref).norm(), 1e-9 * kL) << n;
+    EXPECT_LT((solvedTip(BoundaryMethod::Penalty, n, load) - ref).norm(), 1e-6 * kL) << n;
   }
 }
 
 // A small tip force P (P L^2 / EI = 1e-4, so the geometric nonlinearity changes the deflection
 // by about 1e-9 relative) against the linear Timoshenko cantilever:
-// v(L) = -(P L^3 / (3 EI) + P L / GA_s). The relative error must fall under refinement.
+// v(L) = -(P L^3 / (3 EI) + P L / GA_s). The relative error must fall under refinement, as
+// h^2, below 0.5 (h/L)^2 (0.04 (h/L)^2 is measured).
 TEST(BoundaryMethods, SmallTipForceConvergesToTimoshenko) {
   LoadSpec load;
   load.at = kL;
@@ -100,6 +104,7 @@ TEST(BoundaryMethods, SmallTipForceConvergesToTimoshenko) {
     for (std::size_t k = 1; k < errors.size(); ++k)
       EXPECT_LT(errors[k], errors[k - 1] / 3.0)
           << name(bm) << ": errors " << errors[k - 1] << " then " << errors[k];
-    EXPECT_LT(errors.back(), 1e-4) << name(bm);
+    const double h = kL / 160.0;
+    EXPECT_LT(errors.back(), 0.5 * h * h / (kL * kL)) << name(bm);
   }
 }
