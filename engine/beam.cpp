@@ -7,6 +7,7 @@
 #include "engine/fem_shape.hpp"
 #include "engine/mls_shape.hpp"
 #include "engine/modified_shape.hpp"
+#include "engine/number_text.hpp"
 
 namespace efgsim {
 namespace {
@@ -158,7 +159,7 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
     for (std::size_t i = 0; i < nodes.size(); ++i)
       if (!seen[i])
         throw ModelError(kd + ".cells", "node " + std::to_string(i) + " at x = " +
-                                            fmtNum(nodes[i]) +
+                                            roundTrip(nodes[i]) +
                                             " has no Gauss point inside its support; use more "
                                             "cells or a larger support radius");
   }

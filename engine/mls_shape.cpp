@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/number_text.hpp"
 #include "engine/weight.hpp"
 
 namespace efgsim {
@@ -30,7 +31,7 @@ MlsShape::MlsShape(std::vector<double> nodes, double r) : nodes_(std::move(nodes
   if (!(r_ > 0.0) || !std::isfinite(r_))
     throw std::invalid_argument("MLS support radius must be positive and finite");
   if (auto x = singularPoint(nodes_, r_))
-    throw std::invalid_argument("MLS moment matrix A(x) is singular at x = " + std::to_string(*x));
+    throw std::invalid_argument("MLS moment matrix A(x) is singular at x = " + roundTrip(*x));
   // Largest number of nodes inside an open interval of length 2r (two pointers).
   std::size_t lo = 0;
   for (std::size_t hi = 0; hi < nodes_.size(); ++hi) {

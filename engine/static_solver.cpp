@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <string>
 #include <utility>
 
 #include "engine/loads.hpp"
+#include "engine/number_text.hpp"
 #include "engine/static_stability.hpp"
 #include "engine/strain_energy.hpp"
 
@@ -185,16 +186,15 @@ StaticResult solveStatic(const Model& model) {
       return res;
     }
     if (outcome == StepOutcome::NotConverged) {
-      std::ostringstream s;
       if (linear)
-        s << "the linear system is ill-conditioned: relative residual " << res.residual
-          << " after one step of iterative refinement";
+        res.message = "the linear system is ill-conditioned: relative residual " +
+                      roundTrip(res.residual) + " after one step of iterative refinement";
       else
-        s << "Newton did not converge in load step " << step << " of " << steps
-          << " (load factor " << lambda << ") after " << std::max(1, model.solver.maxIterations)
-          << " iterations; relative residual " << res.residual << " > tolerance "
-          << model.solver.tolerance;
-      res.message = s.str();
+        res.message = "Newton did not converge in load step " + std::to_string(step) + " of " +
+                      std::to_string(steps) + " (load factor " + roundTrip(lambda) + ") after " +
+                      std::to_string(std::max(1, model.solver.maxIterations)) +
+                      " iterations; relative residual " + roundTrip(res.residual) +
+                      " > tolerance " + roundTrip(model.solver.tolerance);
       return res;
     }
     res.loadStepsDone = step;

@@ -11,6 +11,7 @@ add_executable(efgsim_tests
   fem_shape_test.cpp
   inspect_session_test.cpp
   mls_shape_test.cpp
+  number_text_test.cpp
   model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <unistd.h>
 
+#include "engine/number_text.hpp"
 #include "render/offscreen_gl.hpp"
 #include "tools/inspect/session.hpp"
 #include "tools/inspect/snap.hpp"
@@ -245,11 +246,12 @@ private:
       const double tEnd = s_.model().solver.tEnd;
       if (t > tEnd)
         throw CommandError(fmt::format(
-            "until: T = {:g} lies beyond t_end = {:g} (set solver.t_end to run longer)", t, tEnd));
+            "until: T = {} lies beyond t_end = {} (set solver.t_end to run longer)", roundTrip(t),
+            roundTrip(tEnd)));
       if (t <= s_.state().t)
         throw CommandError(fmt::format(
-            "until: T = {:g} is not after the current t = {:.6g} (use back, reset or load to go back)",
-            t, s_.state().t));
+            "until: T = {} is not after the current t = {} (use back, reset or load to go back)",
+            roundTrip(t), roundTrip(s_.state().t)));
       return changed(line, report(withProgress([&] { return s_.until(t); }), before));
     }
     if (cmd == "state") {
@@ -326,8 +328,8 @@ private:
 
   void finishedGuard(const std::string& cmd) const {
     if (s_.simulator().finished(s_.state()))
-      throw CommandError(fmt::format("{}: the run is at t_end = {:g} (set solver.t_end to run longer)",
-                                     cmd, s_.model().solver.tEnd));
+      throw CommandError(fmt::format("{}: the run is at t_end = {} (set solver.t_end to run longer)",
+                                     cmd, roundTrip(s_.model().solver.tEnd)));
   }
 
   int changed(const std::string& line, int status) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "engine/number_text.hpp"
 #include "tools/scene/run_setup.hpp"
 
 namespace efgsim {
@@ -207,7 +208,7 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
       "the energy history and {} states to step back; the new value acts from here on",
       path, value, s_.t, s_.step, count_);
   if (sim_->finished(s_))
-    msg += fmt::format("; t is at or past t_end = {:g}, the run is finished", now.tEnd);
+    msg += fmt::format("; t is at or past t_end = {}, the run is finished", roundTrip(now.tEnd));
   return msg;
 }
 

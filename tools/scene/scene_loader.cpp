@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/number_text.hpp"
 #include "tools/scene/set_override.hpp"
 #include "tools/scene/toml_guard.hpp"
 
@@ -48,8 +49,8 @@ double readAt(TableReader& r, double L) {
   }
   const double x = r.number("at");
   if (!(x >= 0.0 && x <= L))
-    r.fail("at", "material coordinate " + std::to_string(x) + " lies outside the beam [0, " +
-                     std::to_string(L) + "]");
+    r.fail("at", "material coordinate " + roundTrip(x) + " lies outside the beam [0, " +
+                     roundTrip(L) + "]");
   return x;
 }
 

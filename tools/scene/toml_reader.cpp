@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/number_text.hpp"
+
 namespace efgsim {
 namespace {
 
@@ -94,7 +96,7 @@ double TableReader::number(std::string_view key, std::optional<double> def) {
     v = f->get();
   else
     fail(key, "expected a number, got " + tomlTypeName(*n));
-  if (!std::isfinite(v)) fail(key, "expected a finite number, got " + std::to_string(v));
+  if (!std::isfinite(v)) fail(key, "expected a finite number, got " + roundTrip(v));
   return v;
 }
 

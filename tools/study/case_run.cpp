@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/dynamics.hpp"
+#include "engine/number_text.hpp"
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "engine/static_solver.hpp"
@@ -97,7 +98,7 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
                          scene.file + " is a dynamic scene: use COLUMN@T, rms:COLUMN or contactN");
       case Metric::Kind::ColumnAt:
         if (m.t > tEnd)
-          throw SceneError("--metric " + m.text, "", fmt::format("T = {:g} lies beyond t_end = {:g}", m.t, tEnd));
+          throw SceneError("--metric " + m.text, "", fmt::format("T = {} lies beyond t_end = {}", roundTrip(m.t), roundTrip(tEnd)));
         slots.push_back({m.t, k, 0, columnIndex(columns, m, scene)});
         r.values[k].assign(1, NAN);
         break;
