@@ -29,12 +29,12 @@ std::string stabilityMatrix(const Model& model) {
 std::string stabilityWarning(const Model& model, const StaticResult& r) {
   if (r.negativePivots == 0) return "";
   if (r.negativePivots < 0)
-    return "the stability of the equilibrium is undetermined: the " + stabilityMatrix(model) +
-           " has a zero pivot (a critical point: singular tangent)";
+    return "the stability of the equilibrium is undetermined: a zero pivot in the " +
+           stabilityMatrix(model) + " (a critical point: the tangent is singular)";
   return fmt::format(
-      "the equilibrium found is unstable: the {} has {} negative pivot{} (negative "
-      "eigenvalues); a stable equilibrium, e.g. a buckled shape, may exist",
-      stabilityMatrix(model), r.negativePivots, r.negativePivots == 1 ? "" : "s");
+      "the equilibrium found is unstable: {} negative pivot{} (negative eigenvalues) in the {}; "
+      "a stable equilibrium, e.g. a buckled shape, may exist",
+      r.negativePivots, r.negativePivots == 1 ? "" : "s", stabilityMatrix(model));
 }
 
 nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
