@@ -12,6 +12,7 @@ add_executable(efgsim_tests
   fem_shape_test.cpp
   inspect_session_test.cpp
   mls_shape_test.cpp
+  number_text_test.cpp
   model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp
@@ -21,8 +22,10 @@ add_executable(efgsim_tests
   reissner_beam_test.cpp
   scene_loader_test.cpp
   snapshot_test.cpp
+  static_boundary_methods_test.cpp
   static_cantilever_test.cpp
   static_nonlinear_test.cpp
+  static_stability_test.cpp
   step_limit_test.cpp
   study_cli_test.cpp
   study_reference_test.cpp
