@@ -25,11 +25,14 @@ namespace {
 constexpr long kDefaultRows = 2000;
 
 // When to write a history row: every output_dt, or every step up to 2000 rows, then every
-// k-th step so that about 2000 rows cover the run.
+// k-th step so that about 2000 rows cover the run. The k-th output time is k * every, from an
+// integer count (no accumulated sum), and the next count is computed from t in one step: an
+// interval far below the step (output_dt = 1e-300) costs nothing and cannot stall the run.
 struct OutputSchedule {
   double every = 0.0;  // > 0: output interval [time]
   long stride = 1;     // else: every stride-th step
-  double next = 0.0;
+  double next = 1.0;   // index of the next output time next * every (an integer, as a double:
+                       // t / every may exceed any long)
 
   static OutputSchedule make(const SolverSpec& s) {
     OutputSchedule o;
@@ -41,16 +44,29 @@ struct OutputSchedule {
     } else {
       o.every = s.tEnd / kDefaultRows;
     }
-    o.next = o.every;
     return o;
   }
+  // A row at the first step at or after each output time.
   bool due(const State& s, double dt) {
     if (every <= 0.0) return s.step % stride == 0;
-    if (s.t < next - 1e-9 * dt) return false;
-    while (next <= s.t + 1e-9 * dt) next += every;
+    const double tol = 1e-9 * dt;
+    if (s.t < next * every - tol) return false;
+    next = std::max(next + 1.0, std::floor((s.t + tol) / every) + 1.0);
     return true;
   }
 };
+
+// An output interval below the step cannot give rows between steps: the rule above (the first
+// step at or after each output time) then writes a row at every step. Said, not refused: with
+// dt = "auto" the step is known only now, after the build, so a scene could not be written that
+// is valid for every step the estimate may choose.
+void noteOutputBelowStep(const Scene& scene, const SolverSpec& spec) {
+  if (spec.outputDt > 0.0 && spec.outputDt < spec.dt)
+    fmt::print(stderr,
+               "efgsim: {}: solver.output_dt = {:g} is below the step dt = {:g}{}: history.csv "
+               "gets a row at every step (as with output_dt = dt)\n",
+               scene.file, spec.outputDt, spec.dt, spec.autoDt ? " (auto)" : "");
+}
 
 }  // namespace
 
@@ -65,6 +81,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   spec.dt = sim.dt();
   State s = dyn.initialState();
   reportStep(sim, model.solver);
+  noteOutputBelowStep(scene, spec);
   const StepLimit limit = sim.initialLimit();
 
   prepareOutputDir(out);
@@ -125,8 +142,9 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.done();
   const bool stopped = ok && interrupted() && !sim.finished(s);
-  if (!ok) last = record(s);  // the last good state closes the history
-  if (stopped && recordedStep != s.step) last = record(s);  // so does the state at the stop
+  // The last good state (after a failure) or the state at the stop closes the history, unless
+  // the loop wrote its row already (a failed step leaves the state of the last row written).
+  if ((!ok || stopped) && recordedStep != s.step) last = record(s);
   history.finish();
 
   nlohmann::json j;

@@ -46,9 +46,20 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   for (double t : times)
     if (!(t >= 0.0 && t <= model.solver.tEnd))
       throw SceneError("--at", "", fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
-  if (times.empty())
-    for (long k = 0; k <= static_cast<long>(std::floor(model.solver.tEnd / frameDt + 1e-9)); ++k)
+  if (times.empty()) {
+    // Frame k at k * frameDt. Their count is checked as a double before it becomes a long and
+    // a vector: --speed 1e300 asks for more frames than a long counts (0 frames and exit 0 were
+    // written), --speed 1e6 for 10^9 snapshots in memory.
+    constexpr double kMaxFrames = 100000;
+    const double last = std::floor(model.solver.tEnd / frameDt + 1e-9);
+    if (!(last < kMaxFrames))
+      throw SceneError("--speed", "",
+                       fmt::format("--fps {:g} x --speed {:g} over t_end = {:g} asks "
+                                   "for {:.3g} frames; at most {:g} are drawn",
+                                   o.fps, o.speed, model.solver.tEnd, last + 1, kMaxFrames));
+    for (long k = 0; k <= static_cast<long>(last); ++k)
       times.push_back(static_cast<double>(k) * frameDt);
+  }
   const long nFrames = static_cast<long>(times.size());
   // Check the output before simulating.
   if (mp4) {
