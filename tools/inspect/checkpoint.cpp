@@ -1,10 +1,12 @@
 #include "tools/inspect/checkpoint.hpp"
 
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -49,10 +51,25 @@ const json& field(const json& j, const char* key) {
   return j.at(key);
 }
 
-long integer(const json& j, const char* key) {
-  const json& v = field(j, key);
-  if (!v.is_number_integer()) throw CheckpointError(std::string(key) + ": expected an integer");
+// An integer that a long holds (a JSON number beyond it would wrap in get<long>).
+long integerValue(const json& v, const std::string& what) {
+  if (!v.is_number_integer() ||
+      (v.is_number_unsigned() &&
+       v.get<unsigned long long>() > static_cast<unsigned long long>(LONG_MAX)))
+    throw CheckpointError(what + ": expected an integer");
   return v.get<long>();
+}
+
+long integer(const json& j, const char* key) {
+  return integerValue(field(j, key), key);
+}
+
+// An integer in [lo, hi], checked before it is narrowed to an int.
+int smallInteger(const json& v, const std::string& what, long lo, long hi) {
+  const long x = integerValue(v, what);
+  if (x < lo || x > hi)
+    throw CheckpointError(fmt::format("{}: {} is not in [{}, {}]", what, x, lo, hi));
+  return static_cast<int>(x);
 }
 
 }  // namespace
@@ -135,27 +152,209 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     c.memo.energy0 = unhex(field(m, "energy0"), "simulator.energy0");
     c.memo.maxWork = unhex(field(m, "max_work"), "simulator.max_work");
     c.memo.startWork = unhex(field(m, "start_work"), "simulator.start_work");
-    for (const json& k : field(m, "contacts")) {
+    const json& contacts = field(m, "contacts");
+    if (!contacts.is_array()) throw CheckpointError("simulator.contacts: expected an array");
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const json& k = contacts[i];
+      const std::string at = fmt::format("simulator.contacts[{}].", i);
       Contact ct;
-      ct.joint = static_cast<int>(integer(k, "joint"));
-      ct.side = static_cast<int>(integer(k, "side"));
-      ct.tStart = unhex(field(k, "t_start"), "contact.t_start");
-      ct.tEnd = unhex(field(k, "t_end"), "contact.t_end");
-      ct.peakForce = unhex(field(k, "peak_force"), "contact.peak_force");
+      ct.joint = smallInteger(field(k, "joint"), at + "joint", 0, INT_MAX);
+      ct.side = smallInteger(field(k, "side"), at + "side", -1, 1);
+      ct.tStart = unhex(field(k, "t_start"), (at + "t_start").c_str());
+      ct.tEnd = unhex(field(k, "t_end"), (at + "t_end").c_str());
+      ct.peakForce = unhex(field(k, "peak_force"), (at + "peak_force").c_str());
       c.memo.contacts.push_back(ct);
     }
-    c.memo.open = field(m, "open").get<std::vector<int>>();
+    const json& open = field(m, "open");
+    if (!open.is_array()) throw CheckpointError("simulator.open: expected an array");
+    for (std::size_t i = 0; i < open.size(); ++i)
+      c.memo.open.push_back(
+          smallInteger(open[i], fmt::format("simulator.open[{}]", i), -1, INT_MAX));
     const json& e = field(j, "energy_history");
     c.energyStride = integer(e, "stride");
     c.energyScale = unhex(field(e, "scale"), "energy_history.scale");
-    c.energy = field(e, "energy").get<std::vector<float>>();
-    c.energySteps = field(e, "steps").get<std::vector<long>>();
+    const json& energy = field(e, "energy");
+    const json& steps = field(e, "steps");
+    if (!energy.is_array() || !steps.is_array())
+      throw CheckpointError("energy_history: energy and steps must be arrays");
+    for (std::size_t i = 0; i < energy.size(); ++i) {
+      if (!energy[i].is_number())
+        throw CheckpointError(fmt::format("energy_history.energy[{}]: expected a number", i));
+      c.energy.push_back(energy[i].get<float>());
+    }
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      c.energySteps.push_back(integerValue(steps[i], fmt::format("energy_history.steps[{}]", i)));
     return c;
   } catch (const CheckpointError& e) {
     throw CheckpointError(path.string() + ": " + e.what());
   } catch (const json::exception& e) {
     throw CheckpointError(path.string() + ": not a readable checkpoint: " + e.what());
   }
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& why) {
+  throw CheckpointError(field + ": " + why);
+}
+
+void finiteIn(double x, const std::string& field, double lo, double hi) {
+  if (!std::isfinite(x)) bad(field, fmt::format("{} is not a finite number", x));
+  if (x < lo || x > hi) bad(field, fmt::format("{:.17g} is not in [{:g}, {:g}]", x, lo, hi));
+}
+
+void checkVector(const Eigen::VectorXd& v, const std::string& field, Eigen::Index n) {
+  if (v.size() != n)
+    bad(field, fmt::format("{} entries, the checkpoint's scene builds {} unknowns", v.size(), n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!std::isfinite(v[i]))
+      bad(fmt::format("{}[{}]", field, i), fmt::format("{} is not a finite number", v[i]));
+}
+
+// t, step and the constant-step grid: step n ends at t_base + (n - step_base) dt, or earlier
+// at a t_end it was cut to (a t_end since raised by `set`), never later.
+void checkTime(const Checkpoint& c, const Simulator& sim, const SolverSpec& spec) {
+  const State& s = c.state;
+  const SimulatorMemo& m = c.memo;
+  finiteIn(s.t, "state.t", 0.0, spec.tEnd);
+  if (s.step < 0) bad("state.step", fmt::format("{} is negative", s.step));
+  finiteIn(m.tBase, "simulator.t_base", 0.0, s.t);
+  if (m.stepBase < 0 || m.stepBase > s.step)
+    bad("simulator.step_base",
+        fmt::format("{} is not in [0, state.step = {}]", m.stepBase, s.step));
+  if (!(std::isfinite(m.h) && m.h > 0.0))
+    bad("simulator.h", fmt::format("{} is not a positive step", m.h));
+  if (spec.integrator == SolverSpec::Integrator::Rk4) {
+    const double dt = sim.dt();
+    const double grid = m.tBase + static_cast<double>(s.step - m.stepBase) * dt;
+    if (!(s.t <= grid + 1e-9 * dt && s.t > grid - dt))
+      bad("state.t",
+          fmt::format("t = {:.17g} is not where step {} ends on the step grid "
+                      "(simulator.t_base {:.17g} + (step - step_base {}) x dt {:g} = {:.17g})",
+                      s.t, s.step, m.tBase, m.stepBase, dt, grid));
+  }
+  for (const auto& [v, name] : {std::pair{m.rejected, "simulator.rejected"},
+                                {m.substeps, "simulator.substeps"},
+                                {m.rhsEvaluations, "simulator.rhs_evaluations"}})
+    if (v < 0) bad(name, fmt::format("{} is negative", v));
+}
+
+// Each record of an engagement of a joint with an end stop, within the run; per joint at most
+// one open record, the one simulator.open names.
+void checkContacts(const SimulatorMemo& m, const Model& model, double t) {
+  const double huge = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const Contact& k = m.contacts[i];
+    const std::string at = fmt::format("simulator.contacts[{}].", i);
+    if (k.joint < 0 || k.joint >= static_cast<int>(model.joints.size()))
+      bad(at + "joint",
+          fmt::format("{} is not a joint of the scene (it has {})", k.joint, model.joints.size()));
+    if (!model.joints[static_cast<std::size_t>(k.joint)].stop)
+      bad(at + "joint", fmt::format("joint '{}' has no end stop",
+                                    model.joints[static_cast<std::size_t>(k.joint)].name));
+    if (k.side != 1 && k.side != -1)
+      bad(at + "side", fmt::format("{} is neither -1 nor +1", k.side));
+    finiteIn(k.tStart, at + "t_start", 0.0, t);
+    if (!(std::isfinite(k.tEnd) && (k.tEnd < 0.0 || (k.tEnd >= k.tStart && k.tEnd <= t))))
+      bad(at + "t_end",
+          fmt::format("{} is neither < 0 (still engaged) nor in [t_start, t]", k.tEnd));
+    finiteIn(k.peakForce, at + "peak_force", 0.0, huge);
+  }
+  if (m.open.size() != model.joints.size())
+    bad("simulator.open",
+        fmt::format("{} entries, the scene has {} joints", m.open.size(), model.joints.size()));
+  std::vector<int> openOf(model.joints.size(), -1);
+  for (std::size_t i = 0; i < m.contacts.size(); ++i)
+    if (m.contacts[i].tEnd < 0.0) {
+      const auto j = static_cast<std::size_t>(m.contacts[i].joint);
+      if (openOf[j] >= 0)
+        bad(fmt::format("simulator.contacts[{}].t_end", i), "a second open contact of its joint");
+      openOf[j] = static_cast<int>(i);
+    }
+  for (std::size_t j = 0; j < m.open.size(); ++j)
+    if (m.open[j] != openOf[j])
+      bad(fmt::format("simulator.open[{}]", j),
+          fmt::format("{} does not name joint '{}''s open contact ({})", m.open[j],
+                      model.joints[j].name, openOf[j]));
+}
+
+// The sliders: a joint without an end stop holds only on its rail (the rule the step applies,
+// engine/simulator.cpp offRail); one with stops is held by their spring, and the energy check
+// below bounds how far it can have pressed into them.
+void checkSliders(const State& s, const Model& model) {
+  for (const Joint& j : model.joints) {
+    if (j.stop) continue;
+    const double L = model.beams[static_cast<std::size_t>(j.rail)].length;
+    const double x = j.railX0 + s.q[j.xi];
+    if (x < -1e-9 * L || x > L * (1.0 + 1e-9))
+      bad(fmt::format("state.q[{}]", j.xi),
+          fmt::format("joint '{}': the slider is at s = {:.17g}, off its rail '{}' [0, {:g}]",
+                      j.name, x, model.beams[static_cast<std::size_t>(j.rail)].name, L));
+  }
+}
+
+// The energy balance the step checks (engine/simulator.cpp, every kEnergyCheckSteps): after
+// the start, E_kin + E_strain + E_stop - W_ext never grows by more than all the energy put in,
+// the initial energy plus the largest |W_ext|. A state beyond it (a slider 1000 deep in its
+// stop) is not one of this run.
+void checkEnergy(const Checkpoint& c, const Dynamics& dyn) {
+  const SimulatorMemo& m = c.memo;
+  finiteIn(m.energy0, "simulator.energy0", -std::numeric_limits<double>::max(),
+           std::numeric_limits<double>::max());
+  finiteIn(m.maxWork, "simulator.max_work", 0.0, std::numeric_limits<double>::max());
+  finiteIn(m.startWork, "simulator.start_work", -std::numeric_limits<double>::max(),
+           std::numeric_limits<double>::max());
+  if (!m.started) return;
+  DynamicsWorkspace ws = dyn.workspace();
+  const double work = c.state.work - m.startWork;
+  const double created = dyn.mechanicalEnergy(c.state.q, c.state.qdot, ws) - work - m.energy0;
+  const double budget = m.energy0 + std::max(m.maxWork, std::abs(work));
+  // The slack: a state between two checks may be up to round-off above the balance.
+  if (created > 0.0 &&
+      !(created <= budget + 1e-6 * std::max(std::abs(budget), std::abs(m.energy0)))) {
+    std::string where;
+    const auto& joints = dyn.model().joints;
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (joints[k].stop && dyn.stopSide(static_cast<int>(k), c.state.q) != 0)
+        where += fmt::format(" (joint '{}' is in its end stop at xi = {:.6g})", joints[k].name,
+                             c.state.q[joints[k].xi]);
+    bad("state.q", fmt::format("the state's E_kin + E_strain + E_stop - W_ext exceeds the start's "
+                               "by {:.6g}, more than all the energy put in ({:.6g}){}",
+                               created, budget, where));
+  }
+}
+
+void checkEnergyHistory(const Checkpoint& c) {
+  if (c.energyStride < 1)
+    bad("energy_history.stride", fmt::format("{} is not at least 1", c.energyStride));
+  finiteIn(c.energyScale, "energy_history.scale", 0.0, std::numeric_limits<double>::max());
+  if (c.energy.size() != c.energySteps.size())
+    bad("energy_history.steps",
+        fmt::format("{} entries for {} energies", c.energySteps.size(), c.energy.size()));
+  for (std::size_t i = 0; i < c.energy.size(); ++i) {
+    if (!std::isfinite(c.energy[i]))
+      bad(fmt::format("energy_history.energy[{}]", i),
+          fmt::format("{} is not a finite number", c.energy[i]));
+    const long k = c.energySteps[i];
+    if (k < (i > 0 ? c.energySteps[i - 1] : 0) || k > c.state.step)
+      bad(fmt::format("energy_history.steps[{}]", i),
+          fmt::format("{} is not in [the previous step, state.step = {}]", k, c.state.step));
+  }
+}
+
+}  // namespace
+
+void checkCheckpoint(const Checkpoint& c, const Dynamics& dyn, const Simulator& sim) {
+  const Model& model = dyn.model();
+  checkVector(c.state.q, "state.q", dyn.size());
+  checkVector(c.state.qdot, "state.qdot", dyn.size());
+  if (!std::isfinite(c.state.work))
+    bad("state.work", fmt::format("{} is not a finite number", c.state.work));
+  checkTime(c, sim, model.solver);
+  checkContacts(c.memo, model, c.state.t);
+  checkSliders(c.state, model);
+  checkEnergy(c, dyn);
+  checkEnergyHistory(c);
 }
 
 }  // namespace efgsim

@@ -90,6 +90,9 @@ void InspectSession::push() {
   e.s = s_;
   sim_->save(e.memo);
   e.scale = track_.scale();
+  e.dt = sim_->dt();
+  e.integrator = model_->solver.integrator;
+  e.generation = generation_;
   head_ = (head_ + 1) % static_cast<long>(ring_.size());
   count_ = std::min(count_ + 1, static_cast<long>(ring_.size()));
 }
@@ -162,9 +165,30 @@ long InspectSession::back(long n) {
   count_ -= n;
   const Entry& e = ring_[static_cast<std::size_t>(head_)];
   s_ = e.s;
-  sim_->restore(e.memo);
+  // A state from before a `set` has the memo of the model then: brought to the current one as
+  // `set` did when it was made (the step after back is the step the current dt gives).
+  SimulatorMemo memo = e.memo;
+  if (e.generation != generation_) conform(memo, e.dt, e.integrator);
+  sim_->restore(memo);
   track_.truncate(s_.step, e.scale);
   return n;
+}
+
+// The memo's parts that depend on the solver and the model, made consistent with the current
+// simulator at s_: constant steps continue from s_ in steps of the current dt (t_base, step_base:
+// step n ends at t_base + (n - step_base) dt); a new integrator starts its proposal h at dt; the
+// energy check's reference (the initial energy and the largest |W_ext|, E_mech - W_ext growing
+// beyond them is a blow-up) is taken anew at s_ by the next step, since the mechanical energy
+// of the old model is not that of the new one (EI x 200 at t = 3 on the spaghetti was reported
+// as "energy was created"). Counters and contact records are kept.
+void InspectSession::conform(SimulatorMemo& m, double wasDt, SolverSpec::Integrator was) const {
+  const SolverSpec::Integrator now = model_->solver.integrator;
+  if (now != was) m.h = sim_->dt();
+  if (sim_->dt() != wasDt || now != was) {
+    m.tBase = s_.t;
+    m.stepBase = s_.step;
+  }
+  m.started = false;
 }
 
 void InspectSession::reset() {
@@ -180,13 +204,19 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
   sets.push_back(path + "=" + value);
   Built b = build(sets, text_, file_);
   const std::string change = layoutChange(scene_->spec, b.scene->spec);
-  const SolverSpec &was = model_->solver, &now = b.model->solver;
+  const SolverSpec& now = b.model->solver;
+  // A state past t_end would be one that no run of the new scene reaches (and that `load`
+  // refuses): the end cannot move before the state.
+  if (change.empty() && now.tEnd < s_.t)
+    throw CommandError(
+        fmt::format("set {} = {}: t_end = {:g} lies before the current t = {:.6g} "
+                    "(use back, reset or load to go back first)",
+                    path, value, now.tEnd, s_.t));
   SimulatorMemo memo;
   sim_->save(memo);
   // The step in use (dt = "auto" resolves it in the simulator).
-  const double oldDt = sim_->dt(), newDt = b.sim->dt();
-  if (now.integrator != was.integrator) memo.h = newDt;
-  const bool rebase = newDt != oldDt || now.integrator != was.integrator;
+  const double oldDt = sim_->dt();
+  const SolverSpec::Integrator oldIntegrator = model_->solver.integrator;
   sets_ = std::move(sets);
   adopt(std::move(b));
   if (!change.empty()) {
@@ -200,14 +230,15 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
         "checkpoint of the old model to return to it)",
         path, value, change);
   }
+  conform(memo, oldDt, oldIntegrator);
   sim_->restore(memo);
-  if (rebase) sim_->rebase(s_);
+  ++generation_;
   std::string msg = fmt::format(
       "set {} = {}: rebuilt the model; kept the state (t = {:.6g}, step {}), the contact records, "
       "the energy history and {} states to step back; the new value acts from here on",
       path, value, s_.t, s_.step, count_);
   if (sim_->finished(s_))
-    msg += fmt::format("; t is at or past t_end = {:g}, the run is finished", now.tEnd);
+    msg += fmt::format("; t is at t_end = {:g}, the run is finished", now.tEnd);
   return msg;
 }
 
@@ -232,9 +263,12 @@ std::string InspectSession::load(const std::string& file) {
   const bool same = c.sceneText == text_ && c.sets == sets_;
   // Build the checkpoint's own model (even when it is the session's: the simulator is fresh).
   Built b = build(c.sets, c.sceneText, c.sceneFile);
-  if (c.state.q.size() != b.dyn->size())
-    throw CheckpointError(fmt::format("{}: the state has {} coordinates, its scene builds {}", file,
-                                      c.state.q.size(), b.dyn->size()));
+  // Every field against the model the checkpoint's own scene builds (tools/inspect/checkpoint.hpp).
+  try {
+    checkCheckpoint(c, *b.dyn, *b.sim);
+  } catch (const CheckpointError& e) {
+    throw CheckpointError(file + ": " + e.what());
+  }
   try {
     b.sim->restore(c.memo);
     OverlayTrack track(4000);

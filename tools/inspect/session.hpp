@@ -79,6 +79,11 @@ private:
     State s;
     SimulatorMemo memo;
     double scale = 0.0;
+    // What the memo was saved under: the step grid and step proposal depend on dt and the
+    // integrator, the energy reference on the model (generation_ counts the `set`s kept).
+    double dt = 0.0;
+    SolverSpec::Integrator integrator = SolverSpec::Integrator::Rk4;
+    long generation = 0;
   };
   template <class Stop> RunResult run(long maxSteps, Stop stop);
   Built build(const std::vector<std::string>& sets, const std::string& text,
@@ -86,6 +91,9 @@ private:
   void adopt(Built b);
   void clearHistory();
   void push();
+  // Makes a memo saved under another dt, integrator or model consistent with the current
+  // simulator at the state s_ (see session.cpp).
+  void conform(SimulatorMemo& m, double wasDt, SolverSpec::Integrator was) const;
   Checkpoint checkpoint() const;
 
   std::string file_, text_;
@@ -100,6 +108,7 @@ private:
   OverlayTrack track_{4000};
   std::vector<Entry> ring_;  // recent states before each step, oldest overwritten
   long head_ = 0, count_ = 0;
+  long generation_ = 0;  // `set`s that kept the state: the model of ring entries before one differs
 };
 
 }  // namespace efgsim
