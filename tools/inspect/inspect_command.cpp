@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
@@ -115,6 +116,14 @@ public:
 
   // Runs one command line; returns an exit-status class (kOk if fine).
   int execute(const std::string& line) {
+    // No command takes a control byte (a NUL cut the messages short, an escape sequence would
+    // act on the terminal): refused, with the whole line shown (tabs separate, a CR ends a line).
+    for (const char c : line) {
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && c != '\t' && c != '\r') || u == 0x7f)
+        return complain(kInput, fmt::format("the line '{}' holds a control byte (\\x{:02x})",
+                                            printable(line), u));
+    }
     std::vector<std::string> tok;
     try {
       tok = tokenize(line);
@@ -349,6 +358,9 @@ int runInspect(const InspectOptions& o) {
   Shell shell(session);
   std::ifstream file;
   if (!o.script.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.script, ec))
+      throw SceneError(o.script, "", "is a directory, not a script of commands");
     file.open(o.script);
     if (!file) throw SceneError(o.script, "", "cannot open the script");
   }
@@ -381,6 +393,8 @@ int runInspect(const InspectOptions& o) {
       break;
     }
     ++lineNo;
+    // A UTF-8 byte order mark (editors on Windows write one) is not part of the first command.
+    if (lineNo == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (o.echo) fmt::print("> {}\n", line);
     shell.where = interactive ? "" : fmt::format("{}:{}: ", name, lineNo);
     const int status = shell.execute(line);
@@ -397,6 +411,8 @@ int runInspect(const InspectOptions& o) {
     fmt::print(stderr, "efgsim inspect: {}:{}: {}\n", name, lineNo, shell.lastError);
     return status;
   }
+  if (in.bad())
+    throw SceneError(name, "", fmt::format("cannot read the script after line {}", lineNo));
   return 0;
 }
 
