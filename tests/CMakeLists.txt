@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(efgsim_tests
   banded_ldlt_test.cpp
+  checkpoint_load_test.cpp
   child_process.cpp
   cli_test.cpp
   dynamics_test.cpp

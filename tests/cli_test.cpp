@@ -392,3 +392,129 @@ TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
   EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
   fs::remove_all(frames);
 }
+
+// --- issue 19: output times, failed histories, inspect's scripts and checkpoints ---
+
+namespace {
+
+std::string writeText(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+  return file.string();
+}
+
+}  // namespace
+
+// An output interval far below the step gives a row at every step, said on stderr, and costs
+// nothing: the next output time comes from a count, not a sum (next += 1e-300 never moved and
+// the run hung, deaf to SIGINT and SIGTERM; 1e-9 took 1e6 additions a step).
+TEST(Cli, AnOutputIntervalBelowTheStepGivesARowAtEveryStepPromptly) {
+  const fs::path out = tempDir("odt");
+  for (const char* odt : {"1e-300", "1e-9"}) {
+    const CommandResult r =
+        runShell("timeout -s KILL 60 " + std::string(EFGSIM_BINARY) + " run " +
+                 efgsim::test::scenepath("flying_spaghetti.toml") +
+                 " --set solver.t_end=2 --set solver.output_dt=" + odt + " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << odt << ": " << r.output;
+    EXPECT_NE(r.output.find("below the step dt = 0.001"), std::string::npos) << r.output;
+    std::vector<std::string> header;
+    const auto rows = readCsv(out / "history.csv", header);
+    ASSERT_EQ(rows.size(), 2001u) << odt;  // t = 0 and each of the 2000 steps
+    for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_GT(rows[k][0], rows[k - 1][0]) << k;
+    EXPECT_LT(readSummary(out)["wall_s"].get<double>(), 5.0) << odt;
+  }
+  fs::remove_all(out);
+}
+
+// A failed run's history ends with the last good state once (it was written again after the
+// failure when the loop had written it already).
+TEST(Cli, AFailedRunsHistoryEndsWithTheLastGoodStateOnce) {
+  const fs::path out = tempDir("failrow");
+  for (const char* odt : {"0", "0.01", "0.02"}) {
+    const CommandResult r =
+        runEfgsim("run " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                  " --set solver.dt=0.01 --set solver.output_dt=" + odt + " --out " + out.string());
+    ASSERT_EQ(r.status, 3) << r.output;
+    std::vector<std::string> header;
+    const auto rows = readCsv(out / "history.csv", header);
+    ASSERT_GE(rows.size(), 2u);
+    for (std::size_t k = 1; k < rows.size(); ++k)
+      EXPECT_GT(rows[k][0], rows[k - 1][0]) << odt << ": row " << k;
+    EXPECT_EQ(readSummary(out)["history_rows"].get<std::size_t>(), rows.size()) << odt;
+    EXPECT_EQ(rows.back()[0], readSummary(out)["t_end"].get<double>()) << odt;
+  }
+  fs::remove_all(out);
+}
+
+// More frames than a render can hold are refused before anything is simulated (--speed 1e300
+// overflowed the frame count: 0 frames and exit 0).
+TEST(Cli, RenderRefusesMoreFramesThanItCanHold) {
+  const fs::path out = tempDir("speed");
+  for (const char* speed : {"1e300", "1e6"}) {
+    const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                      " --speed " + speed + " --png -o " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--speed"), std::string::npos) << r.output;
+  }
+  fs::remove_all(out);
+}
+
+// inspect's scripts: a directory is refused (it ran nothing and exited 0), a leading UTF-8 byte
+// order mark is not part of the first command, and a control byte is shown escaped with the
+// whole line (a NUL cut the message at it).
+TEST(Cli, InspectScriptsAreReadAsTheUserWroteThem) {
+  const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml");
+  const fs::path dir = tempDir("scripts");
+  fs::create_directories(dir);
+  CommandResult r = runEfgsim("inspect " + scene + " --script " + dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(dir.string() + ": is a directory"), std::string::npos) << r.output;
+
+  r = runEfgsim("inspect " + scene + " --script " +
+                writeText(dir / "bom.txt", "\xEF\xBB\xBFstep 2\nstate\n"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("step 2 (+2 steps"), std::string::npos) << r.output;
+
+  r = runEfgsim("inspect " + scene + " --script " +
+                writeText(dir / "nul.txt", std::string("ste\0p 1 tail\n", 13)));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("'ste\\x00p 1 tail'"), std::string::npos) << r.output;
+  r = runEfgsim("inspect " + scene + " --script " + writeText(dir / "esc.txt", "step \x1b[31m1\n"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("'step \\x1b[31m1'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// A scene error echoes a --set value with its control bytes escaped, not sent to the terminal.
+TEST(Cli, ASceneErrorShowsControlBytesEscaped) {
+  const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                                    " --set \"solver.dt=x$(printf '\\033')[31m\"");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("solver.dt=x\\x1b[31m"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
+}
+
+// `load` of a checkpoint no run can have written exits 2 naming the file and the field
+// (t_base 2^30 made the next step "reach t_end").
+TEST(Cli, InspectLoadRefusesAnImpossibleCheckpointByField) {
+  const std::string scene = efgsim::test::scenepath("translational_joint.toml");
+  const fs::path dir = tempDir("ckpt");
+  fs::create_directories(dir);
+  const std::string ckpt = (dir / "c.json").string();
+  CommandResult r = runEfgsim("inspect " + scene + " --script " +
+                              writeText(dir / "save.txt", "step 20\nsave " + ckpt + "\n"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  nlohmann::json j;
+  {
+    std::ifstream in(ckpt);
+    j = nlohmann::json::parse(in);
+  }
+  j["simulator"]["t_base"] = "0x1p+30";
+  std::ofstream(ckpt) << j.dump();
+  r = runEfgsim("inspect " + scene + " --script " +
+                writeText(dir / "load.txt", "load " + ckpt + "\nstep 1\n"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(ckpt + ": simulator.t_base: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("reached t_end"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}

@@ -179,5 +179,89 @@ TEST(InspectSession, UntilContactStopsAtTheFirstEngagement) {
   EXPECT_GT(c.tStart, s.state().t - s.model().solver.dt);
 }
 
+// `back` to a state from before `set solver.dt` continues in steps of the current dt, exactly as
+// if the `set` had been made at that state (the restored memo had the old grid: step 1 after
+// back went from t = 0.009 to 0.020, 11 ms, above the 6.9 ms stability limit).
+TEST(InspectSession, BackAcrossASetOfTheStepTakesTheStepOfTheCurrentDt) {
+  for (const std::string value : {"0.002", "5e-4", "\"auto\""}) {
+    InspectSession a(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+    a.step(10);
+    a.set("solver.dt", value);
+    ASSERT_EQ(a.back(1), 1);
+    const double t9 = a.state().t;
+    a.step(1);
+    // The same set made at the state back returned to.
+    InspectSession b(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+    b.step(9);
+    b.set("solver.dt", value);
+    b.step(1);
+    EXPECT_TRUE(sameBits(a.state().t, t9 + a.simulator().dt())) << value << ": t = " << a.state().t;
+    expectSameState(a.state(), b.state());
+    SimulatorMemo ma, mb;
+    a.simulator().save(ma);
+    b.simulator().save(mb);
+    EXPECT_TRUE(sameBits(ma.tBase, mb.tBase)) << value;
+    EXPECT_EQ(ma.stepBase, mb.stepBase) << value;
+    EXPECT_TRUE(sameBits(ma.energy0, mb.energy0)) << value;
+    // And on: 200 more steps stay bit for bit together.
+    a.step(200);
+    b.step(200);
+    expectSameState(a.state(), b.state());
+  }
+}
+
+// The same across a change of integrator: the adaptive pair starts its proposal at the current
+// dt (the restored memo had the proposal of the old RK4 step, 1e-3).
+TEST(InspectSession, BackAcrossASetOfTheIntegratorStartsTheCurrentOne) {
+  InspectSession a(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  a.step(10);
+  a.set("solver.dt", "5e-4");
+  a.set("solver.integrator", "\"dopri5\"");
+  a.step(5);
+  a.back(8);
+  InspectSession b(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  b.step(7);
+  b.set("solver.dt", "5e-4");
+  b.set("solver.integrator", "\"dopri5\"");
+  SimulatorMemo ma, mb;
+  a.simulator().save(ma);
+  b.simulator().save(mb);
+  EXPECT_EQ(ma.h, 5e-4);
+  EXPECT_TRUE(sameBits(ma.h, mb.h));
+  EXPECT_EQ(ma.started, mb.started);
+  a.step(3);
+  b.step(3);
+  expectSameState(a.state(), b.state());
+}
+
+// After `set` of a stiffness the energy check compares with the new model's energy: EI x 200 at
+// t = 3 on the flying spaghetti raised E_strain of the same q from 133 to 24459, and the old
+// reference (E = 0 at the start, |W_ext| <= 408) then reported "energy was created".
+TEST(InspectSession, SetOfAStiffnessDoesNotLookLikeCreatedEnergy) {
+  InspectSession s(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  s.until(3.0);
+  s.set("solver.dt", "1e-4");
+  s.set("beam.spaghetti.EI", "20000");
+  const RunResult r = s.step(100);
+  EXPECT_FALSE(r.failed) << r.message;
+  EXPECT_EQ(r.steps, 100);
+  // Back across it too: the state from before the set is checked against the current model.
+  s.back(150);
+  const RunResult r2 = s.step(100);
+  EXPECT_FALSE(r2.failed) << r2.message;
+}
+
+// The end cannot move before the state (a state past t_end is one `load` refuses).
+TEST(InspectSession, SetCannotMoveTEndBeforeTheState) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  s.until(0.5);
+  const State before = s.state();
+  EXPECT_THROW(s.set("solver.t_end", "0.25"), CommandError);
+  expectSameState(s.state(), before);
+  EXPECT_EQ(s.model().solver.tEnd, 3.0);
+  s.set("solver.t_end", "0.5");
+  EXPECT_TRUE(s.simulator().finished(s.state()));
+}
+
 }  // namespace
 }  // namespace efgsim

@@ -1,0 +1,183 @@
+// `load` refuses a checkpoint that no run of its scene can have written (tools/inspect,
+// checkCheckpoint): each field of a real checkpoint is corrupted in turn, and the load must fail
+// naming that field and the file, leaving the session as it was.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "tools/inspect/session.hpp"
+
+namespace efgsim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string tempFile(const std::string& name) {
+  return (fs::path(testing::TempDir()) / ("efgsim_checkpoint_" + name)).string();
+}
+
+json readJson(const std::string& file) {
+  std::ifstream in(file);
+  return json::parse(in);
+}
+
+void writeJson(const std::string& file, const json& j) {
+  std::ofstream(file) << j.dump(1);
+}
+
+std::string hex(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+double unhex(const json& j) {
+  return std::strtod(j.get<std::string>().c_str(), nullptr);
+}
+
+struct Corruption {
+  const char* what;   // for the failure message
+  const char* field;  // the field the refusal must name
+  std::function<void(json&)> apply;
+};
+
+// Loads each corrupted copy of `good` into `session` and expects a refusal naming the field
+// and the file, with the session unchanged.
+void expectEachRefused(InspectSession& session, const json& good,
+                       const std::vector<Corruption>& table) {
+  const std::string file = tempFile("corrupt.json");
+  // The uncorrupted copy loads: the refusals below are the corruptions'.
+  writeJson(file, good);
+  ASSERT_NO_THROW(session.load(file));
+  session.step(1);
+  const State before = session.state();
+  for (const Corruption& c : table) {
+    json j = good;
+    c.apply(j);
+    writeJson(file, j);
+    try {
+      session.load(file);
+      ADD_FAILURE() << c.what << ": loaded";
+    } catch (const CheckpointError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(c.field), std::string::npos) << c.what << ": " << msg;
+      EXPECT_NE(msg.find(file), std::string::npos) << c.what << ": " << msg;
+    }
+    EXPECT_EQ(session.state().step, before.step) << c.what;
+    EXPECT_EQ(session.state().t, before.t) << c.what;
+  }
+  fs::remove(file);
+}
+
+TEST(CheckpointLoad, EveryCorruptedFieldIsRefusedByName) {
+  // A run with an engaged end stop: the checkpoint holds an open contact.
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  for (int k = 0; k < 5000 && s.dynamics().stopSide(0, s.state().q) == 0; ++k)
+    ASSERT_EQ(s.step(1).steps, 1);
+  ASSERT_NE(s.dynamics().stopSide(0, s.state().q), 0);
+  const std::string saved = tempFile("good.json");
+  s.save(saved);
+  const json good = readJson(saved);
+  fs::remove(saved);
+  const int xi = s.model().joints[0].xi;
+  const double dt = s.simulator().dt();
+  ASSERT_GE(good["simulator"]["open"][0].get<int>(), 0)
+      << "the checkpoint should hold an open contact";
+
+  const std::vector<Corruption> table = {
+      {"t NaN", "state.t", [](json& j) { j["state"]["t"] = "nan"; }},
+      {"t negative", "state.t", [](json& j) { j["state"]["t"] = hex(-1.0); }},
+      {"t past t_end", "state.t", [](json& j) { j["state"]["t"] = hex(1e3); }},
+      {"t off the step grid", "state.t",
+       [dt](json& j) { j["state"]["t"] = hex(unhex(j["state"]["t"]) + 0.5 * dt); }},
+      {"step not the one t ends", "state.t",
+       [](json& j) { j["state"]["step"] = j["state"]["step"].get<long>() + 7; }},
+      {"step negative", "state.step", [](json& j) { j["state"]["step"] = -3; }},
+      {"work infinite", "state.work", [](json& j) { j["state"]["work"] = "inf"; }},
+      {"q NaN", "state.q[0]", [](json& j) { j["state"]["q"][0] = "nan"; }},
+      {"q and qdot shorter", "state.q",
+       [](json& j) {
+         j["state"]["q"].erase(j["state"]["q"].size() - 1);
+         j["state"]["qdot"].erase(j["state"]["qdot"].size() - 1);
+       }},
+      {"qdot NaN", "state.qdot[2]", [](json& j) { j["state"]["qdot"][2] = "nan"; }},
+      {"xi 1024 on the 20-long rail", "state.q",
+       [xi](json& j) { j["state"]["q"][xi] = hex(1024.0); }},
+      {"t_base 2^30", "simulator.t_base",
+       [](json& j) { j["simulator"]["t_base"] = hex(1073741824.0); }},
+      {"t_base NaN", "simulator.t_base", [](json& j) { j["simulator"]["t_base"] = "nan"; }},
+      {"step_base negative", "simulator.step_base",
+       [](json& j) { j["simulator"]["step_base"] = -1; }},
+      {"step_base past step", "simulator.step_base",
+       [](json& j) { j["simulator"]["step_base"] = j["state"]["step"].get<long>() + 1; }},
+      {"h zero", "simulator.h", [](json& j) { j["simulator"]["h"] = hex(0.0); }},
+      {"rejected negative", "simulator.rejected", [](json& j) { j["simulator"]["rejected"] = -1; }},
+      {"rhs_evaluations beyond a long", "rhs_evaluations",
+       [](json& j) { j["simulator"]["rhs_evaluations"] = 18446744073709551615ull; }},
+      {"energy0 infinite", "simulator.energy0", [](json& j) { j["simulator"]["energy0"] = "inf"; }},
+      {"max_work negative", "simulator.max_work",
+       [](json& j) { j["simulator"]["max_work"] = hex(-1.0); }},
+      {"contact of joint 5", "simulator.contacts[0].joint",
+       [](json& j) { j["simulator"]["contacts"][0]["joint"] = 5; }},
+      {"contact joint 2^32 (wraps to 0 as an int)", "simulator.contacts[0].joint",
+       [](json& j) { j["simulator"]["contacts"][0]["joint"] = 4294967296ll; }},
+      {"contact side 0", "simulator.contacts[0].side",
+       [](json& j) { j["simulator"]["contacts"][0]["side"] = 0; }},
+      {"contact starts before t = 0", "simulator.contacts[0].t_start",
+       [](json& j) { j["simulator"]["contacts"][0]["t_start"] = hex(-1.0); }},
+      {"contact ends after t", "simulator.contacts[0].t_end",
+       [](json& j) { j["simulator"]["contacts"][0]["t_end"] = hex(2.9); }},
+      {"peak force NaN", "simulator.contacts[0].peak_force",
+       [](json& j) { j["simulator"]["contacts"][0]["peak_force"] = "nan"; }},
+      {"open contact not named open", "simulator.open[0]",
+       [](json& j) { j["simulator"]["open"][0] = -1; }},
+      {"open index past the contacts", "simulator.open[0]",
+       [](json& j) { j["simulator"]["open"][0] = 5; }},
+      {"open of no joint", "simulator.open",
+       [](json& j) { j["simulator"]["open"] = json::array(); }},
+      {"energy stride 0", "energy_history.stride",
+       [](json& j) { j["energy_history"]["stride"] = 0; }},
+      {"energy scale NaN", "energy_history.scale",
+       [](json& j) { j["energy_history"]["scale"] = "nan"; }},
+      {"energy beyond a float", "energy_history.energy[0]",
+       [](json& j) { j["energy_history"]["energy"][0] = 1e300; }},
+      {"energy steps one short", "energy_history.steps",
+       [](json& j) { j["energy_history"]["steps"].erase(0); }},
+      {"energy step after the state", "energy_history.steps",
+       [](json& j) {
+         json& st = j["energy_history"]["steps"];
+         st[st.size() - 1] = j["state"]["step"].get<long>() + 1;
+       }},
+  };
+  InspectSession target(test::scenepath("translational_joint.toml"), {}, nullptr);
+  expectEachRefused(target, good, table);
+}
+
+// A joint without an end stop holds only on its rail: a slider beyond the rail's end is refused.
+TEST(CheckpointLoad, ASliderOffARailWithoutStopsIsRefused) {
+  const std::vector<std::string> sets = {"joint.B.end_stop.enabled=false"};
+  InspectSession s(test::scenepath("translational_joint.toml"), sets, nullptr);
+  ASSERT_FALSE(s.model().joints[0].stop);
+  s.until(0.5);
+  const std::string saved = tempFile("nostop.json");
+  s.save(saved);
+  const json good = readJson(saved);
+  fs::remove(saved);
+  const int xi = s.model().joints[0].xi;
+  const std::string field = "state.q[" + std::to_string(xi) + "]";
+  InspectSession target(test::scenepath("translational_joint.toml"), sets, nullptr);
+  expectEachRefused(
+      target, good,
+      {{"xi 1024", field.c_str(), [xi](json& j) { j["state"]["q"][xi] = hex(1024.0); }},
+       {"xi before the rail", field.c_str(), [xi](json& j) { j["state"]["q"][xi] = hex(-30.0); }}});
+}
+
+}  // namespace
+}  // namespace efgsim
