@@ -40,6 +40,8 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
+# Where output files go (the standard library and POSIX only): linked by render/ and tools/.
+add_subdirectory(io)
 
 if(EFGSIM_BUILD_TOOLS OR EFGSIM_BUILD_TESTS OR EFGSIM_FUZZ)
   find_package(tomlplusplus REQUIRED)

@@ -26,6 +26,6 @@ add_library(efgsim_render STATIC
   view.cpp
 )
 target_link_libraries(efgsim_render PUBLIC efgsim_engine efgsim_imgui_gl3 PkgConfig::OSMESA
-                                    PNG::PNG Threads::Threads PRIVATE efgsim_warnings)
+                                    PNG::PNG Threads::Threads efgsim_io PRIVATE efgsim_warnings)
 # Float pixel geometry from integer sizes and counts throughout: narrowing is intended.
 target_compile_options(efgsim_render PRIVATE -Wno-conversion)

@@ -1,7 +1,7 @@
 # The inspect session (no GL, no terminal): also linked by the tests.
 add_library(efgsim_inspect STATIC interrupt.cpp output_files.cpp overlay_data.cpp inspect/checkpoint.cpp
                                   inspect/session.cpp inspect/state_report.cpp)
-target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render fmt::fmt
+target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render efgsim_io fmt::fmt
                                      nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
 
 # A study's cases and plan (no processes, no charts): also linked by the tests.

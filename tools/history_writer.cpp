@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <iterator>
 #include <unistd.h>
@@ -35,9 +34,12 @@ std::vector<std::string> HistoryWriter::columns(const Model& model) {
 }
 
 HistoryWriter::HistoryWriter(const std::filesystem::path& dir, const Model& model)
-    : tmp_(dir / (".history.csv.tmp-" + std::to_string(::getpid()))), final_(dir / "history.csv") {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw OutputError("cannot create '" + tmp_.string() + "': " + std::strerror(errno));
+    : final_(dir / "history.csv") {
+  // The file that history.csv names (a symlink's target; never a FIFO or device).
+  target_ = io::outputTarget(final_);
+  const io::TempFile tmp = io::createTemporary(target_, "tmp");
+  tmp_ = tmp.path;
+  fd_ = tmp.fd;
   for (const auto& c : columns(model)) buffer_ += (buffer_.empty() ? "" : ",") + c;
   buffer_ += "\n";
   bufferT_.push_back(NAN);  // the header
@@ -125,11 +127,7 @@ void HistoryWriter::finish() {
     rows_ = 0;
     return;
   }
-  std::filesystem::rename(tmp_, final_, ec);
-  if (ec) {
-    std::filesystem::remove(tmp_, ec);
-    throw OutputError("cannot rename to '" + final_.string() + "': " + ec.message());
-  }
+  io::commitTemporary(tmp_, target_);
 }
 
 }  // namespace efgsim

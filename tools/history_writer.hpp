@@ -38,7 +38,7 @@ public:
 private:
   bool flush();
   void fail(const std::string& why);
-  std::filesystem::path tmp_, final_;
+  std::filesystem::path tmp_, final_, target_;  // target_: where final_ points
   int fd_ = -1;
   std::string buffer_;       // whole rows not yet written
   std::vector<double> bufferT_;  // their times

@@ -1,7 +1,6 @@
 #include "tools/output_files.hpp"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <unistd.h>
 
@@ -18,18 +17,7 @@ void removeIfEmpty(const fs::path& dir) {
 bool prepareOutputDir(const fs::path& dir) {
   // A Ctrl-C here must not leave the probe file behind: it is honoured at the next check.
   DeferInterrupts defer;
-  std::error_code ec;
-  const bool existed = fs::exists(dir, ec);
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
-  const fs::path probe = dir / (".efgsim-probe-" + std::to_string(::getpid()));
-  std::FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f)
-    throw OutputError("output directory '" + dir.string() + "' is not writable: " +
-                      std::strerror(errno));
-  std::fclose(f);
-  fs::remove(probe, ec);
-  return !existed;
+  return io::prepareDirectory(dir);
 }
 
 StagedOutput::~StagedOutput() {
@@ -38,27 +26,43 @@ StagedOutput::~StagedOutput() {
 }
 
 void StagedOutput::add(const std::string& name, const std::string& content) {
-  const fs::path fin = dir_ / name;
-  const fs::path tmp = dir_ / ("." + name + ".tmp-" + std::to_string(::getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw OutputError("cannot create '" + tmp.string() + "': " + std::strerror(errno));
-  staged_.emplace_back(tmp, fin);
-  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok)
-    throw OutputError("cannot write '" + fin.string() + "': " + std::strerror(ok ? errno : err));
+  const fs::path target = io::outputTarget(dir_ / name);
+  const io::TempFile tmp = io::createTemporary(target, "tmp");
+  staged_.emplace_back(tmp.path, target);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < content.size() && err == 0) {
+    const ssize_t n = ::write(tmp.fd, content.data() + done, content.size() - done);
+    if (n > 0) done += static_cast<std::size_t>(n);
+    else if (n == 0) err = ENOSPC;
+    else if (errno != EINTR) err = errno;
+  }
+  if (err == 0 && ::fsync(tmp.fd) != 0) err = errno;
+  if (::close(tmp.fd) != 0 && err == 0) err = errno;
+  if (err) throw OutputError("cannot write '" + (dir_ / name).string() + "': " + std::strerror(err));
+}
+
+void StagedOutput::adopt(const fs::path& file, const std::string& name) {
+  try {
+    staged_.emplace_back(file, io::outputTarget(dir_ / name));
+  } catch (const OutputError&) {
+    std::error_code ec;
+    fs::remove(file, ec);
+    throw;
+  }
 }
 
 void StagedOutput::commit() {
+  // Nothing is renamed if one final name is no longer a regular file or absent.
+  for (const auto& [tmp, target] : staged_) io::checkTarget(target);
   // All or nothing: if one rename fails, the files already renamed are removed again.
   for (std::size_t k = 0; k < staged_.size(); ++k) {
-    std::error_code ec;
-    fs::rename(staged_[k].first, staged_[k].second, ec);
-    if (ec) {
+    try {
+      io::commitTemporary(staged_[k].first, staged_[k].second);
+    } catch (const OutputError&) {
       std::error_code ignore;
       for (std::size_t j = 0; j < k; ++j) fs::remove(staged_[j].second, ignore);
-      throw OutputError("cannot rename to '" + staged_[k].second.string() + "': " + ec.message());
+      throw;
     }
   }
   staged_.clear();
