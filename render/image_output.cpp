@@ -4,29 +4,61 @@
 #include <csignal>
 #include <cstring>
 #include <cstdlib>
-#include <fstream>
+#include <fcntl.h>
 #include <png.h>
+#include <spawn.h>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
+
+extern char** environ;
 
 namespace efgsim::render {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The io/ rule's refusals as this library's error.
+template <class F>
+auto guarded(F f) {
+  try {
+    return f();
+  } catch (const OutputError& e) {
+    throw RenderError(e.what());
+  }
+}
+
+// A copy of fd at 10 or above, close-on-exec (so that it collides with none of ffmpeg's
+// 0 to 3); closes fd. -1 on failure.
+int highFd(int fd) {
+  const int high = ::fcntl(fd, F_DUPFD_CLOEXEC, 10);
+  ::close(fd);
+  return high;
+}
+
+}  // namespace
+
 void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgba, int level) {
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw RenderError("cannot create " + tmp.string() + ": " + std::strerror(errno));
+  const fs::path target = guarded([&] { return io::outputTarget(path); });
+  const io::TempFile tmp = guarded([&] { return io::createTemporary(target, "tmp"); });
+  std::FILE* f = ::fdopen(tmp.fd, "wb");
+  if (!f) {
+    const int err = errno;
+    ::close(tmp.fd);
+    ::unlink(tmp.path.c_str());
+    throw RenderError("cannot write " + path.string() + ": " + std::strerror(err));
+  }
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     const int err = errno;  // libpng's "Write Error" comes from a failed fwrite
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    ::unlink(tmp.path.c_str());
     throw RenderError("cannot write " + path.string() + (err ? std::string(": ") + std::strerror(err) : ""));
   }
   png_init_io(png, f);
@@ -43,17 +75,13 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
   png_destroy_write_struct(&png, &info);
   const bool ok = std::fflush(f) == 0;
   const int err = errno;
-  std::error_code ec;
   if (std::fclose(f) != 0 || !ok) {
-    fs::remove(tmp, ec);
-    throw RenderError("cannot write " + path.string() + ": " + std::strerror(ok ? errno : err));
+    const int closeErr = errno;
+    ::unlink(tmp.path.c_str());
+    throw RenderError("cannot write " + path.string() + ": " + std::strerror(ok ? closeErr : err));
   }
-  // A failed rename is an output error like any other (not a filesystem_error escaping).
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RenderError("cannot rename to " + path.string() + ": " + ec.message());
-  }
+  // A failed check or rename is an output error like any other (the temporary is removed).
+  guarded([&] { io::commitTemporary(tmp.path, target); });
 }
 
 std::string findOnPath(const std::string& name) {
@@ -68,31 +96,103 @@ std::string findOnPath(const std::string& name) {
 }
 
 Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out), w_(w), h_(h) {
+  if (w % 2 != 0 || h % 2 != 0)
+    throw RenderError("an MP4 needs an even width and height (yuv420p), not " + std::to_string(w) +
+                      "x" + std::to_string(h));
   const std::string ffmpeg = findOnPath("ffmpeg");
   if (ffmpeg.empty()) throw RenderError("ffmpeg is not on PATH (apt-get install ffmpeg)");
-  tmp_ = out.parent_path() / ("." + out.stem().string() + ".partial.mp4");
-  log_ = out.parent_path() / ("." + out.stem().string() + ".ffmpeg.log");
-  std::ostringstream cmd;
-  // ffmpeg runs in a session of its own (setsid): Ctrl-C in the terminal reaches efgsim, which
-  // then closes the pipe so that ffmpeg finishes a playable movie with the frames so far.
+  target_ = guarded([&] { return io::outputTarget(out); });
+  const io::TempFile movie = guarded([&] { return io::createTemporary(target_, "partial.mp4"); });
+  tmp_ = movie.path;
+  // ffmpeg's messages go to a file that has no name: nothing to leave behind.
+  const io::TempFile log = [&] {
+    try {
+      return io::createTemporary(target_, "ffmpeg-log");
+    } catch (const OutputError& e) {
+      ::close(movie.fd);
+      ::unlink(tmp_.c_str());
+      throw RenderError(e.what());
+    }
+  }();
+  ::unlink(log.path.c_str());
+  logFd_ = highFd(log.fd);
+  start(ffmpeg, highFd(movie.fd), fps);
+}
+
+void Mp4Writer::start(const std::string& ffmpeg, int movieFd, double fps) {
+  int fds[2] = {-1, -1};
+  if (movieFd < 0 || logFd_ < 0 || ::pipe2(fds, O_CLOEXEC) != 0) {
+    const int err = errno;
+    if (movieFd >= 0) ::close(movieFd);
+    ::unlink(tmp_.c_str());
+    throw RenderError("cannot start ffmpeg: " + std::string(std::strerror(err)));
+  }
+  const int readEnd = highFd(fds[0]);
+  std::ostringstream size, rate;
+  size << w_ << "x" << h_;
+  rate << fps;
   // -xerror: without it ffmpeg exits 0 when the trailer cannot be written (a full disk, a
-  // file-size limit) and leaves a movie without its index (docs/reliability.md).
-  cmd << "exec setsid -w '" << ffmpeg << "' -nostdin -hide_banner -loglevel error -xerror -y -f rawvideo -pix_fmt rgba -s " << w
-      // One encoding thread: the other core draws the next frames (measured: the pipeline's
-      // throughput is the same with two, see docs/results/performance.md).
-      << "x" << h << " -r " << fps << " -i - -c:v libx264 -preset veryfast -crf 20 -threads 1"
-      << " -pix_fmt yuv420p -movflags +faststart '" << tmp_.string() << "' 2> '" << log_.string() << "'";
+  // file-size limit) and leaves a movie without its index (docs/reliability.md). One encoding
+  // thread: the other core draws the next frames (measured: the pipeline's throughput is the
+  // same with two, see docs/results/performance.md). The movie is fd 3, reopened by ffmpeg
+  // through /proc (file: so that no name is read as a protocol; +faststart rewrites it).
+  std::vector<std::string> args{ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-xerror",
+                                "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size.str(),
+                                "-r", rate.str(), "-i", "-", "-c:v", "libx264", "-preset",
+                                "veryfast", "-crf", "20", "-threads", "1", "-pix_fmt", "yuv420p",
+                                "-movflags", "+faststart", "-f", "mp4", "file:/proc/self/fd/3"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, readEnd, STDIN_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&fa, logFd_, STDERR_FILENO);
+  posix_spawn_file_actions_adddup2(&fa, movieFd, 3);
+  // A session of its own (setsid): Ctrl-C in the terminal reaches efgsim only, which then
+  // closes the pipe so that ffmpeg finishes a playable movie with the frames so far.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSID | POSIX_SPAWN_SETSIGMASK);
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is an error here, not a signal
-  pipe_ = ::popen(cmd.str().c_str(), "w");
-  if (!pipe_) throw RenderError("cannot start ffmpeg");
+  const int err = posix_spawn(&pid_, ffmpeg.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(readEnd);
+  ::close(movieFd);
+  if (err != 0) {
+    pid_ = -1;
+    ::close(fds[1]);
+    ::unlink(tmp_.c_str());
+    throw RenderError("cannot start " + ffmpeg + ": " + std::strerror(err));
+  }
+  pipe_ = ::fdopen(fds[1], "w");
+  if (!pipe_) {
+    ::close(fds[1]);
+    reap();
+    fail("cannot write to ffmpeg");
+  }
+}
+
+int Mp4Writer::reap() {
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  return status;
 }
 
 void Mp4Writer::fail(const std::string& what) {
   std::string log;
-  if (std::ifstream in(log_); in) log.assign(std::istreambuf_iterator<char>(in), {});
-  std::error_code ec;
-  fs::remove(tmp_, ec);
-  fs::remove(log_, ec);
+  char buf[4096];
+  off_t at = 0;
+  for (ssize_t n; (n = ::pread(logFd_, buf, sizeof buf, at)) > 0 && log.size() < 65536; at += n)
+    log.append(buf, static_cast<std::size_t>(n));
+  ::unlink(tmp_.c_str());
   throw RenderError(what + (log.empty() ? "" : ": ffmpeg said:\n" + log));
 }
 
@@ -103,34 +203,37 @@ void Mp4Writer::write(const std::vector<std::uint8_t>& rgba) {
   for (int y = h_ - 1; ok && y >= 0; --y)
     ok = std::fwrite(rgba.data() + static_cast<std::size_t>(y) * row, 1, row, pipe_) == row;
   if (!ok) {
-    ::pclose(pipe_);
+    std::fclose(pipe_);
     pipe_ = nullptr;
+    reap();
     fail("ffmpeg stopped reading frames");
   }
   ++frames_;
 }
 
 void Mp4Writer::finish() {
-  const int status = ::pclose(pipe_);
+  const bool flushed = std::fclose(pipe_) == 0;
   pipe_ = nullptr;
-  if (status != 0)
+  const int status = reap();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     fail(WIFEXITED(status) ? "ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")"
                            : "ffmpeg was killed (signal " + std::to_string(WTERMSIG(status)) + ")");
+  if (!flushed) fail("ffmpeg stopped reading frames");
   // At -loglevel error anything ffmpeg says is an error; a movie it complained about is not
   // kept even if it exited 0.
-  std::error_code ec;
-  if (fs::file_size(log_, ec) > 0 && !ec) fail("ffmpeg reported an error");
-  fs::remove(log_, ec);
-  fs::rename(tmp_, out_, ec);
-  if (ec) fail("cannot rename the movie to " + out_.string());
+  struct stat st {};
+  if (::fstat(logFd_, &st) == 0 && st.st_size > 0) fail("ffmpeg reported an error");
+  guarded([&] { io::commitTemporary(tmp_, target_); });
 }
 
 Mp4Writer::~Mp4Writer() {
-  if (!pipe_) return;
-  ::pclose(pipe_);
-  std::error_code ec;
-  fs::remove(tmp_, ec);
-  fs::remove(log_, ec);
+  if (pipe_) std::fclose(pipe_);
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    reap();
+    ::unlink(tmp_.c_str());
+  }
+  if (logFd_ >= 0) ::close(logFd_);
 }
 
 }  // namespace efgsim::render

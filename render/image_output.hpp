@@ -1,10 +1,14 @@
 #pragma once
-// Frames to files: PNG (libpng) and MP4 through the ffmpeg command line (raw RGBA frames on a
-// pipe, libx264, yuv420p, +faststart). Files are written under a temporary name and renamed
-// when complete; a failed movie is removed and ffmpeg's own error output is shown.
+// Frames to files: PNG (libpng) and MP4 through ffmpeg (raw RGBA frames on a pipe, libx264,
+// yuv420p, +faststart). ffmpeg is started with an argument vector, never through a shell, and
+// writes to a file descriptor, never to a name it could read as a protocol. Where a file goes
+// (a symlink's target; never over a FIFO, device or directory) is io/output_path: files are
+// written under an exclusive temporary name next to it and renamed when complete; a failed
+// movie is removed and ffmpeg's own error output is shown.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <sys/types.h>
 #include <string>
 #include <vector>
 
@@ -20,7 +24,9 @@ std::string findOnPath(const std::string& name);
 
 class Mp4Writer {
 public:
-  Mp4Writer(const std::filesystem::path& out, int w, int h, double fps);  // throws RenderError
+  // Refuses an odd width or height (yuv420p halves both), a missing ffmpeg and an output that
+  // is not absent or a regular file; throws RenderError.
+  Mp4Writer(const std::filesystem::path& out, int w, int h, double fps);
   ~Mp4Writer();  // without finish(): kills ffmpeg and removes the partial file
   Mp4Writer(const Mp4Writer&) = delete;
   Mp4Writer& operator=(const Mp4Writer&) = delete;
@@ -30,9 +36,13 @@ public:
   long frames() const { return frames_; }
 
 private:
-  void fail(const std::string& what);
-  std::filesystem::path out_, tmp_, log_;
-  std::FILE* pipe_ = nullptr;
+  void start(const std::string& ffmpeg, int movieFd, double fps);
+  int reap();  // waits for ffmpeg; its wait status
+  [[noreturn]] void fail(const std::string& what);
+  std::filesystem::path out_, target_, tmp_;  // as given, where it points, the partial movie
+  std::FILE* pipe_ = nullptr;                 // ffmpeg's stdin
+  pid_t pid_ = -1;
+  int logFd_ = -1;  // ffmpeg's stderr: an unlinked file, read back on failure
   long frames_ = 0;
   int w_ = 0, h_ = 0;
 };
