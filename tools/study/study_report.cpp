@@ -8,6 +8,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <spawn.h>
@@ -101,11 +103,16 @@ std::string slug(const std::string& s) {
 
 std::string g(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "-"; }
 
-void runGnuplot(const fs::path& script, const fs::path& log) {
+// The files' paths reach gnuplot as ARG1, ARG2, ... (gnuplot -c), never inside its script, so
+// that no quote in an output directory's name is read as gnuplot syntax; they are absolute, so
+// that none starts with '<' or '|' (gnuplot's pipes through a shell).
+void runGnuplot(const fs::path& script, const fs::path& log, const std::vector<fs::path>& files) {
   const std::string exe = findGnuplot();
   if (exe.empty()) throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
+  std::vector<std::string> args{"-c", script.string()};
+  for (const auto& f : files) args.push_back(f.string());
   int error = 0;
-  const pid_t pid = spawnLogged(exe, {script.string()}, log.string(), error);
+  const pid_t pid = spawnLogged(exe, args, log.string(), error);
   int status = 0;
   if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string msg = pid < 0 ? std::strerror(error) : readLog(log.string());
@@ -374,16 +381,20 @@ int collectStudy(const CollectOptions& o) {
   StagedOutput out(dir);
   out.add("study.csv", csv);
   // Charts: gnuplot renders into temporary files that are committed with the tables.
-  const fs::path tmp = dir / fmt::format(".plots-{}", ::getpid());
+  // A new directory that no one else named (mkdtemp, mode 0700), for gnuplot's files.
+  fs::path tmp;
   struct TmpDir {
     fs::path p;
     ~TmpDir() {
       std::error_code ec;
-      fs::remove_all(p, ec);
+      if (!p.empty()) fs::remove_all(p, ec);
     }
-  } guard{tmp};
+  } guard;
   if (o.plots) {
-    fs::create_directories(tmp);
+    std::string made = (fs::absolute(dir) / ".plots-XXXXXX").string();
+    if (!::mkdtemp(made.data()))
+      throw OutputError("cannot create a directory in '" + dir.string() + "': " + std::strerror(errno));
+    guard.p = tmp = made;
     std::string charts;
     for (std::size_t m = 0; m < M; ++m) {
       const std::string name = "pareto_" + slug(metrics[m].text) + ".png";
@@ -400,15 +411,16 @@ int collectStudy(const CollectOptions& o) {
       front.close();
       std::ofstream gp(tmp / "plot.gp");
       gp << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11'\n"
-         << "set output '" << (tmp / name).string() << "'\n"
+         << "set output ARG1\n"
          << "set logscale xy\nset grid\nset format y '10^{%T}'\n"
          << "set xlabel 'wall time per case [s]'\nset ylabel 'relative error'\n"
          << "set title \"" << metrics[m].text << ": error against cost (case numbers; line: Pareto front; round-off at 1e-16)\" noenhanced\n"
-         << "plot '" << (tmp / fmt::format("pareto_{}.dat", m)).string() << "' using 1:2 with points pt 7 ps 1.2 title 'cases', \\\n"
+         << "plot ARG2 using 1:2 with points pt 7 ps 1.2 title 'cases', \\\n"
          << "     '' using 1:2:3 with labels offset 1.2,0.6 notitle, \\\n"
-         << "     '" << (tmp / fmt::format("front_{}.dat", m)).string() << "' using 1:2 with lines lw 2 title 'Pareto front'\n";
+         << "     ARG3 using 1:2 with lines lw 2 title 'Pareto front'\n";
       gp.close();
-      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log");
+      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log",
+                 {tmp / name, tmp / fmt::format("pareto_{}.dat", m), tmp / fmt::format("front_{}.dat", m)});
       charts += fmt::format("\n![{} error against cost]({})\n", metrics[m].text, name);
     }
     for (const auto& [key, series] : convergence) {
@@ -421,21 +433,21 @@ int collectStudy(const CollectOptions& o) {
         if (s.points.empty()) continue;
         for (const auto& [h, e] : s.points) dat << fmt::format("{:.6g} {:.6g}\n", h, e);
         dat << "\n\n";
-        plot += fmt::format("{}'{}' index {} using 1:2 with linespoints pt 7 lw 2 title \"{}\" noenhanced", plot.empty() ? "" : ", ",
-                            (tmp / "conv.dat").string(), index++, s.label);
+        plot += fmt::format("{}ARG2 index {} using 1:2 with linespoints pt 7 lw 2 title \"{}\" noenhanced", plot.empty() ? "" : ", ",
+                            index++, s.label);
       }
       dat.close();
       if (plot.empty()) continue;
       const bool count = spacing(plan.vary[d].path, 2.0) == 0.5;
       std::ofstream gp(tmp / "plot.gp");
       gp << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11'\n"
-         << "set output '" << (tmp / name).string() << "'\n"
+         << "set output ARG1\n"
          << "set logscale xy\nset grid\nset format y '10^{%T}'\nset key bottom right\n"
          << "set xlabel \"" << (count ? "1 / " + plan.vary[d].path : plan.vary[d].path) << "\" noenhanced\nset ylabel 'relative error'\n"
          << "set title \"" << metrics[m].text << " against " << plan.vary[d].path << " (orders in study.md)\" noenhanced\n"
          << "plot " << plot << "\n";
       gp.close();
-      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log");
+      runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log", {tmp / name, tmp / "conv.dat"});
       charts += fmt::format("\n![{} against {}]({})\n", metrics[m].text, plan.vary[d].path, name);
     }
     md += "\n## Charts\n" + charts;
