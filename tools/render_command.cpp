@@ -39,6 +39,12 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw SceneError("--fps", "", "must be in (0, 240]");
   if (!(o.speed > 0.0)) throw SceneError("--speed", "", "must be positive");
   const bool mp4 = !o.png && o.at.empty() && fs::path(o.out).extension() == ".mp4";
+  // The size is input: refused here (status 2), not by the GL context or ffmpeg later.
+  const std::string size = fmt::format("--size {}x{}", o.width, o.height);
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    throw SceneError(size, "", "width and height must be 16 to 8192 pixels");
+  if (mp4 && (o.width % 2 != 0 || o.height % 2 != 0))
+    throw SceneError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
   // Frame times: every 1/(fps * speed), or the requested --at times (one PNG each).
   const double frameDt = 1.0 / (o.fps * o.speed);
   std::vector<double> times = o.at;
@@ -55,6 +61,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     if (render::findOnPath("ffmpeg").empty())
       throw OutputError("ffmpeg is not on PATH; install it (apt-get install ffmpeg) or use --png");
     prepareOutputDir(fs::absolute(o.out).parent_path());
+    io::outputTarget(o.out);  // not a directory, FIFO or device (a symlink's target is written)
   } else {
     prepareOutputDir(o.out);
   }

@@ -107,6 +107,14 @@ long count(const std::string& cmd, const std::string& token) {
   return static_cast<long>(x);
 }
 
+// The name of a file to write: an option-looking word (`snap --size`) is a usage error, not a
+// file named "--size" (./-x.png names such a file).
+const std::string& outputName(const std::string& cmd, const std::string& token) {
+  if (token.size() > 1 && token[0] == '-')
+    throw CommandError(fmt::format("{}: '{}' looks like an option, not a file name", cmd, token));
+  return token;
+}
+
 class Shell {
 public:
   explicit Shell(InspectSession& s) : s_(s) {}
@@ -269,6 +277,7 @@ private:
       } else if (tok.size() != 2) {
         throw CommandError("usage: snap FILE.png [--size WxH]");
       }
+      outputName(cmd, tok[1]);
       const std::string caption =
           fmt::format("efgsim inspect {}{}\nstate from: {}\nsnapshot: {}{}", s_.scene().file,
                       s_.sets().empty() ? "" : fmt::format(" (+{} overrides)", s_.sets().size()),
@@ -299,7 +308,7 @@ private:
     }
     if (cmd == "save") {
       arity(tok, 1, 1);
-      s_.save(tok[1]);
+      s_.save(outputName(cmd, tok[1]));
       fmt::print("saved {} (t = {:.6f}, step {})\n", tok[1], s_.state().t, s_.state().step);
       return kOk;
     }

@@ -1,14 +1,12 @@
 #include "tools/inspect/snap.hpp"
 
-#include <filesystem>
-
 #include "engine/snapshot.hpp"
+#include "io/output_path.hpp"
 #include "render/image_output.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
 #include "render/view.hpp"
-#include "tools/output_files.hpp"
 #include "tools/overlay_data.hpp"
 
 namespace efgsim {
@@ -25,9 +23,8 @@ SnapRenderer::~SnapRenderer() = default;
 
 void SnapRenderer::snap(const InspectSession& session, const std::string& file, int width,
                         int height, const std::string& caption) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::absolute(file).parent_path();
-  if (!fs::is_directory(dir)) throw OutputError("directory '" + dir.string() + "' does not exist");
+  // Refused before drawing: a directory, FIFO or device (a symlink's target is written).
+  io::outputTarget(file);
   if (!gl_ || gl_->context.width() != width || gl_->context.height() != height) {
     gl_.reset();
     gl_ = std::make_unique<Gl>(width, height);
