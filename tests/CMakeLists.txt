@@ -14,6 +14,7 @@ add_executable(efgsim_tests
   model_contents_test.cpp
   modified_shape_test.cpp
   output_faults_test.cpp
+  output_paths_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp
   scene_loader_test.cpp

@@ -233,7 +233,10 @@ TEST(OutputFaults, FfmpegKilledMidMovieLeavesNoMovie) {
   const bool started = efgsim::test::waitFor(c, [&] {
     ffmpeg = efgsim::test::childNamed(c.pid, "ffmpeg");
     std::error_code ec;
-    return ffmpeg > 0 && fs::file_size(dir / ".m.partial.mp4", ec) > 0 && !ec;
+    for (const auto& f : fs::directory_iterator(dir, ec))
+      if (f.path().filename().string().rfind(".m.mp4.partial.mp4-", 0) == 0)
+        return ffmpeg > 0 && fs::file_size(f.path(), ec) > 0 && !ec;
+    return false;
   });
   ASSERT_TRUE(started) << "ffmpeg never started writing";
   ::kill(ffmpeg, SIGKILL);

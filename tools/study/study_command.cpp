@@ -65,7 +65,7 @@ std::string self() {
 void writePlan(const StudyPlan& p, const fs::path& dir) {
   prepareOutputDir(dir);
   const fs::path file = dir / "study.json";
-  if (fs::exists(file)) {
+  if (fs::is_regular_file(file)) {  // not a FIFO: reading it would block (StagedOutput refuses it)
     std::ifstream in(file);
     nlohmann::json old;
     try {
