@@ -34,7 +34,8 @@ std::string kind(mode_t m) {
   if (S_ISBLK(m)) return "a block device";
   if (S_ISSOCK(m)) return "a socket";
   if (S_ISLNK(m)) return "a symlink";
-  return "not a regular file";
+  if (S_ISREG(m)) return "a file";
+  return "of an unknown kind";
 }
 
 // Where `path` ends after following its symlinks: the final name, and whether it exists (then

@@ -186,6 +186,7 @@ TEST(OutputPath, OutputDirectoryIsADirectoryOrASymlinkToOne) {
     const std::string why = refusal([&] { efgsim::io::prepareDirectory(s.dir / bad); });
     EXPECT_TRUE(has(why, (s.dir / bad).string()) && has(why, "not a directory")) << why;
   }
+  EXPECT_TRUE(has(refusal([&] { efgsim::io::prepareDirectory(s.dir / "file"); }), "is a file"));
   EXPECT_EQ(read(s.dir / "file"), "x");
   EXPECT_EQ(type(s.dir / "f"), S_IFIFO);
   EXPECT_TRUE(strays(s.dir).empty()) << strays(s.dir).front();  // no probe file left
@@ -326,6 +327,14 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
       EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory")) << e.output;
       EXPECT_FALSE(has(e.output, "steps")) << "simulated before checking the output:\n" << e.output;
     }
+  // compare --diff: the same rule (compare says 2 for any error), not an uncaught exception.
+  e = runEfgsim({"render", spaghetti, "--at", "0.05", "--size", "64x64", "-o", (d / "ref").string()}, d / "log");
+  ASSERT_TRUE(e.exited && e.status == 0) << e.output;
+  for (const char* bad : {"f", "file"}) {
+    e = runEfgsim({"compare", (d / "ref").string(), (d / "ref").string(), "--diff", (d / bad).string()}, d / "log");
+    EXPECT_TRUE(e.exited && e.status == 2) << "compare --diff " << bad << ": " << e.output;
+    EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory")) << e.output;
+  }
   EXPECT_EQ(type(d / "f"), S_IFIFO);
   EXPECT_EQ(read(d / "file"), "x");
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
 
@@ -45,7 +46,11 @@ Result compareOne(const fs::path& a, const fs::path& b, const CompareOptions& o)
   }
   r.match = r.differing <= o.maxPixels;
   if (!o.diffDir.empty()) {
-    fs::create_directories(o.diffDir);
+    try {  // a directory or a symlink to one (io/output_path), not a file or FIFO
+      io::prepareDirectory(o.diffDir);
+    } catch (const OutputError& e) {
+      throw render::RenderError(e.what());
+    }
     render::writePngTopDown(fs::path(o.diffDir) / r.name, diff);
   }
   return r;
