@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Smoke steps for CI (.ci/run, after the test suite): a scripted `efgsim inspect` session and
-# its exit statuses, and `efgsim compare` on real renders (0 same, 1 changed, 2 error). No
-# pixel goldens: the references are rendered here, by the binary under test.
+# its exit statuses, `efgsim compare` on real renders (0 same, 1 changed, 2 error), studies,
+# garbage commands and hostile output paths (output_paths.sh). No pixel goldens: the
+# references are rendered here, by the binary under test.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD=${1:-build}
@@ -92,4 +93,7 @@ for i in $(seq 1 300); do
   if grep -q "internal error" "$OUT/stderr"; then fail "internal error on: $line: $(cat "$OUT/stderr")"; fi
 done
 echo "smoke: 300 garbage inspect lines ended cleanly"
+
+# 6. Hostile output paths for every command that writes (names, FIFOs, devices, symlinks).
+bash "$ROOT/tests/smoke/output_paths.sh" "$(dirname "$(dirname "$EFGSIM")")"
 [ "$(ls -A)" = "$BEFORE" ] || fail "the smoke steps left files in the tree: $(comm -13 <(echo "$BEFORE") <(ls -A) | tr '\n' ' ')"
