@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/output_path.hpp"
+#include "tools/output_files.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
 
@@ -190,6 +191,17 @@ TEST(OutputPath, OutputDirectoryIsADirectoryOrASymlinkToOne) {
   EXPECT_EQ(read(s.dir / "file"), "x");
   EXPECT_EQ(type(s.dir / "f"), S_IFIFO);
   EXPECT_TRUE(strays(s.dir).empty()) << strays(s.dir).front();  // no probe file left
+}
+
+// A run that fails removes the output directory it made: through a symlink, the directory
+// it made (the link was there before and stays).
+TEST(OutputPath, EmptyDirectoryMadeThroughASymlinkIsRemovedAgain) {
+  Scratch s("remove");
+  fs::create_symlink("made", s.dir / "link");
+  ASSERT_TRUE(efgsim::prepareOutputDir(s.dir / "link"));
+  efgsim::removeIfEmpty(s.dir / "link");
+  EXPECT_FALSE(fs::exists(s.dir / "made"));
+  EXPECT_EQ(type(s.dir / "link"), S_IFLNK);
 }
 
 // --- Every command that writes ------------------------------------------------------------

@@ -10,8 +10,10 @@ namespace efgsim {
 namespace fs = std::filesystem;
 
 void removeIfEmpty(const fs::path& dir) {
+  // The directory that prepareOutputDir made: a symlink's target, not the link, which stays.
   std::error_code ec;
-  if (fs::is_directory(dir, ec) && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+  const fs::path real = fs::canonical(dir, ec);
+  if (!ec && fs::is_directory(real, ec) && fs::is_empty(real, ec)) fs::remove(real, ec);
 }
 
 bool prepareOutputDir(const fs::path& dir) {

@@ -14,7 +14,7 @@ namespace efgsim {
 // that files can be created in it (io::prepareDirectory). Returns true if it created the
 // directory (so that a run that writes nothing can remove it again).
 bool prepareOutputDir(const std::filesystem::path& dir);
-// Removes `dir` if it is empty (after a failed run that created it).
+// Removes `dir` (a symlink's target) if it is empty (after a failed run that created it).
 void removeIfEmpty(const std::filesystem::path& dir);
 
 class StagedOutput {
