@@ -390,3 +390,25 @@ TEST(OutputPaths, SnapNeedsAFileName) {
   EXPECT_FALSE(fs::exists(s.dir / "--size"));
   EXPECT_FALSE(fs::exists(s.dir / "-x"));
 }
+
+// study's charts: neither the output directory's name nor a text of the plan (a setting's path
+// in a hand-edited study.json, shown in the titles) is read as gnuplot commands (gnuplot's
+// system() runs a shell).
+TEST(OutputPaths, StudyChartsReadNoNameAsGnuplotCommands) {
+  Scratch s("gnuplot");
+  const fs::path d = s.dir / "s'; system('touch PWNED'); '";
+  Ended e = runEfgsim({"study", scene("cantilever.toml"), "--vary", "beam.cantilever.discretization.nodes=11,21",
+                       "--metric", "cantilever.end.v", "-o", d.string()},
+                      s.dir / "log");
+  ASSERT_TRUE(e.exited && e.status == 0) << e.output;
+  EXPECT_TRUE(fs::is_regular_file(d / "pareto_cantilever_end_v.png"));
+  std::string plan = read(d / "study.json");
+  const std::string path = "beam.cantilever.discretization.nodes";
+  // In JSON: path"; system("touch DIR/PWNED"); print "   (valid gnuplot if pasted into a title)
+  const std::string pwn = (s.dir / "PWNED").string();
+  plan.replace(plan.find(path), path.size(), path + "\\\"; system(\\\"touch " + pwn + "\\\"); print \\\"");
+  text(d / "study.json", plan);
+  e = runEfgsim({"study", "--collect", d.string()}, s.dir / "log");
+  EXPECT_TRUE(e.exited && e.status == 0) << e.output;
+  EXPECT_TRUE(strays(s.dir).empty()) << strays(s.dir).front();
+}

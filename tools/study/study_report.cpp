@@ -103,6 +103,18 @@ std::string slug(const std::string& s) {
 
 std::string g(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "-"; }
 
+// A gnuplot string of any text (a metric, a setting from a study.json): double-quoted with
+// \\, \" and \n escaped, so that no character ends the string and the rest is read as commands
+// (gnuplot's system() runs a shell).
+std::string gpString(const std::string& text) {
+  std::string q = "\"";
+  for (char c : text) {
+    if (c == '\\' || c == '"') q += '\\';
+    q += c == '\n' ? std::string("\\n") : std::string(1, c);
+  }
+  return q + "\"";
+}
+
 // The files' paths reach gnuplot as ARG1, ARG2, ... (gnuplot -c), never inside its script, so
 // that no quote in an output directory's name is read as gnuplot syntax; they are absolute, so
 // that none starts with '<' or '|' (gnuplot's pipes through a shell).
@@ -414,7 +426,7 @@ int collectStudy(const CollectOptions& o) {
          << "set output ARG1\n"
          << "set logscale xy\nset grid\nset format y '10^{%T}'\n"
          << "set xlabel 'wall time per case [s]'\nset ylabel 'relative error'\n"
-         << "set title \"" << metrics[m].text << ": error against cost (case numbers; line: Pareto front; round-off at 1e-16)\" noenhanced\n"
+         << "set title " << gpString(metrics[m].text + ": error against cost (case numbers; line: Pareto front; round-off at 1e-16)") << " noenhanced\n"
          << "plot ARG2 using 1:2 with points pt 7 ps 1.2 title 'cases', \\\n"
          << "     '' using 1:2:3 with labels offset 1.2,0.6 notitle, \\\n"
          << "     ARG3 using 1:2 with lines lw 2 title 'Pareto front'\n";
@@ -433,8 +445,8 @@ int collectStudy(const CollectOptions& o) {
         if (s.points.empty()) continue;
         for (const auto& [h, e] : s.points) dat << fmt::format("{:.6g} {:.6g}\n", h, e);
         dat << "\n\n";
-        plot += fmt::format("{}ARG2 index {} using 1:2 with linespoints pt 7 lw 2 title \"{}\" noenhanced", plot.empty() ? "" : ", ",
-                            index++, s.label);
+        plot += fmt::format("{}ARG2 index {} using 1:2 with linespoints pt 7 lw 2 title {} noenhanced", plot.empty() ? "" : ", ",
+                            index++, gpString(s.label));
       }
       dat.close();
       if (plot.empty()) continue;
@@ -443,8 +455,8 @@ int collectStudy(const CollectOptions& o) {
       gp << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11'\n"
          << "set output ARG1\n"
          << "set logscale xy\nset grid\nset format y '10^{%T}'\nset key bottom right\n"
-         << "set xlabel \"" << (count ? "1 / " + plan.vary[d].path : plan.vary[d].path) << "\" noenhanced\nset ylabel 'relative error'\n"
-         << "set title \"" << metrics[m].text << " against " << plan.vary[d].path << " (orders in study.md)\" noenhanced\n"
+         << "set xlabel " << gpString(count ? "1 / " + plan.vary[d].path : plan.vary[d].path) << " noenhanced\nset ylabel 'relative error'\n"
+         << "set title " << gpString(metrics[m].text + " against " + plan.vary[d].path + " (orders in study.md)") << " noenhanced\n"
          << "plot " << plot << "\n";
       gp.close();
       runGnuplot(tmp / "plot.gp", tmp / "gnuplot.log", {tmp / name, tmp / "conv.dat"});
