@@ -97,7 +97,7 @@ for w in "${WRITERS[@]}"; do
   NOPLOTS=1 expect_refused "$w" "$P/$long$(ext "$w")"
   NOPLOTS=1 expect_refused "$w" "$deep$(ext "$w")" "${deep%/y}"  # (render names the directory)
 done
-echo "smoke: output names ok (quotes, \$(...), backticks, spaces, newline written as named; too long refused)"
+echo "smoke: output names ok (quotes, \$(...), backticks, spaces, newline written as named; too long refused; ${SECONDS} s)"
 
 # b) What stands at the output file: refused and kept, or (a symlink) its target written.
 mkfile() {  # KIND PATH: a FIFO, a device, a directory or a symlink at PATH
@@ -113,6 +113,8 @@ mkfile() {  # KIND PATH: a FIFO, a device, a directory or a symlink at PATH
 typeof() { stat -c %F "$1"; }
 for kind in fifo device dir to-file dangling to-fifo; do
   for w in "${WRITERS[@]}"; do
+    # (a device and a FIFO take the same way inside a directory: the device only where named)
+    [ "$kind" = device ] && [ -z "$(ext "$w")" ] && continue
     n=$((n + 1)); mkdir "$P/$n"
     o="$P/$n/out$(ext "$w")"; f=$o
     if [ -z "$(ext "$w")" ]; then mkdir "$o"; f="$o/$(inner "$w")"; fi
@@ -129,7 +131,7 @@ for kind in fifo device dir to-file dangling to-fifo; do
     esac
   done
 done
-echo "smoke: special output files ok (FIFO, device, directory, symlink to a FIFO refused and kept; symlink targets written)"
+echo "smoke: special output files ok (FIFO, device, directory, symlink to a FIFO refused and kept; symlink targets written; ${SECONDS} s)"
 
 # c) What stands at the output directory: a file or FIFO is refused, a symlink (also dangling)
 #    is followed.
@@ -154,4 +156,4 @@ for kind in file fifo to-dir dangling; do
     esac
   done
 done
-echo "smoke: output directories ok (a file or FIFO refused; symlinks followed)"
+echo "smoke: output directories ok (a file or FIFO refused; symlinks followed; ${SECONDS} s)"
