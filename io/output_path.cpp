@@ -1,13 +1,13 @@
 #include "io/output_path.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <system_error>
-#include <unistd.h>
 
 namespace efgsim::io {
 namespace fs = std::filesystem;
@@ -106,7 +106,8 @@ TempFile openExclusive(const fs::path& target, const std::string& tag, int& err)
 fs::path outputTarget(const fs::path& path) {
   if (path.empty()) throw OutputError("an empty output file name");
   const Followed f = follow(path);
-  if (f.err) throw OutputError("cannot write " + describe(path, f.name) + ": " + std::strerror(f.err));
+  if (f.err)
+    throw OutputError("cannot write " + describe(path, f.name) + ": " + std::strerror(f.err));
   if (f.exists && !S_ISREG(f.st.st_mode))
     throw OutputError("cannot write " + describe(path, f.name) + ": it is " + kind(f.st.st_mode) +
                       "; an output replaces only a regular file");
@@ -117,8 +118,9 @@ fs::path outputTarget(const fs::path& path) {
     const fs::path dir = directoryOf(f.name);
     struct stat st {};
     if (::stat(dir.c_str(), &st) != 0)
-      throw OutputError("cannot write " + describe(path, f.name) + ": directory " + quoted(dir) +
-                        (errno == ENOENT ? " does not exist" : std::string(": ") + std::strerror(errno)));
+      throw OutputError(
+          "cannot write " + describe(path, f.name) + ": directory " + quoted(dir) +
+          (errno == ENOENT ? " does not exist" : std::string(": ") + std::strerror(errno)));
     if (!S_ISDIR(st.st_mode))
       throw OutputError("cannot write " + describe(path, f.name) + ": " + quoted(dir) +
                         " is not a directory");

@@ -5,16 +5,16 @@
 // Devices are made with mknod in a scratch directory: never the machine's own /dev files.
 #include <gtest/gtest.h>
 
-#include <climits>
-#include <fstream>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
+#include <climits>
+#include <fstream>
 
 #include "io/output_path.hpp"
-#include "tools/output_files.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
+#include "tools/output_files.hpp"
 
 namespace fs = std::filesystem;
 using efgsim::OutputError;
@@ -27,22 +27,31 @@ const std::string kBinary = EFGSIM_BINARY;
 struct Scratch {
   fs::path dir;
   explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("efgsim-paths-" + name + "-" + std::to_string(::getpid()))) {
+      : dir(fs::temp_directory_path() /
+            ("efgsim-paths-" + name + "-" + std::to_string(::getpid()))) {
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
   ~Scratch() { fs::remove_all(dir); }
 };
 
-void fifo(const fs::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0644), 0) << p; }
+void fifo(const fs::path& p) {
+  ASSERT_EQ(::mkfifo(p.c_str(), 0644), 0) << p;
+}
 // A character device with /dev/null's numbers (writing to it is harmless), in a scratch dir.
-void device(const fs::path& p) { ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0600, makedev(1, 3)), 0) << p; }
-void text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+void device(const fs::path& p) {
+  ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0600, makedev(1, 3)), 0) << p;
+}
+void text(const fs::path& p, const std::string& s) {
+  std::ofstream(p) << s;
+}
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
 }
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 mode_t type(const fs::path& p) {
   struct stat st {};
   return ::lstat(p.c_str(), &st) == 0 ? (st.st_mode & S_IFMT) : 0;
@@ -65,7 +74,9 @@ Ended runEfgsim(const std::vector<std::string>& args, const fs::path& log) {
   return efgsim::test::wait(efgsim::test::start(argv, log));
 }
 
-std::string scene(const std::string& name) { return efgsim::test::scenepath(name); }
+std::string scene(const std::string& name) {
+  return efgsim::test::scenepath(name);
+}
 
 // Names in dir that start with '.' (temporaries) and any file "PWNED" (a command that ran).
 std::vector<std::string> strays(const fs::path& dir) {
@@ -92,8 +103,8 @@ TEST(OutputPath, SymlinkIsFollowedToItsFinalTarget) {
   Scratch s("links");
   fs::create_directories(s.dir / "sub");
   text(s.dir / "sub" / "real.csv", "x");
-  fs::create_symlink("sub/real.csv", s.dir / "rel");     // relative to the link's directory
-  fs::create_symlink(s.dir / "rel", s.dir / "chain");    // a chain, absolute
+  fs::create_symlink("sub/real.csv", s.dir / "rel");   // relative to the link's directory
+  fs::create_symlink(s.dir / "rel", s.dir / "chain");  // a chain, absolute
   fs::create_symlink("sub/absent.csv", s.dir / "dangling");
   EXPECT_EQ(efgsim::io::outputTarget(s.dir / "rel"), s.dir / "sub/real.csv");
   EXPECT_EQ(efgsim::io::outputTarget(s.dir / "chain"), s.dir / "sub/real.csv");
@@ -117,8 +128,11 @@ TEST(OutputPath, SpecialFilesAreRefusedWithTheirNames) {
   const struct {
     const char* name;
     const char* says;
-  } cases[] = {{"f", "a FIFO"}, {"null", "a character device"}, {"d", "a directory"},
-               {"to-fifo", "a FIFO"}, {"to-device", "a character device"}};
+  } cases[] = {{"f", "a FIFO"},
+               {"null", "a character device"},
+               {"d", "a directory"},
+               {"to-fifo", "a FIFO"},
+               {"to-device", "a character device"}};
   for (const auto& c : cases) {
     const std::string why = refusal([&] { efgsim::io::outputTarget(s.dir / c.name); });
     EXPECT_TRUE(has(why, (s.dir / c.name).string()) && has(why, c.says)) << c.name << ": " << why;
@@ -212,17 +226,17 @@ TEST(OutputPaths, MovieNameIsNeverReadByAShell) {
   Scratch s("movie");
   const std::string pwn = (s.dir / "PWNED").string();
   fs::create_directories(s.dir / "bob's");
-  for (const fs::path& movie :
-       {s.dir / ("y'$(touch " + pwn + ")'.mp4"), s.dir / "bob's" / "y.mp4",
-        s.dir / ("a`touch " + pwn + "`; b\n\"c\".mp4")}) {
-    const Ended e = runEfgsim({"render", scene("flying_spaghetti.toml"), "--set", "solver.t_end=0.1",
-                            "--size", "64x64", "-o", movie.string()},
-                           s.dir / "log");
+  for (const fs::path& movie : {s.dir / ("y'$(touch " + pwn + ")'.mp4"), s.dir / "bob's" / "y.mp4",
+                                s.dir / ("a`touch " + pwn + "`; b\n\"c\".mp4")}) {
+    const Ended e = runEfgsim({"render", scene("flying_spaghetti.toml"), "--set",
+                               "solver.t_end=0.1", "--size", "64x64", "-o", movie.string()},
+                              s.dir / "log");
     EXPECT_TRUE(e.exited && e.status == 0) << movie << ": " << e.output;
-    const Ended probe = efgsim::test::wait(efgsim::test::start(
-        {"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames",
-         "-show_entries", "stream=width,height,nb_read_frames", "-of", "csv=p=0", "file:" + movie.string()},
-        s.dir / "probe"));
+    const Ended probe = efgsim::test::wait(
+        efgsim::test::start({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0",
+                             "-count_frames", "-show_entries", "stream=width,height,nb_read_frames",
+                             "-of", "csv=p=0", "file:" + movie.string()},
+                            s.dir / "probe"));
     EXPECT_EQ(probe.output, "64,64,4\n") << movie;  // t = 0, 1/30, 2/30, 3/30
   }
   EXPECT_TRUE(strays(s.dir).empty()) << strays(s.dir).front();
@@ -233,7 +247,8 @@ TEST(OutputPaths, MovieNameIsNeverReadByAShell) {
 TEST(OutputPaths, EveryWriterRefusesASpecialFileAndKeepsIt) {
   Scratch s("refuse");
   const fs::path d = s.dir;
-  for (const char* sub : {"run", "static", "png", "at", "study", "plan"}) fs::create_directories(d / sub);
+  for (const char* sub : {"run", "static", "png", "at", "study", "plan"})
+    fs::create_directories(d / sub);
   fifo(d / "run" / "history.csv");
   device(d / "static" / "summary.json");
   fifo(d / "movie.mp4");
@@ -243,8 +258,10 @@ TEST(OutputPaths, EveryWriterRefusesASpecialFileAndKeepsIt) {
   fifo(d / "plan" / "study.json");
   fifo(d / "save.json");
   device(d / "snap.png");
-  text(d / "inspect", "save " + (d / "save.json").string() + "\nsnap " + (d / "snap.png").string() + "\n");
-  const std::string spaghetti = scene("flying_spaghetti.toml"), joint = scene("translational_joint.toml");
+  text(d / "inspect",
+       "save " + (d / "save.json").string() + "\nsnap " + (d / "snap.png").string() + "\n");
+  const std::string spaghetti = scene("flying_spaghetti.toml"),
+                    joint = scene("translational_joint.toml");
   struct Case {
     std::vector<std::string> args;
     fs::path kept;
@@ -252,16 +269,33 @@ TEST(OutputPaths, EveryWriterRefusesASpecialFileAndKeepsIt) {
   };
   // compare reports any error as 2 (0 same, 1 different).
   const std::vector<Case> cases{
-      {{"run", spaghetti, "--set", "solver.t_end=0.05", "--out", (d / "run").string()}, d / "run/history.csv", 1},
-      {{"run", scene("cantilever.toml"), "--out", (d / "static").string()}, d / "static/summary.json", 1},
-      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "-o", (d / "movie.mp4").string()}, d / "movie.mp4", 1},
-      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o", (d / "png").string()}, d / "png/frame_000000.png", 1},
-      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--at", "0.05", "-o", (d / "at").string()}, d / "at/t_0.05.png", 1},
+      {{"run", spaghetti, "--set", "solver.t_end=0.05", "--out", (d / "run").string()},
+       d / "run/history.csv",
+       1},
+      {{"run", scene("cantilever.toml"), "--out", (d / "static").string()},
+       d / "static/summary.json",
+       1},
+      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "-o",
+        (d / "movie.mp4").string()},
+       d / "movie.mp4",
+       1},
+      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o",
+        (d / "png").string()},
+       d / "png/frame_000000.png",
+       1},
+      {{"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--at", "0.05", "-o",
+        (d / "at").string()},
+       d / "at/t_0.05.png",
+       1},
       {{"inspect", joint, "--script", (d / "inspect").string()}, d / "save.json", 1},
       {{"study", scene("cantilever.toml"), "--vary", "beam.cantilever.discretization.nodes=11,21",
-        "--metric", "cantilever.end.v", "--no-plots", "-o", (d / "study").string()}, d / "study/study.csv", 1},
+        "--metric", "cantilever.end.v", "--no-plots", "-o", (d / "study").string()},
+       d / "study/study.csv",
+       1},
       {{"study", scene("cantilever.toml"), "--vary", "beam.cantilever.discretization.nodes=11,21",
-        "--metric", "cantilever.end.v", "-o", (d / "plan").string()}, d / "plan/study.json", 1},
+        "--metric", "cantilever.end.v", "-o", (d / "plan").string()},
+       d / "plan/study.json",
+       1},
   };
   for (const auto& c : cases) {
     const mode_t before = type(c.kept);
@@ -284,9 +318,12 @@ TEST(OutputPaths, EveryWriterWritesASymlinksTarget) {
   const fs::path d = s.dir, t = d / "targets";
   for (const char* sub : {"targets", "run", "png", "diff"}) fs::create_directories(d / sub);
   const std::vector<std::pair<fs::path, std::string>> links{
-      {d / "run" / "history.csv", "history.csv"}, {d / "run" / "summary.json", "summary.json"},
-      {d / "movie.mp4", "movie.mp4"},            {d / "png" / "frame_000000.png", "frame.png"},
-      {d / "save.json", "save.json"},            {d / "snap.png", "snap.png"},
+      {d / "run" / "history.csv", "history.csv"},
+      {d / "run" / "summary.json", "summary.json"},
+      {d / "movie.mp4", "movie.mp4"},
+      {d / "png" / "frame_000000.png", "frame.png"},
+      {d / "save.json", "save.json"},
+      {d / "snap.png", "snap.png"},
       {d / "diff" / "frame_000000.png", "diff.png"}};
   for (const auto& [link, target] : links) {
     text(t / target, "old");
@@ -297,16 +334,21 @@ TEST(OutputPaths, EveryWriterWritesASymlinksTarget) {
                           " --size 64x64\n");
   const std::vector<std::vector<std::string>> commands{
       {"run", spaghetti, "--set", "solver.t_end=0.05", "--out", (d / "run").string()},
-      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "-o", (d / "movie.mp4").string()},
-      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o", (d / "png").string()},
-      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o", (d / "ref").string()},
+      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "-o",
+       (d / "movie.mp4").string()},
+      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o",
+       (d / "png").string()},
+      {"render", spaghetti, "--set", "solver.t_end=0.05", "--size", "64x64", "--png", "-o",
+       (d / "ref").string()},
       {"inspect", scene("translational_joint.toml"), "--script", (d / "inspect").string()},
   };
   for (const auto& c : commands) {
     const Ended e = runEfgsim(c, d / "log");
     EXPECT_TRUE(e.exited && e.status == 0) << c[0] << ": " << e.output;
   }
-  const Ended e = runEfgsim({"compare", (d / "ref").string(), (d / "png").string(), "--diff", (d / "diff").string()}, d / "log");
+  const Ended e = runEfgsim(
+      {"compare", (d / "ref").string(), (d / "png").string(), "--diff", (d / "diff").string()},
+      d / "log");
   EXPECT_TRUE(e.exited && e.status <= 1) << e.output;
   for (const auto& [link, target] : links) {
     EXPECT_EQ(type(link), S_IFLNK) << link;
@@ -326,7 +368,9 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
   fifo(d / "f");
   text(d / "file", "x");
   const std::string spaghetti = scene("flying_spaghetti.toml");
-  Ended e = runEfgsim({"run", spaghetti, "--set", "solver.t_end=0.05", "--out", (d / "to-dir").string()}, d / "log");
+  Ended e =
+      runEfgsim({"run", spaghetti, "--set", "solver.t_end=0.05", "--out", (d / "to-dir").string()},
+                d / "log");
   EXPECT_TRUE(e.exited && e.status == 0) << e.output;
   EXPECT_TRUE(fs::is_regular_file(d / "real" / "history.csv"));
   for (const char* bad : {"f", "file"})
@@ -336,14 +380,19 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
       args.push_back((d / bad).string());
       e = runEfgsim(args, d / "log");
       EXPECT_TRUE(e.exited && e.status == 1) << cmd << " " << bad << ": " << e.output;
-      EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory")) << e.output;
+      EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory"))
+          << e.output;
       EXPECT_FALSE(has(e.output, "steps")) << "simulated before checking the output:\n" << e.output;
     }
   // compare --diff: the same rule (compare says 2 for any error), not an uncaught exception.
-  e = runEfgsim({"render", spaghetti, "--at", "0.05", "--size", "64x64", "-o", (d / "ref").string()}, d / "log");
+  e = runEfgsim(
+      {"render", spaghetti, "--at", "0.05", "--size", "64x64", "-o", (d / "ref").string()},
+      d / "log");
   ASSERT_TRUE(e.exited && e.status == 0) << e.output;
   for (const char* bad : {"f", "file"}) {
-    e = runEfgsim({"compare", (d / "ref").string(), (d / "ref").string(), "--diff", (d / bad).string()}, d / "log");
+    e = runEfgsim(
+        {"compare", (d / "ref").string(), (d / "ref").string(), "--diff", (d / bad).string()},
+        d / "log");
     EXPECT_TRUE(e.exited && e.status == 2) << "compare --diff " << bad << ": " << e.output;
     EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory")) << e.output;
   }
@@ -356,17 +405,18 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
 TEST(OutputPaths, RenderSizeIsCheckedBeforeRendering) {
   Scratch s("size");
   for (const std::string size : {"15x16", "16x9000", "161x90", "160x91"}) {
-    const Ended e = runEfgsim({"render", scene("flying_spaghetti.toml"), "--set", "solver.t_end=0.05", "--size",
-                            size, "-o", (s.dir / "m.mp4").string()},
-                           s.dir / "log");
+    const Ended e =
+        runEfgsim({"render", scene("flying_spaghetti.toml"), "--set", "solver.t_end=0.05", "--size",
+                   size, "-o", (s.dir / "m.mp4").string()},
+                  s.dir / "log");
     EXPECT_TRUE(e.exited && e.status == 2) << size << ": " << e.output;
     EXPECT_TRUE(has(e.output, "--size " + size)) << e.output;
     EXPECT_FALSE(has(e.output, "frames")) << e.output;
   }
   // An odd size is fine for PNG frames.
-  const Ended e = runEfgsim({"render", scene("flying_spaghetti.toml"), "--set", "solver.t_end=0.05", "--size",
-                          "65x33", "--png", "-o", (s.dir / "png").string()},
-                         s.dir / "log");
+  const Ended e = runEfgsim({"render", scene("flying_spaghetti.toml"), "--set", "solver.t_end=0.05",
+                             "--size", "65x33", "--png", "-o", (s.dir / "png").string()},
+                            s.dir / "log");
   EXPECT_TRUE(e.exited && e.status == 0) << e.output;
 }
 
@@ -377,12 +427,14 @@ TEST(OutputPaths, SnapNeedsAFileName) {
   const fs::path cwd = fs::current_path();
   fs::current_path(s.dir);  // where a file named "--size" would appear
   text(s.dir / "dir.inspect", "snap " + s.dir.string() + "\n");
-  Ended e = runEfgsim({"inspect", scene("translational_joint.toml"), "--script", "dir.inspect"}, s.dir / "log");
+  Ended e = runEfgsim({"inspect", scene("translational_joint.toml"), "--script", "dir.inspect"},
+                      s.dir / "log");
   EXPECT_TRUE(e.exited && e.status == 1) << e.output;
   EXPECT_TRUE(has(e.output, "is a directory") && !has(e.output, "Success")) << e.output;
   for (const char* line : {"snap --size\n", "snap --size 64x64\n", "save -x\n"}) {
     text(s.dir / "opt.inspect", line);
-    e = runEfgsim({"inspect", scene("translational_joint.toml"), "--script", "opt.inspect"}, s.dir / "log");
+    e = runEfgsim({"inspect", scene("translational_joint.toml"), "--script", "opt.inspect"},
+                  s.dir / "log");
     EXPECT_TRUE(e.exited && e.status == 2) << line << e.output;
     EXPECT_TRUE(has(e.output, "opt.inspect:1:")) << e.output;
   }
@@ -397,16 +449,18 @@ TEST(OutputPaths, SnapNeedsAFileName) {
 TEST(OutputPaths, StudyChartsReadNoNameAsGnuplotCommands) {
   Scratch s("gnuplot");
   const fs::path d = s.dir / "s'; system('touch PWNED'); '";
-  Ended e = runEfgsim({"study", scene("cantilever.toml"), "--vary", "beam.cantilever.discretization.nodes=11,21",
-                       "--metric", "cantilever.end.v", "-o", d.string()},
-                      s.dir / "log");
+  Ended e = runEfgsim(
+      {"study", scene("cantilever.toml"), "--vary", "beam.cantilever.discretization.nodes=11,21",
+       "--metric", "cantilever.end.v", "-o", d.string()},
+      s.dir / "log");
   ASSERT_TRUE(e.exited && e.status == 0) << e.output;
   EXPECT_TRUE(fs::is_regular_file(d / "pareto_cantilever_end_v.png"));
   std::string plan = read(d / "study.json");
   const std::string path = "beam.cantilever.discretization.nodes";
   // In JSON: path"; system("touch DIR/PWNED"); print "   (valid gnuplot if pasted into a title)
   const std::string pwn = (s.dir / "PWNED").string();
-  plan.replace(plan.find(path), path.size(), path + "\\\"; system(\\\"touch " + pwn + "\\\"); print \\\"");
+  plan.replace(plan.find(path), path.size(),
+               path + "\\\"; system(\\\"touch " + pwn + "\\\"); print \\\"");
   text(d / "study.json", plan);
   e = runEfgsim({"study", "--collect", d.string()}, s.dir / "log");
   EXPECT_TRUE(e.exited && e.status == 0) << e.output;
