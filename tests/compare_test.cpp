@@ -194,11 +194,12 @@ TEST(Compare, FailedCompareWritesNoDiff) {
   expectEnded(compare({r.string(), t.string(), "--diff", taken.string()}, log), 1,
               (taken / "b.png").string(), "b.png is a directory");
   fs::remove(taken / "b.png");
-  std::ofstream(dir / "victim").close();
+  // A link to a FIFO: the FIFO would be replaced (io/output_path.hpp), so the diffs are refused.
+  ASSERT_EQ(::mkfifo((dir / "victim").c_str(), 0600), 0);
   fs::create_symlink(dir / "victim", taken / "b.png");
   expectEnded(compare({r.string(), t.string(), "--diff", taken.string()}, log), 1,
-              (taken / "b.png").string(), "b.png is a link");
-  EXPECT_EQ(fs::file_size(dir / "victim"), 0u);
+              (dir / "victim").string(), "b.png links to a FIFO");
+  EXPECT_TRUE(fs::is_fifo(dir / "victim"));
   EXPECT_EQ(snapshot(taken),
             (std::map<std::string, std::string>{{"b.png", "-> " + (dir / "victim").string()}}));
   fs::remove_all(dir);

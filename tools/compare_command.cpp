@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
 #include "tools/interrupt.hpp"
@@ -164,6 +165,7 @@ void DiffOutput::create() {
     std::error_code ec;
     const fs::file_status s = fs::symlink_status(p, ec);
     if (s.type() == fs::file_type::directory) break;
+    if (s.type() == fs::file_type::symlink && fs::is_directory(p, ec)) break;  // used as is
     if (s.type() != fs::file_type::not_found)
       throw OutputError(opt_ + ": " + p.string() +
                         (ec ? ": " + ec.message() : std::string(" exists and is not a directory")));
@@ -181,12 +183,16 @@ void DiffOutput::create() {
 
 void DiffOutput::add(const std::string& name, const render::Image& diff) {
   // A short temporary name: the image's own name may already be as long as a name can be.
-  const fs::path tmp = dir_ / (".efgsim-diff-" + std::to_string(::getpid()) + "-" +
-                               std::to_string(count_++) + ".png");
-  std::error_code ec;
-  const fs::file_status s = fs::symlink_status(dir_ / name, ec);
-  if (s.type() != fs::file_type::not_found && s.type() != fs::file_type::regular)
-    throw OutputError(opt_ + ": " + (dir_ / name).string() + " exists and is not a regular file");
+  // It goes beside the final file, which the one rule for outputs gives (io/output_path.hpp:
+  // a symlink's target; a directory, FIFO or device there is refused).
+  fs::path target;
+  try {
+    target = io::outputTarget(dir_ / name);
+  } catch (const OutputError& e) {
+    throw OutputError(opt_ + ": " + e.what());
+  }
+  const fs::path tmp = target.parent_path() / (".efgsim-diff-" + std::to_string(::getpid()) +
+                                               "-" + std::to_string(count_++) + ".png");
   try {
     render::writePngTopDown(tmp, diff);
   } catch (const render::RenderError& e) {
