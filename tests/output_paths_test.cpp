@@ -384,7 +384,7 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
           << e.output;
       EXPECT_FALSE(has(e.output, "steps")) << "simulated before checking the output:\n" << e.output;
     }
-  // compare --diff: the same rule (compare says 2 for any error), not an uncaught exception.
+  // compare --diff: the same rule (an output error, status 1), not an uncaught exception.
   e = runEfgsim(
       {"render", spaghetti, "--at", "0.05", "--size", "64x64", "-o", (d / "ref").string()},
       d / "log");
@@ -393,7 +393,7 @@ TEST(OutputPaths, OutputDirectoryThatIsNoDirectoryIsRefused) {
     e = runEfgsim(
         {"compare", (d / "ref").string(), (d / "ref").string(), "--diff", (d / bad).string()},
         d / "log");
-    EXPECT_TRUE(e.exited && e.status == 2) << "compare --diff " << bad << ": " << e.output;
+    EXPECT_TRUE(e.exited && e.status == 1) << "compare --diff " << bad << ": " << e.output;
     EXPECT_TRUE(has(e.output, (d / bad).string()) && has(e.output, "not a directory")) << e.output;
   }
   EXPECT_EQ(type(d / "f"), S_IFIFO);
@@ -454,7 +454,10 @@ TEST(OutputPaths, StudyChartsReadNoNameAsGnuplotCommands) {
        "--metric", "cantilever.end.v", "-o", d.string()},
       s.dir / "log");
   ASSERT_TRUE(e.exited && e.status == 0) << e.output;
-  EXPECT_TRUE(fs::is_regular_file(d / "pareto_cantilever_end_v.png"));
+  int charts = 0;
+  for (const auto& f : fs::directory_iterator(d))
+    charts += f.path().extension() == ".png" && f.path().filename().string().rfind("pareto_", 0) == 0;
+  EXPECT_EQ(charts, 1) << "the Pareto chart, written through the quoted directory name";
   std::string plan = read(d / "study.json");
   const std::string path = "beam.cantilever.discretization.nodes";
   // In JSON: path"; system("touch DIR/PWNED"); print "   (valid gnuplot if pasted into a title)
@@ -462,7 +465,10 @@ TEST(OutputPaths, StudyChartsReadNoNameAsGnuplotCommands) {
   plan.replace(plan.find(path), path.size(),
                path + "\\\"; system(\\\"touch " + pwn + "\\\"); print \\\"");
   text(d / "study.json", plan);
+  // Such a path is no scene key: collect refuses the plan (and its cases' results, whose sets
+  // differ) before any chart is drawn; nothing is run either way.
   e = runEfgsim({"study", "--collect", d.string()}, s.dir / "log");
-  EXPECT_TRUE(e.exited && e.status == 0) << e.output;
+  EXPECT_TRUE(e.exited && e.status == 2) << e.output;
+  EXPECT_FALSE(fs::exists(pwn));
   EXPECT_TRUE(strays(s.dir).empty()) << strays(s.dir).front();
 }

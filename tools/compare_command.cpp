@@ -160,6 +160,15 @@ DiffOutput::~DiffOutput() {
 }
 
 void DiffOutput::create() {
+  // A dangling symlink: its final target is the directory to create (io/output_path.hpp).
+  std::error_code lec;
+  if (fs::is_symlink(fs::symlink_status(dir_, lec)) && !fs::exists(dir_, lec)) {
+    try {
+      dir_ = io::outputTarget(dir_);
+    } catch (const OutputError& e) {
+      throw OutputError(opt_ + ": " + e.what());
+    }
+  }
   std::vector<fs::path> missing;
   for (fs::path p = dir_;; p = p.parent_path()) {
     std::error_code ec;
