@@ -59,7 +59,10 @@ CANT=scenes/cantilever.toml
 expect_status 0 "$EFGSIM" study "$CANT" --vary beam.cantilever.discretization.method=efg,fem \
   --vary beam.cantilever.discretization.nodes=11,21,41 --set beam.cantilever.discretization.support=250 \
   --metric cantilever.end.v --metric cantilever.end.phi --jobs 2 -o "$OUT/study"
-for f in study.csv study.md study.json pareto_cantilever_end_v.png; do [ -s "$OUT/study/$f" ] || fail "study: missing $f"; done
+for f in study.csv study.md study.json; do [ -s "$OUT/study/$f" ] || fail "study: missing $f"; done
+# Chart names are numbered by the metric's place (docs/studies.md): the one metric's Pareto chart.
+charts=("$OUT"/study/pareto_1_*.png)
+[ ${#charts[@]} -eq 1 ] && [ -s "${charts[0]}" ] || fail "study: missing its Pareto chart (pareto_1_*.png)"
 grep -q "closed form in the scene" "$OUT/study/study.md" || fail "study: the closed form was not the reference"
 "$EFGSIM" study scenes/flying_spaghetti.toml --vary solver.dt=2e-3,1e-3,5e-4 --metric spaghetti.end.x@2.5 \
   --metric rms:spaghetti.end.y --set solver.t_end=3 -o "$OUT/plan" --plan 2>/dev/null >"$OUT/plan.txt"
