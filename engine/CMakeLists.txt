@@ -4,6 +4,7 @@ add_library(efgsim_engine STATIC
   banded_ldlt.cpp
   beam.cpp
   dynamics.cpp
+  end_stop.cpp
   fem_shape.cpp
   load_history.cpp
   loads.cpp
@@ -21,6 +22,7 @@ add_library(efgsim_engine STATIC
   step_limit.cpp
   static_solver.cpp
   strain_energy.cpp
+  translational_joint.cpp
 )
 target_include_directories(efgsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(efgsim_engine PUBLIC Eigen3::Eigen PRIVATE efgsim_warnings)

@@ -6,14 +6,20 @@
 // joint makes the slider point's parameters depend on xi and the rail's parameters (Eq. 31-32):
 // then M(q) = J^T M_full J is not constant (the paper says it is; see docs/joint-dynamics.md).
 // It differs from a constant matrix by a low-rank term, solved exactly with the
-// Sherman-Morrison-Woodbury identity on top of the constant factor.
+// Sherman-Morrison-Woodbury identity on top of the constant factor. Each joint's part of the
+// map d(q), of J and of the low-rank term is in its own file (translational_joint.hpp), its
+// end stop in end_stop.hpp; this class composes them.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/SparseCore>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "engine/banded_ldlt.hpp"
+#include "engine/end_stop.hpp"
 #include "engine/model.hpp"
+#include "engine/translational_joint.hpp"
 
 namespace efgsim {
 
@@ -25,16 +31,8 @@ struct State {
   double work = 0.0;     // W_ext, work of the external loads since t = 0 [energy]
 };
 
-// The rail's shape functions at the slider point, and the rail axis's tangent and curvature
-// there: r_N'(s) = e_N + sum N_i' d_i, r_N''(s) = sum N_i'' d_i (global components).
-struct JointKinematics {
-  ShapeEval rail;
-  double s = 0.0;  // x_B^N + xi [length]
-  Eigen::Vector2d tangent = Eigen::Vector2d::Zero();
-  Eigen::Vector2d curvature = Eigen::Vector2d::Zero();
-};
-
-// Scratch space of one right-hand-side evaluation, allocated once.
+// Scratch space of one right-hand-side evaluation, allocated once. Nothing in it outlives an
+// evaluation or decides anything for its caller.
 struct DynamicsWorkspace {
   Eigen::VectorXd full, fullVel, fullForce, rhs, lambda, lambda2, y;
   std::vector<JointKinematics> joints;
@@ -42,30 +40,32 @@ struct DynamicsWorkspace {
   Eigen::MatrixXd capacitance;  // S^-1 + U' Z
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::VectorXd small, small2;
-  long stopHits = 0;  // evaluations in which an end stop pushed (the simulator's stiffness check)
 };
 
 class Dynamics {
 public:
-  // Throws ModelError if a beam has no mass (rhoA or rhoI not positive).
-  static Dynamics build(const Model& model);
+  // Throws ModelError if a beam has no mass (rhoA or rhoI not positive). The Dynamics owns its
+  // Model (shared with whoever else holds it): a Dynamics never outlives what it refers to.
+  static Dynamics build(std::shared_ptr<const Model> model);
+  static Dynamics build(Model model);
 
   const Model& model() const { return *model_; }
+  const std::shared_ptr<const Model>& sharedModel() const { return model_; }
   int size() const { return model_->freeSize; }
   State initialState() const;
   DynamicsWorkspace workspace() const;
 
   // qdd from (t, q, qdot); returns the external power f_ext(t) . ddot. `side` resolves load
-  // jumps at exactly t (see LoadHistory::factor). Counts ws.stopHits if an end stop acts at
-  // q. Allocates nothing.
+  // jumps at exactly t (see LoadHistory::factor). With `stopsActing`, sets it to the number of
+  // end stops that push at q. Allocates nothing.
   double acceleration(double t, int side, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                      Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true) const;
+                      Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true,
+                      int* stopsActing = nullptr) const;
 
-  // z = M(q)^-1 e_xi for joint k (the direction in which the stop force accelerates q).
-  void stopDirection(int joint, const Eigen::VectorXd& q, Eigen::VectorXd& z,
-                     DynamicsWorkspace& ws) const;
-  // Engagement boundaries of joint k's stops in terms of xi: engaged below lo or above hi.
-  std::pair<double, double> stopBounds(int joint) const;
+  // z = M(q)^-1 e_i for generalized coordinate i (for a joint's xi: the direction in which its
+  // stop force accelerates q).
+  void inverseMassColumn(int i, const Eigen::VectorXd& q, Eigen::VectorXd& z,
+                         DynamicsWorkspace& ws) const;
 
   // d(q), with the slider points on their rails; fills ws.joints. Allocates nothing.
   void expand(const Eigen::VectorXd& q, Eigen::VectorXd& full, DynamicsWorkspace& ws) const;
@@ -81,18 +81,23 @@ public:
   bool loadsActive(double t) const;
 
   double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
-  // Strain energy of the beams plus the energy stored in penalty constraints.
+  // E_strain, the beams' strain energy Pi_s(d(q)) (Eq. 39).
+  double strainEnergy(const Eigen::VectorXd& q) const;
+  // E_penalty, the energy alpha/2 g^2 stored in the penalty supports.
+  double penaltyEnergy(const Eigen::VectorXd& q) const;
+  // E_strain + E_penalty (the end stops not included).
   double potentialEnergy(const Eigen::VectorXd& q) const;
   // E_kin + E_strain + E_penalty + E_stop at (q, qdot) (Eq. 38, 39); allocates nothing.
   double mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                           DynamicsWorkspace& ws) const;
+
+  // Joint k's end stop, or null if it has none (engine/end_stop.hpp).
+  const EndStop* endStop(int joint) const;
   // Energy in the end-stop springs, and the force of joint j's stop on xi (+ pushes s up).
   double stopEnergy(const Eigen::VectorXd& q) const;
   double stopForce(int joint, const Eigen::VectorXd& q) const;
-  // +1 engaged at the rail's end, -1 at its start, 0 free.
+  // +1 engaged at the rail's end, -1 at its start, 0 free (or no stop).
   int stopSide(int joint, const Eigen::VectorXd& q) const;
-  // Signed distance of the slider from the nearer engagement boundary (negative: engaged).
-  double stopClearance(int joint, const Eigen::VectorXd& q) const;
   // Largest angular frequency of an end-stop spring, sqrt(k (M^-1)_xixi), over the joints.
   double stopFrequency(const Eigen::VectorXd& q) const;
   double stopFrequency(const Eigen::VectorXd& q, DynamicsWorkspace& ws) const;  // no allocation
@@ -116,27 +121,25 @@ public:
   bool exactJointMass() const { return exact_; }
 
 private:
+  void buildMass();
+  void buildWoodburyColumns();
+  void buildLoads();
+  void buildLagrange();
   // Q = J^T F for a force F on the full parameters (adds into Q).
   void applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q, const DynamicsWorkspace& ws) const;
   // x = M(q)^-1 b, in place.
   void solveMass(Eigen::VectorXd& x, DynamicsWorkspace& ws, bool frozen) const;
   void fillWoodbury(DynamicsWorkspace& ws) const;
+  // The Woodbury data for M(q) in ws: expand(q) first (the constant-M option keeps frozen_).
+  void prepareMass(DynamicsWorkspace& ws) const;
 
-  struct JointData {
-    std::vector<std::pair<int, double>> colU, colV;  // M_full(:, u_k), M_full(:, v_k)
-    Eigen::Matrix2d mkk = Eigen::Matrix2d::Zero();   // M_full at (u_k, v_k) x (u_k, v_k)
-    double mu = 1.0;  // added to M0 at xi so that M0 is invertible, removed in the update
-    Eigen::Vector2d X0 = Eigen::Vector2d::Zero();    // reference position of the slider point
-    Eigen::Vector2d railStart = Eigen::Vector2d::Zero(), railAxis = Eigen::Vector2d::Zero();
-    int railLo = 0, railHi = 0;  // range of the rail's free parameters among the coordinates
-  };
-
-  const Model* model_ = nullptr;
+  std::shared_ptr<const Model> model_;
   bool exact_ = true;
   Eigen::SparseMatrix<double> fullMass_;  // full x full
   Eigen::SparseMatrix<double> mass0_;     // q x q: the constant part (+ mu at each xi)
   BandedLdlt massFactor_;
-  std::vector<JointData> joints_;
+  std::vector<TranslationalJoint> joints_;     // the elimination map's joint parts, in order
+  std::vector<std::optional<EndStop>> stops_;  // per joint
   Eigen::MatrixXd constZ_;  // M0^-1 of the constant Woodbury columns (c_x, c_y, e_xi per joint)
   Eigen::MatrixXd constU_;
   DynamicsWorkspace frozen_;  // the constant-M option: the Woodbury data at q0

@@ -58,6 +58,7 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
   v0_ = s.qdot;
   t0_ = s.t;
   w0_ = s.work;
+  stopStages_ = 0;
   for (int i = 0; i < S; ++i) {
     // Stage values q_i = q + h sum_j a_ij kq_j, v_i = v + h sum_j a_ij kv_j.
     qi_ = q0_;
@@ -72,7 +73,9 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
     const double c = table_.c[i];
     const int side = c == 0.0 ? +1 : (c == 1.0 ? -1 : 0);
     kq_[i] = vi_;
-    kw_[i] = dyn_.acceleration(t0_ + c * h, side, qi_, vi_, kv_[i], ws_);
+    int stops = 0;
+    kw_[i] = dyn_.acceleration(t0_ + c * h, side, qi_, vi_, kv_[i], ws_, true, &stops);
+    stopStages_ += stops != 0;
     ++rhsEvals_;
   }
   for (int i = 0; i < S; ++i) {

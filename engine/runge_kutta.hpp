@@ -34,14 +34,13 @@ public:
   // Undo the last step (the adaptive controller rejects steps).
   void restore(State& s) const;
 
-  // Whether an end stop acted at any stage of the last step (an end state clear of the stops
-  // does not show a stage that went into one).
   long rhsEvaluations() const { return rhsEvals_; }
   void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
   void setEvaluations(long n) { rhsEvals_ = n; }     // restoring a checkpoint
   const ButcherTable& table() const { return table_; }
-  // Stage evaluations so far in which an end stop pushed.
-  long stopHits() const { return ws_.stopHits; }
+  // The number of stages of the last step in which an end stop pushed (an end state clear of
+  // the stops does not show a stage that went into one).
+  int stopStages() const { return stopStages_; }
 
 private:
   const ButcherTable& table_;
@@ -52,6 +51,7 @@ private:
   double t0_ = 0.0, w0_ = 0.0;
   DynamicsWorkspace ws_;
   long rhsEvals_ = 0;
+  int stopStages_ = 0;
 };
 
 }  // namespace efgsim
