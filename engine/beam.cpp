@@ -168,6 +168,14 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
   return b;
 }
 
+int Beam::physicalNode(double x) const {
+  for (int i = 0; i < nodes(); ++i) {
+    const auto p = shape->physicalPoint(i);
+    if (p && std::abs(*p - x) <= 1e-12 * length) return i;
+  }
+  return -1;
+}
+
 Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full,
                         double x) {
   ShapeEval e;

@@ -33,6 +33,8 @@ struct Beam {
 
   int nodes() const { return shape->nodeCount(); }
   int params() const { return 3 * nodes(); }
+  // The node whose parameters are the physical values at x (to 1e-12 L), or -1.
+  int physicalNode(double x) const;
   // Undeformed position of material coordinate x [length].
   Eigen::Vector2d reference(double x) const {
     return start + x * Eigen::Vector2d(std::cos(phi0), std::sin(phi0));

@@ -20,6 +20,7 @@ public:
   void evaluate(double x, ShapeEval& out) const override;
   // Piecewise linear: N'' = 0 inside elements (N' jumps at the nodes).
   void evaluateSecond(double x, ShapeEval& out) const override;
+  bool continuousDerivative() const override { return false; }
   const char* kind() const override { return "fem"; }
 
   const std::vector<double>& nodes() const { return nodes_; }

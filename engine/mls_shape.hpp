@@ -29,6 +29,7 @@ public:
   std::size_t maxSupport() const override { return maxSupport_; }
   void evaluate(double x, ShapeEval& out) const override { compute(x, out, false); }
   void evaluateSecond(double x, ShapeEval& out) const override { compute(x, out, true); }
+  bool continuousDerivative() const override { return true; }
   const char* kind() const override { return "efg"; }
 
   double radius() const { return r_; }

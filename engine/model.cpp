@@ -25,7 +25,7 @@ void buildJoint(Model& m, const JointSpec& js) {
     if (other.slider == js.rail || other.rail == js.slider)
       throw ModelError(js.key + ".rail", "a beam cannot be both a slider and a rail");
   }
-  if (N.shape->kind() == std::string("fem"))
+  if (!N.shape->continuousDerivative())
     throw ModelError("beam." + N.name + ".discretization.method",
                      "a rail needs a smooth axis (continuous N'), use method = \"efg\"; with FEM "
                      "the sliding point's velocity jumps at every node");
@@ -33,11 +33,7 @@ void buildJoint(Model& m, const JointSpec& js) {
     throw ModelError("beam." + M.name + ".discretization.boundary",
                      "the slider beam needs physical values at the slider point: "
                      "boundary = \"modified\" (or FEM)");
-  int node = -1;
-  for (int i = 0; i < M.nodes() && node < 0; ++i) {
-    const auto p = M.shape->physicalPoint(i);
-    if (p && std::abs(*p - j.sliderX) <= 1e-12 * M.length) node = i;
-  }
+  const int node = M.physicalNode(j.sliderX);
   if (node < 0) throw ModelError(js.key + ".slider.at", "no physical parameter at the slider point");
   j.sliderNode = node;
   // The point's position on the rail: project onto N's axis.
@@ -128,11 +124,7 @@ Model Model::build(const ModelSpec& spec) {
       if (!s.fix[c]) continue;
       if (b.boundary == BoundaryMethod::Modified) {
         // Physical values at x: fix the parameter as in FEM (Sec. 3).
-        int node = -1;
-        for (int i = 0; i < b.nodes() && node < 0; ++i) {
-          const auto p = b.shape->physicalPoint(i);
-          if (p && std::abs(*p - s.at) <= 1e-12 * b.length) node = i;
-        }
+        const int node = b.physicalNode(s.at);
         if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
         m.freeIndex[b.offset + 3 * node + c] = -1;
       } else {

@@ -4,33 +4,60 @@
 
 namespace efgsim {
 
-Strains reissnerStrains(double phi0, const LocalVars& a) {
-  const double p = std::cos(phi0) + a[0], q = std::sin(phi0) + a[1];
+namespace {
+
+// Eq. 41 at a point, the one place it is coded: with p = cos phi0 + u', q = sin phi0 + v' and
+// theta = phi0 + psi, eps = p cos theta + q sin theta - 1, gamma = q cos theta - p sin theta.
+// c0, s0 = cos phi0, sin phi0.
+struct Eq41 {
+  double c = 0.0, s = 0.0;  // cos theta, sin theta
+  double eps = 0.0, gam = 0.0;
+};
+inline Eq41 eq41(double c0, double s0, double phi0, const LocalVars& a) {
+  const double p = c0 + a[0], q = s0 + a[1];
   const double th = phi0 + a[2];
-  const double c = std::cos(th), s = std::sin(th);
-  return {p * c + q * s - 1.0, q * c - p * s, a[3]};
+  Eq41 k;
+  k.c = std::cos(th);
+  k.s = std::sin(th);
+  k.eps = p * k.c + q * k.s - 1.0;
+  k.gam = q * k.c - p * k.s;
+  return k;
 }
 
+// Eq. 39 at a point: W = (N eps + Q gamma + EI kappa^2) / 2 with N = EA eps, Q = GA gamma, and
+// g = dW/da from d eps/da = (c, s, gamma, 0), d gamma/da = (-s, c, -(1 + eps), 0).
+inline double pointForce(const Section& sec, const Eq41& k, double kappa, double g[4]) {
+  const double ne = sec.EA * k.eps, ng = sec.GA * k.gam;  // axial and shear force
+  g[0] = ne * k.c - ng * k.s;
+  g[1] = ne * k.s + ng * k.c;
+  g[2] = ne * k.gam - ng * (1.0 + k.eps);
+  g[3] = sec.EI * kappa;
+  return 0.5 * (ne * k.eps + ng * k.gam + sec.EI * kappa * kappa);
+}
+
+}  // namespace
+
+Strains reissnerStrains(double phi0, const LocalVars& a) {
+  const Eq41 k = eq41(std::cos(phi0), std::sin(phi0), phi0, a);
+  return {k.eps, k.gam, a[3]};
+}
+
+// The Hessian from the second derivatives of the strains: only the (u', psi), (v', psi),
+// (psi, psi) entries are nonzero.
 PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a, bool linear,
                             bool hessian) {
   const LocalVars at = linear ? LocalVars::Zero() : a;
-  const double p = std::cos(phi0) + at[0], q = std::sin(phi0) + at[1];
-  const double th = phi0 + at[2];
-  const double c = std::cos(th), s = std::sin(th);
-  const double eps = p * c + q * s - 1.0;
-  const double gam = q * c - p * s;
-  // First derivatives of the strains with respect to a.
+  const Eq41 k = eq41(std::cos(phi0), std::sin(phi0), phi0, at);
+  PointResponse r;
+  if (!linear) {
+    double g[4];
+    r.W = pointForce(sec, k, a[3], g);
+    r.g = Eigen::Vector4d(g[0], g[1], g[2], g[3]);
+    if (!hessian) return r;
+  }
+  const double c = k.c, s = k.s, eps = k.eps, gam = k.gam;
   const Eigen::Vector4d de(c, s, gam, 0.0);
   const Eigen::Vector4d dg(-s, c, -(1.0 + eps), 0.0);
-  PointResponse r;
-  if (!linear && !hessian) {
-    const double kap = a[3];
-    r.g = sec.EA * eps * de + sec.GA * gam * dg;
-    r.g[3] += sec.EI * kap;
-    r.W = 0.5 * (sec.EA * eps * eps + sec.GA * gam * gam + sec.EI * kap * kap);
-    return r;
-  }
-  // Second derivatives: only the (u', psi), (v', psi), (psi, psi) entries are nonzero.
   Eigen::Matrix4d d2e = Eigen::Matrix4d::Zero(), d2g = Eigen::Matrix4d::Zero();
   d2e(0, 2) = d2e(2, 0) = -s;
   d2e(1, 2) = d2e(2, 1) = c;
@@ -40,37 +67,12 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
   d2g(2, 2) = -gam;
   r.H = sec.EA * (de * de.transpose() + eps * d2e) + sec.GA * (dg * dg.transpose() + gam * d2g);
   r.H(3, 3) += sec.EI;
-  if (linear) {
+  if (linear) {  // the quadratic expansion about the undeformed state
     r.g = r.H * a;
     r.W = 0.5 * a.dot(r.g);
-  } else {
-    const double kap = a[3];
-    r.g = sec.EA * eps * de + sec.GA * gam * dg;
-    r.g[3] += sec.EI * kap;
-    r.W = 0.5 * (sec.EA * eps * eps + sec.GA * gam * gam + sec.EI * kap * kap);
   }
   return r;
 }
-
-namespace {
-
-// Force-only kernel of Eq. 39/41 at a point: W and g = dW/da, with cos/sin phi0 given.
-inline double pointForce(const Section& sec, double c0, double s0, double phi0,
-                         const LocalVars& a, double g[4]) {
-  const double p = c0 + a[0], q = s0 + a[1];
-  const double th = phi0 + a[2];
-  const double c = std::cos(th), s = std::sin(th);
-  const double eps = p * c + q * s - 1.0;
-  const double gam = q * c - p * s;
-  const double ne = sec.EA * eps, ng = sec.GA * gam;  // axial and shear force
-  g[0] = ne * c - ng * s;
-  g[1] = ne * s + ng * c;
-  g[2] = ne * gam - ng * (1.0 + eps);
-  g[3] = sec.EI * a[3];
-  return 0.5 * (ne * eps + ng * gam + sec.EI * a[3] * a[3]);
-}
-
-}  // namespace
 
 double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
                        const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
@@ -93,7 +95,7 @@ double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
     double gv[4];
     PointResponse r;
     if (fast) {
-      energy += w * pointForce(sec, c0, s0, phi0, a, gv);
+      energy += w * pointForce(sec, eq41(c0, s0, phi0, a), a[3], gv);
     } else {
       r = reissnerPoint(sec, phi0, a, linear, K != nullptr);
       energy += w * r.W;

@@ -63,7 +63,11 @@ public:
   // The same with second derivatives in out.d2N (a sliding joint's velocity-quadratic terms
   // need the curvature of the rail's axis).
   virtual void evaluateSecond(double x, ShapeEval& out) const = 0;
-  // Short name for reports: "efg", "efg-modified", "fem".
+  // Whether dN/dx is continuous over [0, L] (MLS with the quartic weight: yes; piecewise linear
+  // FEM: no, it jumps at every node). A rail needs it: the sliding point's velocity (J3)
+  // contains N'(s).
+  virtual bool continuousDerivative() const = 0;
+  // Short name for reports: "efg", "efg-modified", "fem". Not for decisions: ask a property.
   virtual const char* kind() const = 0;
 };
 

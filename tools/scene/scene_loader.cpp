@@ -188,21 +188,16 @@ struct Loader {
       b.name = r.string("name");
       if (b.name.empty() || b.name.find_first_of(". \t\"'") != std::string::npos)
         r.fail("name", "a beam name must be non-empty, without dots, spaces or quotes");
-      for (const auto& other : scene.spec.beams)
-        if (other.name == b.name) r.fail("name", "another beam is named '" + b.name + "'");
+      // Distinct names: entries() above. Lengths, rigidities and densities are checked by
+      // the engine (buildBeam), whose ModelError buildModel() locates at the key.
       const auto s = r.numbers("start", 2), e = r.numbers("end", 2);
       b.start = {s[0], s[1]};
       b.end = {e[0], e[1]};
-      if (!(beamLength(b) > 0.0)) r.fail("end", "start and end coincide: the beam has no length");
       b.section.EA = r.number("EA");
       b.section.GA = r.number("GA");
       b.section.EI = r.number("EI");
-      for (const char* k : {"EA", "GA", "EI"})
-        if (!(r.number(k) > 0.0)) r.fail(k, std::string(k) + " must be positive");
       b.rhoA = r.number("rhoA", 0.0);
       b.rhoI = r.number("rhoI", 0.0);
-      for (const char* k : {"rhoA", "rhoI"})
-        if (r.number(k, 0.0) < 0.0) r.fail(k, std::string(k) + " must not be negative");
       discretization(r, b);
       r.finish();
       scene.spec.beams.push_back(std::move(b));
