@@ -6,7 +6,8 @@ Observables observe(const Dynamics& dyn, const State& s) {
   const Model& m = dyn.model();
   Observables o;
   o.kinetic = dyn.kineticEnergy(s.q, s.qdot);
-  o.strain = dyn.potentialEnergy(s.q);
+  o.strain = dyn.strainEnergy(s.q);
+  o.penalty = dyn.penaltyEnergy(s.q);
   o.stop = dyn.stopEnergy(s.q);
   o.work = s.work;
   Eigen::VectorXd d(m.fullSize);

@@ -23,10 +23,15 @@ struct JointObservables {
 
 struct Observables {
   double kinetic = 0.0;  // E_kin = 1/2 qdot' M qdot (Eq. 38) [energy]
-  double strain = 0.0;   // E_strain, Eq. 39 (plus penalty constraint energy) [energy]
+  double strain = 0.0;   // E_strain, the beams' strain energy, Eq. 39 [energy]
+  double penalty = 0.0;  // E_penalty, stored in penalty supports, alpha/2 g^2 [energy]
   double stop = 0.0;     // E_stop, end-stop springs [energy]
   double work = 0.0;     // W_ext [energy]
-  double total() const { return kinetic + strain + stop - work; }  // constant in exact motion
+  // E_strain + E_penalty: the elastic energy of the discrete system, what the history's
+  // "E_strain" column records (the two differ only with penalty supports).
+  double elastic() const { return strain + penalty; }
+  double mechanical() const { return kinetic + elastic() + stop; }
+  double total() const { return kinetic + elastic() + stop - work; }  // constant in exact motion
   Eigen::Vector2d momentum = Eigen::Vector2d::Zero();  // P = integral rhoA rdot [mass length/time]
   double angularMomentum = 0.0;  // H_z about the origin: integral rhoA r x rdot + rhoI psidot
   std::vector<BeamObservables> beams;

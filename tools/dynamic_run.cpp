@@ -60,9 +60,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   const Dynamics& dyn = *dynamics;
   const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
   Simulator& sim = *simulator;
-  // The spec with the step in use (solver.dt = "auto" resolved).
-  SolverSpec spec = model.solver;
-  spec.dt = sim.dt();
+  const SolverSpec& spec = sim.solver();  // the step in use (solver.dt = "auto" resolved)
   State s = dyn.initialState();
   reportStep(sim, model.solver);
   const StepLimit limit = sim.initialLimit();
@@ -86,7 +84,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
       maxResidual[k] = std::max(maxResidual[k], o.joints[k].residual);
     history.row(st, o);
     if (!dyn.loadsActive(st.t)) {
-      const double mech = o.kinetic + o.strain + o.stop;
+      const double mech = o.mechanical();
       if (std::isnan(eRef)) eRef = mech;
       if (std::abs(eRef) > 0.0) maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
     } else {
@@ -153,7 +151,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
   j["omega_max_at_start"] = finiteOrNull(limit.omegaMax);
   j["history_rows"] = history.rows();
   if (!history.ok()) j["history_error"] = history.error();
-  j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.strain}, {"E_stop", last.stop},
+  j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.elastic()}, {"E_stop", last.stop},
                 {"W_ext", last.work},     {"E_total", last.total()}};
   j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
   j["final"]["H_z"] = last.angularMomentum;

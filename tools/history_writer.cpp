@@ -52,7 +52,7 @@ HistoryWriter::~HistoryWriter() {
 }
 
 std::vector<double> HistoryWriter::values(const State& s, const Observables& o) {
-  std::vector<double> v{s.t, o.kinetic, o.strain, o.stop, o.work, o.total(),
+  std::vector<double> v{s.t, o.kinetic, o.elastic(), o.stop, o.work, o.total(),
                         o.momentum.x(), o.momentum.y(), o.angularMomentum};
   for (const auto& b : o.beams) v.insert(v.end(), {b.centreOfMass.x(), b.centreOfMass.y()});
   for (const auto& b : o.beams)

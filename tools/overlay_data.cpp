@@ -17,7 +17,7 @@ void OverlayTrack::sample(const Dynamics& dyn, const State& s, bool force) {
   if (!force && s.step % stride_ != 0) return;
   if (!steps_.empty() && steps_.back() == s.step) return;
   const Observables ob = observe(dyn, s);
-  const double e = ob.kinetic + ob.strain + ob.stop;
+  const double e = ob.mechanical();
   scale_ = std::max({scale_, std::abs(ob.work), e});
   energy_.push_back(static_cast<float>(e));
   steps_.push_back(s.step);
@@ -65,11 +65,11 @@ render::OverlayData overlayData(const Dynamics& dyn, const State& s, const Overl
   d.t = s.t;
   d.step = s.step;
   d.kinetic = ob.kinetic;
-  d.strain = ob.strain;
+  d.strain = ob.elastic();
   d.stop = ob.stop;
   d.work = ob.work;
   d.total = ob.total();
-  const double scale = std::max({track.scale(), std::abs(ob.work), ob.kinetic + ob.strain + ob.stop});
+  const double scale = std::max({track.scale(), std::abs(ob.work), ob.mechanical()});
   d.drift = scale > 0.0 ? d.total / scale : 0.0;
   for (std::size_t k = 0; k < ob.joints.size(); ++k) {
     const auto& j = ob.joints[k];

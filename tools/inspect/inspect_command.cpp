@@ -360,7 +360,7 @@ int runInspect(const InspectOptions& o) {
     fmt::print("efgsim inspect {}{}: {} coordinates, dt = {:g}, t_end = {:g}\n"
                "Commands: step, advance, until, state, snap, set, save, load, back, reset, help, quit.\n",
                o.scene, session.scene().title.empty() ? "" : " (" + session.scene().title + ")",
-               session.dynamics().size(), m.solver.dt, m.solver.tEnd);
+               session.dynamics().size(), session.simulator().dt(), m.solver.tEnd);
   }
   std::string line;
   long lineNo = 0;

@@ -133,7 +133,7 @@ RunResult InspectSession::step(long n) {
 }
 
 RunResult InspectSession::until(double target) {
-  const double eps = 1e-9 * model_->solver.dt;
+  const double eps = 1e-9 * sim_->dt();
   return run(LONG_MAX, [&](const RunResult&) { return s_.t >= target - eps; });
 }
 

@@ -11,7 +11,7 @@ namespace efgsim {
 namespace {
 
 double drift(const Observables& ob, double scale) {
-  const double sc = std::max({scale, std::abs(ob.work), ob.kinetic + ob.strain + ob.stop});
+  const double sc = std::max({scale, std::abs(ob.work), ob.mechanical()});
   return sc > 0.0 ? ob.total() / sc : 0.0;
 }
 
@@ -31,7 +31,7 @@ std::string stateTable(const InspectSession& session) {
   row("t", fmt::format("{:.10g}  (t_end {:g})", s.t, m.solver.tEnd));
   row("step", fmt::format("{}", s.step));
   row("E_kin", fmt::format("{:.10g}", ob.kinetic));
-  row("E_strain", fmt::format("{:.10g}", ob.strain));
+  row("E_strain", fmt::format("{:.10g}", ob.elastic()));
   row("E_stop", fmt::format("{:.10g}", ob.stop));
   row("W_ext", fmt::format("{:.10g}", ob.work));
   row("E_total", fmt::format("{:.10g}  (E_kin + E_strain + E_stop - W_ext)", ob.total()));
@@ -74,7 +74,7 @@ std::string stateJson(const InspectSession& session) {
   j["t"] = s.t;
   j["step"] = s.step;
   j["E_kin"] = ob.kinetic;
-  j["E_strain"] = ob.strain;
+  j["E_strain"] = ob.elastic();
   j["E_stop"] = ob.stop;
   j["W_ext"] = ob.work;
   j["E_total"] = ob.total();
