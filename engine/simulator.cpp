@@ -264,20 +264,27 @@ bool Simulator::checkStep(State& s) {
   return true;
 }
 
-// The joint (Eq. 26) holds on the rail only: without an end stop, a slider that passes a
-// rail's end has left the model (beyond the ends the rail's shape is only continued).
+// The joint (Eq. 26) holds on the rail only: a slider that passes a rail's end has left the
+// model (beyond the ends the rail's shape is only continued linearly). A compressed end stop
+// may carry it past the end by kStopOvershoot L_N at most; a stop too soft for that is a
+// failure too, not a run that goes on along the continued rail.
 std::string Simulator::offRail(const State& s) const {
-  const auto& joints = dyn_.model().joints;
-  for (const Joint& j : joints) {
-    if (j.stop) continue;  // the stop's spring holds it; the rail is continued linearly
+  for (const Joint& j : dyn_.model().joints) {
     const Beam& N = dyn_.model().beams[j.rail];
     const double x = j.railX0 + s.q[j.xi];
-    if (!(x < -1e-9 * N.length || x > N.length * (1.0 + 1e-9))) continue;
+    const double tol = j.stop ? kStopOvershoot : 1e-9;
+    if (!(x < -tol * N.length || x > N.length * (1.0 + tol))) continue;
     std::ostringstream m;
     const double past = x < 0.0 ? -x : x - N.length;
     m << "joint '" << j.name << "': the slider left its rail '" << N.name << "', " << past
       << " past its " << (x < 0.0 ? "start" : "end") << " (s = " << std::setprecision(12) << x
-      << " of [0, " << N.length << "]); the joint has no end stop ([joint.end_stop])";
+      << " of [0, " << N.length << "]); ";
+    if (j.stop)
+      m << std::setprecision(6) << "its end stop (k = " << j.stopStiffness
+        << ") is too soft to hold it within " << kStopOvershoot
+        << " of the rail's length of the end (joint." << j.name << ".end_stop.stiffness)";
+    else
+      m << "the joint has no end stop ([joint.end_stop])";
     return m.str();
   }
   return "";

@@ -78,6 +78,10 @@ public:
   static constexpr long kEnergyCheckSteps = 8;
   // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
   static constexpr double kStopStepFactor = 0.1;
+  // How far past a rail's end (a fraction of its length) a compressed end stop may carry the
+  // slider before the run fails: beyond the end the rail is only continued linearly. The
+  // softest stop tested to hold, k = 1e6 in the paper's joint, reaches 8e-5.
+  static constexpr double kStopOvershoot = 1e-3;
 
 private:
   // The stages of advance(), in order.

@@ -5,6 +5,7 @@ add_executable(efgsim_tests
   child_process.cpp
   cli_test.cpp
   dynamics_test.cpp
+  engine_parts_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp
   joint_extremes_test.cpp
