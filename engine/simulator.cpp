@@ -237,7 +237,11 @@ bool Simulator::adaptiveStep(State& s) {
     rk_.restore(s);
     ++memo_.rejected;
     memo_.h = h * (finite(s) ? factor : 0.2);
-    if (memo_.h < 1e-14 * std::max(1.0, s.t)) return fail(s, "the adaptive step size underflowed");
+    if (memo_.h < 1e-14 * std::max(1.0, s.t)) {
+      std::ostringstream m;
+      m << "the adaptive step size underflowed (h = " << memo_.h << ")";
+      return fail(s, m.str(), Hint::Tolerances);
+    }
   }
 }
 
@@ -249,7 +253,7 @@ bool Simulator::adaptiveStep(State& s) {
 bool Simulator::checkStep(State& s) {
   if (!finite(s))
     return fail(s, s.q.allFinite() && s.qdot.allFinite() ? "the state blew up" : "NaN in the state");
-  if (const std::string m = offRail(s); !m.empty()) return fail(s, m, false);
+  if (const std::string m = offRail(s); !m.empty()) return fail(s, m, Hint::None);
   if (s.step % kEnergyCheckSteps == 0 || finished(s)) {
     const double work = s.work - memo_.startWork;
     memo_.maxWork = std::max(memo_.maxWork, std::abs(work));
@@ -298,20 +302,34 @@ bool Simulator::finite(const State& s) const {
 // A blown-up state gives no useful tangent, so the suggestion comes from where the run
 // started: the automatic step there, or half the step that failed if that was no larger (an
 // automatic step fails where omega_max rose along the run more than kAutoStepSafety allows).
-bool Simulator::fail(State& s, const std::string& why, bool stepHint) {
+bool Simulator::fail(State& s, const std::string& why, Hint hint) {
   copyState(last_, s);
   failure_.t = s.t;
   failure_.step = s.step;
   failure_.suggestedDt = NAN;
   std::ostringstream m;
   m << why << " after step " << s.step << " at t = " << s.t;
-  if (stepHint) {
+  if (hint == Hint::StepSize) {
     const StepLimit& l = initialLimit();
     failure_.suggestedDt = spec_.dt > l.autoStep() ? l.autoStep() : 0.5 * spec_.dt;
     m << stepAdvice();
   }
+  if (hint == Hint::Tolerances) m << toleranceAdvice();
   failure_.message = m.str();
   return false;
+}
+
+// The adaptive pair's step is what its error estimate allows at (rtol, atol), bounded by the
+// stability of the highest frequency; no fixed step to suggest.
+std::string Simulator::toleranceAdvice() const {
+  std::ostringstream m;
+  m << "; the " << table().name << " error estimate could not be met at solver.rtol = "
+    << spec_.rtol << ", solver.atol = " << spec_.atol << ": loosen them";
+  const double omega = initialLimit().omegaMax;
+  if (std::isfinite(omega) && omega > 0.0)
+    m << ", or the system is too stiff for an explicit pair (highest frequency " << omega
+      << " rad/time at t = " << start_.t << ")";
+  return m.str();
 }
 
 std::string Simulator::stepAdvice() const {

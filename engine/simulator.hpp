@@ -101,10 +101,13 @@ private:
   // Kick (slow forces, h/2) - exact flow of joint k's stop spring (h) - kick (h/2).
   void impulseStep(State& s, double target, int joint);
   void trackContacts(const State& before, const State& after);
-  // Restores the last good state and records the failure; `stepHint`: the step size is the
-  // likely cause, so the message names the stability limit and suggests a step.
-  bool fail(State& s, const std::string& why, bool stepHint = true);
+  // What a failure's message advises: nothing, a constant step (the step size is the likely
+  // cause: the stability limit and a suggested dt), or the adaptive pair's tolerances.
+  enum class Hint { None, StepSize, Tolerances };
+  // Restores the last good state and records the failure with the advice `hint`.
+  bool fail(State& s, const std::string& why, Hint hint = Hint::StepSize);
   std::string stepAdvice() const;
+  std::string toleranceAdvice() const;
   // A message if a slider has left its rail, else "".
   std::string offRail(const State& s) const;
   bool finite(const State& s) const;
