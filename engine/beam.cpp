@@ -40,11 +40,8 @@ void checkPositive(double v, const std::string& key, const char* what) {
     throw ModelError(key, std::string(what) + " must be positive and finite, got " + fmtNum(v));
 }
 
-}  // namespace
-
-Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) {
-  const std::string k = "beam." + spec.name;
-  const std::string kd = k + ".discretization";
+// Geometry, section and densities: the one check of them (the loader locates its errors).
+Beam beamGeometry(const BeamSpec& spec, const std::string& k) {
   Beam b;
   b.name = spec.name;
   b.start = spec.start;
@@ -65,24 +62,15 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
   b.section = spec.section;
   b.rhoA = spec.rhoA;
   b.rhoI = spec.rhoI;
+  return b;
+}
 
+// The shape provider of the discretization (FEM; MLS, modified at the physical points), and
+// the Gauss rule of the axial and shear terms.
+int buildShape(Beam& b, const BeamSpec& spec, const std::vector<double>& nodes,
+               std::vector<double>& cells, const std::vector<double>& physicalPoints,
+               const std::string& kd) {
   const DiscretizationSpec& d = spec.disc;
-  checkCover(d.nodes, b.length, kd + ".nodes", "nodes");
-  std::vector<double> nodes = d.nodes;
-  nodes.front() = 0.0;
-  nodes.back() = b.length;
-  std::vector<double> cells = d.cells.empty() ? nodes : d.cells;
-  checkCover(cells, b.length, kd + ".cells", "cell boundaries");
-  cells.front() = 0.0;
-  cells.back() = b.length;
-  if (d.gauss < 1 || d.gauss > 7) throw ModelError(kd + ".gauss", "gauss must be 1 to 7");
-  if (d.reducedGauss < 0 || d.reducedGauss > 7)
-    throw ModelError(kd + ".reduced_gauss", "reduced_gauss must be 1 to 7");
-  for (double x : physicalPoints)
-    if (!(x >= 0.0 && x <= b.length))
-      throw ModelError(k, "a point at x = " + fmtNum(x) + " lies outside the beam [0, " +
-                              fmtNum(b.length) + "]");
-
   int reduced = d.reducedGauss;
   if (d.method == ShapeMethod::Fem) {
     cells = nodes;  // FEM integrates element by element
@@ -132,15 +120,12 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
     }
     if (reduced == 0) reduced = d.gauss;
   }
-  b.boundary = d.boundary;
-  if (!std::isfinite(d.penalty) || d.penalty < 0.0)
-    throw ModelError(kd + ".penalty", "penalty must be finite and not negative");
-  // Default penalty: 1e7 times the largest stiffness per length of a node spacing, so that the
-  // constraint is met to about 1e-7 of the free motion while the system stays well conditioned.
-  const double h = b.length / static_cast<double>(nodes.size() - 1);
-  const double scale = std::max({b.section.EA, b.section.GA, b.section.EI / (h * h)}) / h;
-  b.penalty = d.penalty > 0.0 ? d.penalty : 1e7 * scale;
+  return reduced;
+}
 
+// The tables of N, N' at the Gauss points, refused before they are allocated if too large.
+void buildTables(Beam& b, const DiscretizationSpec& d, const std::vector<double>& nodes,
+                 const std::vector<double>& cells, int reduced, const std::string& kd) {
   // Memory of the tabulated shape functions and of a tangent assembly, refused before it is
   // allocated: points x (nonzero functions per point)^2 x 9 entries.
   const double points = static_cast<double>(cells.size() - 1) * std::max(d.gauss, reduced);
@@ -165,6 +150,42 @@ Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) 
   b.membrane = reduced == d.gauss
                    ? b.bending
                    : std::make_shared<ShapeTable>(ShapeTable::build(*b.shape, cells, reduced));
+}
+
+}  // namespace
+
+Beam buildBeam(const BeamSpec& spec, const std::vector<double>& physicalPoints) {
+  const std::string k = "beam." + spec.name;
+  const std::string kd = k + ".discretization";
+  Beam b = beamGeometry(spec, k);
+  const DiscretizationSpec& d = spec.disc;
+  checkCover(d.nodes, b.length, kd + ".nodes", "nodes");
+  std::vector<double> nodes = d.nodes;
+  nodes.front() = 0.0;
+  nodes.back() = b.length;
+  std::vector<double> cells = d.cells.empty() ? nodes : d.cells;
+  checkCover(cells, b.length, kd + ".cells", "cell boundaries");
+  cells.front() = 0.0;
+  cells.back() = b.length;
+  if (d.gauss < 1 || d.gauss > 7) throw ModelError(kd + ".gauss", "gauss must be 1 to 7");
+  if (d.reducedGauss < 0 || d.reducedGauss > 7)
+    throw ModelError(kd + ".reduced_gauss", "reduced_gauss must be 1 to 7");
+  for (double x : physicalPoints)
+    if (!(x >= 0.0 && x <= b.length))
+      throw ModelError(k, "a point at x = " + fmtNum(x) + " lies outside the beam [0, " +
+                              fmtNum(b.length) + "]");
+
+  const int reduced = buildShape(b, spec, nodes, cells, physicalPoints, kd);
+  b.boundary = d.boundary;
+  if (!std::isfinite(d.penalty) || d.penalty < 0.0)
+    throw ModelError(kd + ".penalty", "penalty must be finite and not negative");
+  // Default penalty: 1e7 times the largest stiffness per length of a node spacing, so that the
+  // constraint is met to about 1e-7 of the free motion while the system stays well conditioned.
+  const double h = b.length / static_cast<double>(nodes.size() - 1);
+  const double scale = std::max({b.section.EA, b.section.GA, b.section.EI / (h * h)}) / h;
+  b.penalty = d.penalty > 0.0 ? d.penalty : 1e7 * scale;
+
+  buildTables(b, d, nodes, cells, reduced, kd);
   return b;
 }
 

@@ -74,6 +74,35 @@ void buildJoint(Model& m, const JointSpec& js) {
   m.joints.push_back(j);
 }
 
+// Essential boundary conditions (Sec. 3, 6.1): with modified shape functions the parameter at
+// the point is fixed (eliminated, as in FEM); with plain MLS the constraint sum_j N_j(x) d_j
+// becomes a penalty or Lagrange row.
+void addSupports(Model& m, const ModelSpec& spec) {
+  ShapeEval e;
+  for (const SupportSpec& s : spec.supports) {
+    const Beam& b = m.beams[s.beam];
+    e.reserve(b.shape->maxSupport());
+    for (int c = 0; c < 3; ++c) {
+      if (!s.fix[c]) continue;
+      if (b.boundary == BoundaryMethod::Modified) {
+        // Physical values at x: fix the parameter as in FEM (Sec. 3).
+        const int node = b.physicalNode(s.at);
+        if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
+        m.freeIndex[b.offset + 3 * node + c] = -1;
+      } else {
+        ConstraintRow row;
+        row.method = b.boundary;
+        row.penalty = b.penalty;
+        row.key = s.key;
+        b.shape->evaluate(s.at, e);
+        for (std::size_t k = 0; k < e.size(); ++k)
+          row.coeffs.emplace_back(b.offset + 3 * e.index[k] + c, e.N[k]);
+        m.constraints.push_back(std::move(row));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Model Model::build(const ModelSpec& spec) {
@@ -116,29 +145,7 @@ Model Model::build(const ModelSpec& spec) {
   }
   m.freeIndex.assign(m.fullSize, 0);
   m.supports = spec.supports;
-  ShapeEval e;
-  for (const SupportSpec& s : spec.supports) {
-    const Beam& b = m.beams[s.beam];
-    e.reserve(b.shape->maxSupport());
-    for (int c = 0; c < 3; ++c) {
-      if (!s.fix[c]) continue;
-      if (b.boundary == BoundaryMethod::Modified) {
-        // Physical values at x: fix the parameter as in FEM (Sec. 3).
-        const int node = b.physicalNode(s.at);
-        if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
-        m.freeIndex[b.offset + 3 * node + c] = -1;
-      } else {
-        ConstraintRow row;
-        row.method = b.boundary;
-        row.penalty = b.penalty;
-        row.key = s.key;
-        b.shape->evaluate(s.at, e);
-        for (std::size_t k = 0; k < e.size(); ++k)
-          row.coeffs.emplace_back(b.offset + 3 * e.index[k] + c, e.N[k]);
-        m.constraints.push_back(std::move(row));
-      }
-    }
-  }
+  addSupports(m, spec);
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)
