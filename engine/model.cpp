@@ -25,7 +25,7 @@ void buildJoint(Model& m, const JointSpec& js) {
     if (other.slider == js.rail || other.rail == js.slider)
       throw ModelError(js.key + ".rail", "a beam cannot be both a slider and a rail");
   }
-  if (N.shape->kind() == std::string("fem"))
+  if (!N.shape->continuousDerivative())
     throw ModelError("beam." + N.name + ".discretization.method",
                      "a rail needs a smooth axis (continuous N'), use method = \"efg\"; with FEM "
                      "the sliding point's velocity jumps at every node");
@@ -33,11 +33,7 @@ void buildJoint(Model& m, const JointSpec& js) {
     throw ModelError("beam." + M.name + ".discretization.boundary",
                      "the slider beam needs physical values at the slider point: "
                      "boundary = \"modified\" (or FEM)");
-  int node = -1;
-  for (int i = 0; i < M.nodes() && node < 0; ++i) {
-    const auto p = M.shape->physicalPoint(i);
-    if (p && std::abs(*p - j.sliderX) <= 1e-12 * M.length) node = i;
-  }
+  const int node = M.physicalNode(j.sliderX);
   if (node < 0) throw ModelError(js.key + ".slider.at", "no physical parameter at the slider point");
   j.sliderNode = node;
   // The point's position on the rail: project onto N's axis.
@@ -76,6 +72,35 @@ void buildJoint(Model& m, const JointSpec& js) {
   j.stopStiffness = js.stop.stiffness;
   j.stopGap = js.stop.gap > 0.0 ? js.stop.gap : N.length / 20000.0;
   m.joints.push_back(j);
+}
+
+// Essential boundary conditions (Sec. 3, 6.1): with modified shape functions the parameter at
+// the point is fixed (eliminated, as in FEM); with plain MLS the constraint sum_j N_j(x) d_j
+// becomes a penalty or Lagrange row.
+void addSupports(Model& m, const ModelSpec& spec) {
+  ShapeEval e;
+  for (const SupportSpec& s : spec.supports) {
+    const Beam& b = m.beams[s.beam];
+    e.reserve(b.shape->maxSupport());
+    for (int c = 0; c < 3; ++c) {
+      if (!s.fix[c]) continue;
+      if (b.boundary == BoundaryMethod::Modified) {
+        // Physical values at x: fix the parameter as in FEM (Sec. 3).
+        const int node = b.physicalNode(s.at);
+        if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
+        m.freeIndex[b.offset + 3 * node + c] = -1;
+      } else {
+        ConstraintRow row;
+        row.method = b.boundary;
+        row.penalty = b.penalty;
+        row.key = s.key;
+        b.shape->evaluate(s.at, e);
+        for (std::size_t k = 0; k < e.size(); ++k)
+          row.coeffs.emplace_back(b.offset + 3 * e.index[k] + c, e.N[k]);
+        m.constraints.push_back(std::move(row));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -120,33 +145,7 @@ Model Model::build(const ModelSpec& spec) {
   }
   m.freeIndex.assign(m.fullSize, 0);
   m.supports = spec.supports;
-  ShapeEval e;
-  for (const SupportSpec& s : spec.supports) {
-    const Beam& b = m.beams[s.beam];
-    e.reserve(b.shape->maxSupport());
-    for (int c = 0; c < 3; ++c) {
-      if (!s.fix[c]) continue;
-      if (b.boundary == BoundaryMethod::Modified) {
-        // Physical values at x: fix the parameter as in FEM (Sec. 3).
-        int node = -1;
-        for (int i = 0; i < b.nodes() && node < 0; ++i) {
-          const auto p = b.shape->physicalPoint(i);
-          if (p && std::abs(*p - s.at) <= 1e-12 * b.length) node = i;
-        }
-        if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
-        m.freeIndex[b.offset + 3 * node + c] = -1;
-      } else {
-        ConstraintRow row;
-        row.method = b.boundary;
-        row.penalty = b.penalty;
-        row.key = s.key;
-        b.shape->evaluate(s.at, e);
-        for (std::size_t k = 0; k < e.size(); ++k)
-          row.coeffs.emplace_back(b.offset + 3 * e.index[k] + c, e.N[k]);
-        m.constraints.push_back(std::move(row));
-      }
-    }
-  }
+  addSupports(m, spec);
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)

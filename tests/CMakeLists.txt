@@ -7,6 +7,7 @@ add_executable(efgsim_tests
   cli_test.cpp
   compare_test.cpp
   dynamics_test.cpp
+  engine_parts_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp
   joint_extremes_test.cpp
