@@ -63,13 +63,14 @@ for f in study.csv study.md study.json; do [ -s "$OUT/study/$f" ] || fail "study
 # Chart names are numbered by the metric's place (docs/studies.md): the one metric's Pareto chart.
 charts=("$OUT"/study/pareto_1_*.png)
 [ ${#charts[@]} -eq 1 ] && [ -s "${charts[0]}" ] || fail "study: missing its Pareto chart (pareto_1_*.png)"
-grep -q "closed form in the scene" "$OUT/study/study.md" || fail "study: the closed form was not the reference"
+grep -q "reference: the scene.s closed form" "$OUT/study/study.md" || fail "study: the closed form was not the reference"
 "$EFGSIM" study scenes/flying_spaghetti.toml --vary solver.dt=2e-3,1e-3,5e-4 --metric spaghetti.end.x@2.5 \
   --metric rms:spaghetti.end.y --set solver.t_end=3 -o "$OUT/plan" --plan 2>/dev/null >"$OUT/plan.txt"
 [ "$(wc -l <"$OUT/plan.txt")" = 3 ] || fail "study --plan: expected 3 commands"
 parallel -j 2 <"$OUT/plan.txt" >/dev/null
 expect_status 0 "$EFGSIM" study --collect "$OUT/plan"
-[ -s "$OUT/plan/convergence_spaghetti_end_x_2_5_solver_dt.png" ] || fail "study --collect: no convergence chart"
+conv=("$OUT"/plan/convergence_1_1_*.png)  # the first metric along the first setting
+[ ${#conv[@]} -eq 1 ] && [ -s "${conv[0]}" ] || fail "study --collect: no convergence chart"
 expect_status 2 "$EFGSIM" study "$CANT" --vary beam.cantilever.EI=1e8,-1 --metric cantilever.end.v -o "$OUT/bad"
 [ ! -e "$OUT/bad/cases" ] || fail "study: cases ran despite a bad --vary value"
 echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused first)"
