@@ -12,7 +12,8 @@ target_link_libraries(efgsim_study PUBLIC efgsim_inspect PRIVATE efgsim_warnings
 add_executable(efgsim efgsim.cpp dynamic_run.cpp
                       progress_bar.cpp render_command.cpp compare_command.cpp
                       static_report.cpp step_report.cpp model_report.cpp inspect/inspect_command.cpp inspect/snap.cpp
-                      study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp)
+                      study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp
+                      study/study_table.cpp study/study_orders.cpp study/study_charts.cpp)
 target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
