@@ -85,7 +85,7 @@ TEST(Cli, CheckPrintsTheModel) {
   const CommandResult r = runEfgsim("check " + efgsim::test::scenepath("cantilever.toml"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("30 free parameters"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("30 of its 33 parameters (u, v, psi per node), 3 fixed by supports"),
+  EXPECT_NE(r.output.find("30 of its 33 parameters (u, v, phi per node), 3 fixed by supports"),
             std::string::npos) << r.output;
 }
 
@@ -114,9 +114,9 @@ TEST(Cli, CheckReportsWhatEachSceneModels) {
 
   r = check("translational_joint.toml");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(has(r, "unknowns: 11 of its 15 parameters (u, v, psi per node), 2 fixed by supports, "
+  EXPECT_TRUE(has(r, "unknowns: 11 of its 15 parameters (u, v, phi per node), 2 fixed by supports, "
                      "2 dependent (the slider point of joint 'B')")) << r.output;
-  EXPECT_TRUE(has(r, "unknowns: 26 of its 27 parameters (u, v, psi per node), 1 fixed by supports\n")) << r.output;
+  EXPECT_TRUE(has(r, "unknowns: 26 of its 27 parameters (u, v, phi per node), 1 fixed by supports\n")) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 1 sliding coordinate xi")) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 38 = 37 free parameters + 1 sliding coordinate\n")) << r.output;
   EXPECT_TRUE(has(r, "M(q) by a rank-5 Woodbury update")) << r.output;

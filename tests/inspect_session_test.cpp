@@ -8,7 +8,9 @@
 #include <fstream>
 
 #include "test_support.hpp"
+#include "tools/history_writer.hpp"
 #include "tools/inspect/session.hpp"
+#include "tools/inspect/state_report.hpp"
 
 namespace efgsim {
 namespace {
@@ -261,6 +263,32 @@ TEST(InspectSession, SetCannotMoveTEndBeforeTheState) {
   EXPECT_EQ(s.model().solver.tEnd, 3.0);
   s.set("solver.t_end", "0.5");
   EXPECT_TRUE(s.simulator().finished(s.state()));
+}
+
+// `state` names a beam end's values as the history columns (and the scene's `fix`, the paper's
+// symbols) do: BEAM.end.x, .y, .phi are "x ..., y ..., phi ..." on the row of beam BEAM.end.
+TEST(InspectSession, StateNamesTheBeamEndsAsTheHistoryColumns) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  s.step(3);
+  const std::string table = stateTable(s);
+  const std::vector<std::string> columns = HistoryWriter::columns(s.model());
+  for (const auto& beam : s.model().beams)
+    for (const std::string end : {"start", "end"}) {
+      const std::string prefix = beam.name + "." + end + ".";
+      std::vector<std::string> names;
+      for (const auto& c : columns)
+        if (c.rfind(prefix, 0) == 0) names.push_back(c.substr(prefix.size()));
+      ASSERT_EQ(names.size(), 3u) << prefix;
+      const auto at = table.find("beam " + beam.name + "." + end + " ");
+      ASSERT_NE(at, std::string::npos) << table;
+      const std::string row = table.substr(at, table.find('\n', at) - at);
+      std::size_t from = 0;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string name = (i == 0 ? " " : ", ") + names[i] + " ";
+        from = row.find(name, from);
+        EXPECT_NE(from, std::string::npos) << "no '" << name << "' in order in: " << row;
+      }
+    }
 }
 
 }  // namespace

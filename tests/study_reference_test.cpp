@@ -54,15 +54,15 @@ moment = 40.0
 }
 
 TEST(StudyReference, TheCantileverClosedFormIsTheTimoshenkoFormulaForEachCasesOwnData) {
-  // L = 1000, p = 1 downwards: v(L) = -(p L^4 / (8 EI) + p L^2 / (2 GA_s)), psi(L) = -p L^3 / (6
-  // EI). EI = 1e8, GA = 3e6: v = -(1e12 / 8e8 + 1e6 / 6e6) = -(1250 + 1/6), psi = -1e9 / 6e8 =
+  // L = 1000, p = 1 downwards: v(L) = -(p L^4 / (8 EI) + p L^2 / (2 GA_s)), phi(L) = -p L^3 / (6
+  // EI). EI = 1e8, GA = 3e6: v = -(1e12 / 8e8 + 1e6 / 6e6) = -(1250 + 1/6), phi = -1e9 / 6e8 =
   // -5/3.
   const ClosedForm a = cantileverWith({"beam.cantilever.EI=1e8", "beam.cantilever.GA=3e6"});
   ASSERT_TRUE(a.applies()) << a.why;
   EXPECT_NEAR(a.values.at("cantilever.end.v"), -1250.1666666666667, 1e-12 * 1250);
   EXPECT_NEAR(a.values.at("cantilever.end.phi"), -1.6666666666666667, 1e-15);
   EXPECT_NEAR(a.values.at("cantilever.end.u"), 0.0, 1e-15);
-  // EI = 5e8, GA = 2e7: v = -(1e12 / 4e9 + 1e6 / 4e7) = -(250 + 0.025), psi = -1e9 / 3e9 = -1/3.
+  // EI = 5e8, GA = 2e7: v = -(1e12 / 4e9 + 1e6 / 4e7) = -(250 + 0.025), phi = -1e9 / 3e9 = -1/3.
   const ClosedForm b = cantileverWith({"beam.cantilever.EI=5e8", "beam.cantilever.GA=2e7"});
   ASSERT_TRUE(b.applies()) << b.why;
   EXPECT_NEAR(b.values.at("cantilever.end.v"), -250.025, 1e-12 * 250);
@@ -75,7 +75,7 @@ TEST(StudyReference, TheCantileverClosedFormIsTheTimoshenkoFormulaForEachCasesOw
 
 TEST(StudyReference, AnInclinedCantileverUnderEndLoadsMatchesAFineFemRun) {
   // Every term of the closed form (axial, shear, bending; distributed, end force, end moment)
-  // on a beam at 30 degrees, against linear FEM with 401 nodes (psi converges at second order:
+  // on a beam at 30 degrees, against linear FEM with 401 nodes (phi converges at second order:
   // ~1e-6 relative here; v and u are nodally exact).
   const Scene scene = parseScene(inclined("\"end\""), "inclined.toml");
   const ClosedForm c = timoshenkoCantilever(scene.spec);

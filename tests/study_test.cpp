@@ -81,13 +81,13 @@ TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
   EXPECT_NEAR(r.values[0][0], closed.values.at("cantilever.end.v"), 1e-9);
   // The rotation is not nodally exact: it converges to the scene's closed form at second
   // order (the error falls 4x from 11 to 21 nodes), from below 1 % at 11 nodes.
-  const double psi = closed.values.at("cantilever.end.phi");
+  const double phi = closed.values.at("cantilever.end.phi");
   const Scene finer = loadScene(test::scenepath("cantilever.toml"),
                                 {"beam.cantilever.discretization.method=fem", "beam.cantilever.discretization.nodes=21"});
   const CaseResult f = runCase(finer, {Metric::parse("cantilever.end.phi")});
   ASSERT_TRUE(f.ok);
-  const double e11 = std::abs(r.values[1][0] - psi), e21 = std::abs(f.values[0][0] - psi);
-  EXPECT_LT(e11, 0.01 * std::abs(psi));
+  const double e11 = std::abs(r.values[1][0] - phi), e21 = std::abs(f.values[0][0] - phi);
+  EXPECT_LT(e11, 0.01 * std::abs(phi));
   EXPECT_NEAR(e11 / e21, 4.0, 0.2) << e11 << " " << e21;
 }
 

@@ -73,7 +73,7 @@ std::string modelReport(const Scene& scene, const Model& model, const Dynamics* 
     if (dofs.dependent > 0)
       rest += fmt::format(", {} dependent (the slider point of {})", dofs.dependent,
                           dependentOf(model, static_cast<int>(i)));
-    line(fmt::format("  unknowns: {} of its {} parameters (u, v, psi per node){}", dofs.free,
+    line(fmt::format("  unknowns: {} of its {} parameters (u, v, phi per node){}", dofs.free,
                      b.params(), rest));
     gauss += gaussPoints(b);
   }

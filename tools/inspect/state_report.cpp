@@ -48,8 +48,8 @@ std::string stateTable(const InspectSession& session) {
   for (std::size_t i = 0; i < ob.beams.size(); ++i) {
     const auto& b = ob.beams[i];
     const std::string p = "beam " + m.beams[i].name + ".";
-    row(p + "start", fmt::format("x {:.8g}, y {:.8g}, psi {:.8g}", b.start[0], b.start[1], b.start[2]));
-    row(p + "end", fmt::format("x {:.8g}, y {:.8g}, psi {:.8g}", b.end[0], b.end[1], b.end[2]));
+    row(p + "start", fmt::format("x {:.8g}, y {:.8g}, phi {:.8g}", b.start[0], b.start[1], b.start[2]));
+    row(p + "end", fmt::format("x {:.8g}, y {:.8g}, phi {:.8g}", b.end[0], b.end[1], b.end[2]));
   }
   const auto& contacts = session.simulator().contacts();
   row("contacts", fmt::format("{}", contacts.size()));

@@ -135,7 +135,7 @@ ClosedForm timoshenkoCantilever(const ModelSpec& s) {
     }
   }
   const double EI = b.section.EI, GA = b.section.GA, EA = b.section.EA;
-  const double psi = (p * L * L * L / 6 + P * L * L / 2 + M * L) / EI;
+  const double phi = (p * L * L * L / 6 + P * L * L / 2 + M * L) / EI;
   const double v = (p * L * L * L * L / 8 + P * L * L * L / 3 + M * L * L / 2) / EI +
                    (p * L * L / 2 + P * L) / GA;
   const double ua = (qa * L * L / 2 + Fa * L) / EA;
@@ -143,9 +143,9 @@ ClosedForm timoshenkoCantilever(const ModelSpec& s) {
   ClosedForm r;
   r.values[b.name + ".end.u"] = tip.x();
   r.values[b.name + ".end.v"] = tip.y();
-  r.values[b.name + ".end.phi"] = psi;
+  r.values[b.name + ".end.phi"] = phi;
   r.source =
-      "the linear Timoshenko cantilever from each case's own L, EI, GA_s, EA and loads: psi(L) = "
+      "the linear Timoshenko cantilever from each case's own L, EI, GA_s, EA and loads: phi(L) = "
       "(pL^3/6 + "
       "PL^2/2 + ML)/EI, v(L) = (pL^4/8 + PL^3/3 + ML^2/2)/EI + (pL^2/2 + PL)/GA_s, u(L) = (q_a "
       "L^2/2 + F_a L)/EA";

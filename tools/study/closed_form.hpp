@@ -27,12 +27,12 @@ struct ClosedForm {
 // The linear Timoshenko cantilever: one straight beam clamped (u, v, phi) at its start, a
 // uniform distributed force q and point forces and moments at its free end, linear statics.
 // With e the axis, n = e rotated by +90 degrees, p = q.n, q_a = q.e, P = F.n, F_a = F.e and M
-// the end moment (counter-clockwise), integrating Q' = -p, M_b' = -Q, EI psi' = M_b,
-// GA_s (v' - psi) = Q, EA u' = N, N' = -q_a from the free end:
-//   psi(L) = (p L^3 / 6 + P L^2 / 2 + M L) / EI
+// the end moment (counter-clockwise), integrating Q' = -p, M_b' = -Q, EI phi' = M_b,
+// GA_s (v' - phi) = Q, EA u' = N, N' = -q_a from the free end:
+//   phi(L) = (p L^3 / 6 + P L^2 / 2 + M L) / EI
 //   v(L)   = (p L^4 / 8 + P L^3 / 3 + M L^2 / 2) / EI + (p L^2 / 2 + P L) / GA_s
 //   u_a(L) = (q_a L^2 / 2 + F_a L) / EA
-// and BEAM.end.u, .v are the global components of u_a e + v n, BEAM.end.phi = psi(L).
+// and BEAM.end.u, .v are the global components of u_a e + v n, BEAM.end.phi = phi(L).
 ClosedForm timoshenkoCantilever(const ModelSpec& spec);
 
 // The reference of a case whose scene is `scene`; `file` is the scene as written (no
