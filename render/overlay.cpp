@@ -49,8 +49,9 @@ void Overlay::draw(const OverlayData& d, bool panel) {
                                  ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar;
   const float s = static_cast<float>(h_) / 720.0f;
   // Time label and legend, top right.
-  ImGui::SetNextWindowPos(ImVec2(w_ - 230.0f * s, 10.0f * s));
-  ImGui::SetNextWindowSize(ImVec2(220.0f * s, (48.0f + 22.0f * d.legend.size()) * s));
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w_) - 230.0f * s, 10.0f * s));
+  const float legendRows = static_cast<float>(d.legend.size());
+  ImGui::SetNextWindowSize(ImVec2(220.0f * s, (48.0f + 22.0f * legendRows) * s));
   ImGui::SetNextWindowBgAlpha(0.75f);
   ImGui::Begin("legend", nullptr, fixed);
   ImGui::Text("t = %.3f", d.t);

@@ -109,7 +109,8 @@ static void discInto(std::vector<float>& v, Point c, float r, Color col) {
   const int n = std::max(12, static_cast<int>(R * 1.2f));
   auto put = [&](Point p, float d) { v.insert(v.end(), {p.x, p.y, col.r, col.g, col.b, col.a, d, r}); };
   for (int i = 0; i < n; ++i) {
-    const float a0 = 2 * kPi * i / n, a1 = 2 * kPi * (i + 1) / n;
+    const float a0 = 2 * kPi * static_cast<float>(i) / static_cast<float>(n),
+                a1 = 2 * kPi * static_cast<float>(i + 1) / static_cast<float>(n);
     put(c, 0.0f);
     put({c.x + R * std::cos(a0), c.y + R * std::sin(a0)}, R);
     put({c.x + R * std::cos(a1), c.y + R * std::sin(a1)}, R);
@@ -184,7 +185,7 @@ void Painter::arcArrow(Point c, float r, float a0, float a1, float width, Color 
   std::vector<Point> pts;
   const int n = 32;
   for (int i = 0; i <= n; ++i) {
-    const float a = a0 + (a1 - a0) * i / n;
+    const float a = a0 + (a1 - a0) * static_cast<float>(i) / static_cast<float>(n);
     pts.push_back({c.x + r * std::cos(a), c.y - r * std::sin(a)});  // y down on screen
   }
   polyline(pts, width, col);
@@ -200,7 +201,7 @@ void Painter::arcArrow(Point c, float r, float a0, float a1, float width, Color 
 void Painter::flush(int w, int h) {
   if (v_.empty()) return;
   glUseProgram(program_);
-  glUniform2f(scaleLoc_, 2.0f / w, 2.0f / h);
+  glUniform2f(scaleLoc_, 2.0f / static_cast<float>(w), 2.0f / static_cast<float>(h));
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v_.size() * sizeof(float)), v_.data(), GL_STREAM_DRAW);
