@@ -134,3 +134,20 @@ TEST(StudyCli, ContradictoryOrMalformedArgumentsAreRefusedNamingThem) {
 }
 
 }  // namespace
+
+namespace {
+
+// A value the engine refuses (a non-positive rigidity: the check lives in Model::build, not in
+// the loader) is found before any case runs: nothing is written, no case directory appears.
+TEST(StudyCli, APhysicallyImpossibleValueIsRefusedBeforeAnyCaseRuns) {
+  const fs::path out = scratch("impossible");
+  const Outcome r = study({cantilever(), "--vary", "beam.cantilever.EI=1e8,-1", "--metric",
+                           "cantilever.end.v", "-o", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("case 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("beam.cantilever.EI"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "a case ran or a plan was written";
+  fs::remove_all(out);
+}
+
+}  // namespace

@@ -76,12 +76,13 @@ void checkDistinctKeys(const std::string& text, const StudyPlan& p) {
   }
 }
 
-// Every case's scene must parse: a bad --vary value is found before anything runs.
+// Every case's scene must parse and build a Model (the engine's check of the physical data,
+// e.g. EI > 0): a bad --vary value is found before anything runs.
 void validate(const StudyPlan& p) {
   const std::string text = readSceneText(p.scene);
   for (long k = 0; k < p.caseCount(); ++k) {
     try {
-      parseScene(text, p.scene, p.caseSets(k));
+      buildModel(parseScene(text, p.scene, p.caseSets(k)));
     } catch (const SceneError& e) {
       throw SceneError(fmt::format("case {} ({})", k, fmt::join(p.caseSets(k), " ")), "", e.what());
     }
