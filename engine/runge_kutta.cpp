@@ -2,8 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace efgsim {
+namespace {
+
+const Dynamics& shared(const std::shared_ptr<const Dynamics>& d) {
+  if (!d) throw std::invalid_argument("RungeKutta: no dynamics");
+  return *d;
+}
+
+}  // namespace
 
 const ButcherTable& classicalRk4() {
   static const ButcherTable t{"rk4", 4, 4,
@@ -42,8 +51,8 @@ const ButcherTable& dormandPrince54() {
   return t;
 }
 
-RungeKutta::RungeKutta(const ButcherTable& table, const Dynamics& dynamics)
-    : table_(table), dyn_(dynamics) {
+RungeKutta::RungeKutta(const ButcherTable& table, std::shared_ptr<const Dynamics> dynamics)
+    : table_(table), owner_(std::move(dynamics)), dyn_(shared(owner_)) {
   const int n = dyn_.size();
   kq_.assign(table_.stages, Eigen::VectorXd::Zero(n));
   kv_.assign(table_.stages, Eigen::VectorXd::Zero(n));

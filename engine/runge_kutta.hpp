@@ -3,6 +3,7 @@
 // system qdot = v, vdot = a(t, q, v), with the external work W as an extra component
 // (dW/dt = f_ext . v) so that the energy balance E_kin + E_strain - W_ext is integrated too.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,9 @@ const ButcherTable& dormandPrince54();   // 5th order with an embedded 4th-order
 
 class RungeKutta {
 public:
-  RungeKutta(const ButcherTable& table, const Dynamics& dynamics);
+  // Shares the Dynamics: it can never outlive it. `table` is one of the static tables above.
+  // std::invalid_argument if `dynamics` is null.
+  RungeKutta(const ButcherTable& table, std::shared_ptr<const Dynamics> dynamics);
 
   // One step of size h from `s` in place: t, q, qdot, work advance; s.step is not touched.
   // Returns the weighted RMS error estimate (0 without an embedded pair). No allocation.
@@ -44,7 +47,8 @@ public:
 
 private:
   const ButcherTable& table_;
-  const Dynamics& dyn_;
+  std::shared_ptr<const Dynamics> owner_;  // keeps dyn_ alive
+  const Dynamics& dyn_;                    // *owner_: the step reads it through one load
   std::vector<Eigen::VectorXd> kq_, kv_;  // stage derivatives
   std::vector<double> kw_;
   Eigen::VectorXd q0_, v0_, qi_, vi_;

@@ -10,6 +10,11 @@
 namespace efgsim {
 namespace {
 
+const Dynamics& shared(const std::shared_ptr<const Dynamics>& d) {
+  if (!d) throw std::invalid_argument("Simulator: no dynamics");
+  return *d;
+}
+
 // The part of a State that a step changes and a failed or redone step restores.
 void copyState(const State& from, State& to) {
   to.t = from.t;
@@ -21,11 +26,15 @@ void copyState(const State& from, State& to) {
 
 }  // namespace
 
-Simulator::Simulator(const Dynamics& dynamics, const SolverSpec& solver)
-    : dyn_(dynamics),
+Simulator::Simulator(Dynamics&& dynamics, const SolverSpec& solver)
+    : Simulator(std::make_shared<const Dynamics>(std::move(dynamics)), solver) {}
+
+Simulator::Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec& solver)
+    : owner_(std::move(dynamics)),
+      dyn_(shared(owner_)),
       spec_(solver),
       rk_(solver.integrator == SolverSpec::Integrator::Rk4 ? classicalRk4() : dormandPrince54(),
-          dynamics) {
+          owner_) {
   memo_.h = solver.dt;
   // A displacement a thousand times the scene's size is a blow-up, not motion.
   double size = 0.0;

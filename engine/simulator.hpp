@@ -3,6 +3,7 @@
 // embedded pair, never stepping across a load discontinuity, and checking every step for NaN or
 // blow-up. The step allocates nothing.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,11 @@ class Simulator {
 public:
   // With solver.autoDt the base step is kAutoStepSafety times the stability limit at the
   // dynamics' initial state (engine/step_limit.hpp); ModelError("solver.dt") if it has none.
-  // `dynamics` must outlive the Simulator.
-  Simulator(const Dynamics& dynamics, const SolverSpec& solver);
+  // The Simulator shares its Dynamics (which shares its Model): it can never outlive them.
+  // std::invalid_argument if `dynamics` is null.
+  Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec& solver);
+  // Takes the Dynamics over (a Dynamics::build(...) result, or std::move of one).
+  Simulator(Dynamics&& dynamics, const SolverSpec& solver);
 
   // One step: constant-step methods advance to t = (n + 1) dt (split at load breakpoints
   // inside); the adaptive pair takes one accepted step. Never passes t_end. Returns false on
@@ -61,6 +65,9 @@ public:
   // The stability limit where the run starts: at the first state advanced, or before that at
   // the dynamics' initial state. Computed once, on first use (a power iteration).
   const StepLimit& initialLimit() const;
+
+  const Dynamics& dynamics() const { return dyn_; }
+  const std::shared_ptr<const Dynamics>& sharedDynamics() const { return owner_; }
 
   const std::vector<Contact>& contacts() const { return memo_.contacts; }
   // Copies into / restores from `m` (reusing its storage). restore() checks the sizes.
@@ -114,7 +121,8 @@ private:
   double nextBreakpoint(double t) const;
   void visitLandings(const State& s);
 
-  const Dynamics& dyn_;
+  std::shared_ptr<const Dynamics> owner_;  // keeps dyn_ alive
+  const Dynamics& dyn_;                    // *owner_: the step reads it through one load
   SolverSpec spec_;       // dt resolved
   RungeKutta rk_;
   SimulatorMemo memo_;

@@ -77,13 +77,14 @@ double measuredFrequency(ShapeMethod method, int nodes, double dt, int halfPerio
   const Model sm = Model::build(stat);
   const StaticResult shape = solveStatic(sm);
   const Model m = Model::build(spec);
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   State s = dyn.initialState();
   const double scale = 1e-4 * p.L / std::abs(fieldAt(sm.beams[0], shape.d, p.L / 2)[1]);
   for (int i = 0; i < m.fullSize; ++i)
     if (m.freeIndex[i] >= 0) s.q[m.freeIndex[i]] = scale * shape.d[i];
   spec.solver.tEnd = 1e9;
-  Simulator sim(dyn, spec.solver);
+  Simulator sim(dynamics, spec.solver);
   Eigen::VectorXd full(m.fullSize);
   auto midspan = [&] {
     dyn.expand(s.q, full);
@@ -129,7 +130,8 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
   const SimplySupported p;
   ModelSpec spec = p.spec(ShapeMethod::Fem, 11, 0.0);
   const Model m = Model::build(spec);
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   // Discrete eigenmodes of K0 x = w^2 M x on the free unknowns.
   const Eigen::MatrixXd K = test::freeStiffness(m);
   const Eigen::MatrixXd M = dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize));
@@ -139,7 +141,7 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
   const double dt = 0.8 / w;
   spec.solver.dt = dt;
   spec.solver.tEnd = 1e9;
-  Simulator sim(dyn, spec.solver);
+  Simulator sim(dynamics, spec.solver);
   State s = dyn.initialState();
   s.q = 1e-7 * eig.eigenvectors().col(mode);  // tiny: the nonlinear terms are O(1e-14)
   const double E0 = dyn.kineticEnergy(s.q, s.qdot) + dyn.potentialEnergy(s.q);
@@ -202,8 +204,9 @@ TEST(Simulator, BlowUpIsDetectedWithASuggestedStep) {
   l.force = {0.0, -1.0};
   spec.loads.push_back(l);
   const Model m = Model::build(spec);
-  const Dynamics dyn = Dynamics::build(m);
-  Simulator sim(dyn, m.solver);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, m.solver);
   State s = dyn.initialState();
   bool ok = true;
   while (ok && !sim.finished(s)) ok = sim.advance(s);
@@ -219,8 +222,9 @@ TEST(Simulator, BlowUpIsDetectedWithASuggestedStep) {
   again.solver.dt = f.suggestedDt;
   again.solver.tEnd = 200 * f.suggestedDt;
   const Model m2 = Model::build(again);
-  const Dynamics dyn2 = Dynamics::build(m2);
-  Simulator sim2(dyn2, m2.solver);
+  const auto dynamics2 = std::make_shared<const Dynamics>(Dynamics::build(m2));
+  const Dynamics& dyn2 = *dynamics2;
+  Simulator sim2(dynamics2, m2.solver);
   State s2 = dyn2.initialState();
   while (!sim2.finished(s2)) ASSERT_TRUE(sim2.advance(s2)) << sim2.failure().message;
 }
@@ -238,8 +242,9 @@ TEST(Simulator, StepAllocatesNothing) {
     l.history.end = 0.0105;
     spec.loads.push_back(l);
     const Model m = Model::build(spec);
-    const Dynamics dyn = Dynamics::build(m);
-    Simulator sim(dyn, m.solver);
+    const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+    const Dynamics& dyn = *dynamics;
+    Simulator sim(dynamics, m.solver);
     State s = dyn.initialState();
     ASSERT_TRUE(sim.advance(s));  // first step outside the window
     gAllocations = 0;
@@ -269,8 +274,9 @@ TEST(Simulator, AdaptivePairAgreesWithRk4) {
     sp.solver.atol = rtol * 1e-3;
     sp.solver.dt = dt;
     const Model m = Model::build(sp);
-    const Dynamics dyn = Dynamics::build(m);
-    Simulator sim(dyn, m.solver);
+    const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+    const Dynamics& dyn = *dynamics;
+    Simulator sim(dynamics, m.solver);
     State s = dyn.initialState();
     while (!sim.finished(s)) EXPECT_TRUE(sim.advance(s));
     EXPECT_DOUBLE_EQ(s.t, 3.0);
@@ -297,8 +303,9 @@ TEST(Simulator, LagrangeConstraintsHoldInDynamics) {
   l.force = {3.0, -50.0};
   spec.loads.push_back(l);
   const Model m = Model::build(spec);
-  const Dynamics dyn = Dynamics::build(m);
-  Simulator sim(dyn, m.solver);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, m.solver);
   State s = dyn.initialState();
   Eigen::VectorXd full(m.fullSize);
   double worst = 0.0, vmax = 0.0;

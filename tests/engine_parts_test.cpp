@@ -1,9 +1,11 @@
 // The engine's parts on their own: the end stop's spring and exact flow, the contact log, who
-// owns the model, the one source of the step in use; and two failures the simulator must
+// owns the model and the dynamics, the one source of the step in use; and two failures the simulator must
 // report (a slider that a too-soft stop lets off its rail, an adaptive step that underflows).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 
 #include "engine/end_stop.hpp"
 #include "engine/simulator.hpp"
@@ -110,11 +112,44 @@ TEST(Dynamics, OwnsTheModelItIsBuiltFrom) {
   EXPECT_EQ(fromTemporary.model().beams.size(), 2u);
 }
 
+// A Simulator keeps its Dynamics alive: one built from a shared Dynamics whose caller's handle
+// is then dropped, or from a temporary Dynamics, holds it and steps bit for bit as one whose
+// Dynamics the caller keeps (through the contacts: t_end 1.6). With the borrowed reference it
+// had, the Dynamics was gone here (freed memory read, and `alive` expired).
+TEST(Simulator, SharesTheDynamicsItIsBuiltFrom) {
+  const Model m = jointModel({"solver.t_end=1.6"});
+  auto handle = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const std::weak_ptr<const Dynamics> alive = handle;
+  auto fromShared = std::make_unique<Simulator>(handle, m.solver);
+  handle.reset();
+  ASSERT_FALSE(alive.expired()) << "the Simulator holds its Dynamics";
+  EXPECT_EQ(&fromShared->dynamics(), alive.lock().get());
+  Simulator fromTemporary(Dynamics::build(m), m.solver);
+  const auto kept = std::make_shared<const Dynamics>(Dynamics::build(m));
+  Simulator reference(kept, m.solver);
+  State a = fromShared->dynamics().initialState(), b = fromTemporary.dynamics().initialState(),
+        c = kept->initialState();
+  ASSERT_TRUE(runAll(*fromShared, a)) << fromShared->failure().message;
+  ASSERT_TRUE(runAll(fromTemporary, b)) << fromTemporary.failure().message;
+  ASSERT_TRUE(runAll(reference, c)) << reference.failure().message;
+  ASSERT_FALSE(reference.contacts().empty()) << "the run must reach a stop";
+  EXPECT_EQ(a.q, c.q);
+  EXPECT_EQ(a.qdot, c.qdot);
+  EXPECT_EQ(b.q, c.q);
+  EXPECT_EQ(b.qdot, c.qdot);
+  EXPECT_EQ(fromShared->contacts().size(), reference.contacts().size());
+  fromShared.reset();
+  EXPECT_TRUE(alive.expired()) << "the last holder releases it";
+  EXPECT_THROW(Simulator(std::shared_ptr<const Dynamics>(), m.solver), std::invalid_argument);
+}
+
 // With dt = "auto" the simulator's solver settings are the ones in use: dt is the resolved
 // step (what run, inspect's banner and 'until' read), still marked as automatic.
 TEST(Simulator, SolverSettingsInUseCarryTheResolvedStep) {
-  const Dynamics dyn = Dynamics::build(jointModel({"solver.dt=auto"}));
-  const Simulator sim(dyn, dyn.model().solver);
+  const auto dynamics =
+      std::make_shared<const Dynamics>(Dynamics::build(jointModel({"solver.dt=auto"})));
+  const Dynamics& dyn = *dynamics;
+  const Simulator sim(dynamics, dyn.model().solver);
   EXPECT_TRUE(sim.solver().autoDt);
   EXPECT_EQ(sim.solver().dt, sim.dt());
   EXPECT_NE(sim.solver().dt, dyn.model().solver.dt) << "the scene's value is not the step";
@@ -125,9 +160,10 @@ TEST(Simulator, SolverSettingsInUseCarryTheResolvedStep) {
 // past the rail's start with the run reported complete. A slider beyond its rail is a solver
 // failure, stop or no stop: the message names the joint, the time and how far past.
 TEST(JointExtremes, ASliderThatATooSoftStopLetsOffItsRailIsAFailure) {
-  const Dynamics dyn =
-      Dynamics::build(jointModel({"joint.B.end_stop.stiffness=1e-300", "solver.t_end=1.5"}));
-  Simulator sim(dyn, dyn.model().solver);
+  const auto dynamics = std::make_shared<const Dynamics>(
+      Dynamics::build(jointModel({"joint.B.end_stop.stiffness=1e-300", "solver.t_end=1.5"})));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, dyn.model().solver);
   State s = dyn.initialState();
   ASSERT_FALSE(runAll(sim, s)) << "the slider ended at s = "
                                << dyn.model().joints[0].railX0 + s.q[dyn.model().joints[0].xi];
@@ -144,9 +180,10 @@ TEST(JointExtremes, ASliderThatATooSoftStopLetsOffItsRailIsAFailure) {
 // The stiff stops that hold it (1e6 .. 1e12, JointExtremes.EndStopStiffnessFrom1e6To1e12)
 // still complete: the slowest lets the slider 1.6e-3 past the end, within the tolerance.
 TEST(JointExtremes, ASoftButHoldingStopStillCompletes) {
-  const Dynamics dyn =
-      Dynamics::build(jointModel({"joint.B.end_stop.stiffness=1e6", "solver.t_end=1.4"}));
-  Simulator sim(dyn, dyn.model().solver);
+  const auto dynamics = std::make_shared<const Dynamics>(
+      Dynamics::build(jointModel({"joint.B.end_stop.stiffness=1e6", "solver.t_end=1.4"})));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, dyn.model().solver);
   State s = dyn.initialState();
   EXPECT_TRUE(runAll(sim, s)) << sim.failure().message;
 }
@@ -154,9 +191,10 @@ TEST(JointExtremes, ASoftButHoldingStopStillCompletes) {
 // Issue 19: when the Dormand-Prince step underflows, the advice is about the adaptive pair
 // (its tolerances, the system's stiffness), not an RK4 time step.
 TEST(Simulator, AdaptiveUnderflowAdvisesOnTolerancesNotAnRk4Step) {
-  const Dynamics dyn = Dynamics::build(
-      jointModel({"solver.integrator=dopri5", "solver.rtol=1e-300", "solver.atol=1e-300"}));
-  Simulator sim(dyn, dyn.model().solver);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(
+      jointModel({"solver.integrator=dopri5", "solver.rtol=1e-300", "solver.atol=1e-300"})));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, dyn.model().solver);
   State s = dyn.initialState();
   ASSERT_FALSE(runAll(sim, s));
   const std::string& m = sim.failure().message;

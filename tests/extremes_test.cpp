@@ -119,10 +119,11 @@ TEST(Extremes, SupportCoveringTheWholeBeamWorks) {
   const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"),
                                 {"beam.spaghetti.discretization.support=15", "solver.t_end=4"});
   const Model m = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   // u of the first node couples with u of the last (the mass couples like components only)
   EXPECT_EQ(dyn.massHalfBandwidth(), 30);
-  Simulator sim(dyn, m.solver);
+  Simulator sim(dynamics, m.solver);
   State s = dyn.initialState();
   double e0 = NAN, drift = 0.0, worstP = 0.0;
   while (!sim.finished(s)) {
@@ -217,9 +218,10 @@ TEST(Extremes, SlenderBeamInDynamics) {
   ModelSpec spec = p.spec(11, 1);
   spec.solver.autoDt = true;
   const Model m = Model::build(spec);
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   const double w1 = firstFrequency(m, dyn);
-  Simulator sim(dyn, m.solver);
+  Simulator sim(dynamics, m.solver);
   const double stepsPerPeriod = 2.0 * std::numbers::pi / w1 / sim.dt();
   EXPECT_GT(stepsPerPeriod, 2e6);
   State s = dyn.initialState();
@@ -236,7 +238,7 @@ namespace {
 // dt = "auto".
 struct Spin {
   Model model;
-  Dynamics dyn;
+  std::shared_ptr<const Dynamics> dyn;
   State end;
   double maxJump = 0.0, energyDrift = 0.0, momentumDrift = 0.0, dt = 0.0;
 };
@@ -252,9 +254,9 @@ std::unique_ptr<Spin> spin(double omega, double theta0, double turns) {
   b.rhoI = 10.0;
   spec.beams.push_back(b);
   r->model = Model::build(spec);
-  r->dyn = Dynamics::build(r->model);
+  r->dyn = std::make_shared<const Dynamics>(Dynamics::build(r->model));
   const Beam& beam = r->model.beams[0];
-  State s = r->dyn.initialState();
+  State s = r->dyn->initialState();
   const Eigen::Vector2d c(5.0, 0.0);
   const Eigen::Matrix2d R = Eigen::Rotation2Dd(theta0).toRotationMatrix();
   for (int i = 0; i < beam.nodes(); ++i) {
@@ -267,14 +269,14 @@ std::unique_ptr<Spin> spin(double omega, double theta0, double turns) {
   }
   Simulator sim(r->dyn, r->model.solver);
   r->dt = sim.dt();
-  const Observables o0 = observe(r->dyn, s);
+  const Observables o0 = observe(*r->dyn, s);
   double psi = s.q[2];
   while (!sim.finished(s)) {
     if (!sim.advance(s)) {
       ADD_FAILURE() << sim.failure().message;
       break;
     }
-    const Observables o = observe(r->dyn, s);
+    const Observables o = observe(*r->dyn, s);
     r->energyDrift = std::max(r->energyDrift, std::abs(o.kinetic + o.strain - o0.kinetic) / o0.kinetic);
     r->momentumDrift = std::max(r->momentumDrift, std::abs(o.angularMomentum / o0.angularMomentum - 1.0));
     r->maxJump = std::max(r->maxJump, std::abs(s.q[2] - psi));
@@ -331,9 +333,10 @@ TEST(Extremes, TwoThousandNodesInOneBeam) {
                                 {k + "nodes=2001", k + "cells=2000", k + "support=0.0125",
                                  "solver.dt=auto", "solver.t_end=1e-3"});
   const Model m = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   ASSERT_EQ(dyn.size(), 6003);
-  Simulator sim(dyn, m.solver);
+  Simulator sim(dynamics, m.solver);
   EXPECT_NEAR(sim.initialLimit().omegaMax, 79982.0, 10.0);
   EXPECT_NEAR(sim.dt(), 2.475e-5, 1e-8);
   State s = dyn.initialState();

@@ -17,10 +17,11 @@ template <class F>
 void runSpaghetti(const std::vector<std::string>& sets, double tEnd, F at) {
   const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), sets);
   const Model model = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(model);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  const Dynamics& dyn = *dynamics;
   SolverSpec spec = model.solver;
   spec.tEnd = tEnd;
-  Simulator sim(dyn, spec);
+  Simulator sim(dynamics, spec);
   State s = dyn.initialState();
   while (!sim.finished(s)) {
     ASSERT_TRUE(sim.advance(s)) << sim.failure().message;

@@ -16,13 +16,13 @@ namespace {
 
 struct Built {
   Model model;
-  Dynamics dyn;
+  std::shared_ptr<const Dynamics> dyn;
 };
 
 std::unique_ptr<Built> build(const std::vector<std::string>& sets) {
   auto b = std::make_unique<Built>();
   b->model = buildModel(loadScene(test::scenepath("translational_joint.toml"), sets));
-  b->dyn = Dynamics::build(b->model);
+  b->dyn = std::make_shared<const Dynamics>(Dynamics::build(b->model));
   return b;
 }
 
@@ -48,13 +48,13 @@ TEST(JointExtremes, AStageIntoAStopIsRedoneWithTheStopResolved) {
   for (double dt : {1.78e-3, 2.82e-3}) {
     const auto b = build({"solver.end_stop_integration=impulse", "solver.dt=" + std::to_string(dt)});
     Simulator sim(b->dyn, b->model.solver);
-    State s = b->dyn.initialState();
+    State s = b->dyn->initialState();
     Balance bal;
     double residual = 0.0;
     while (!sim.finished(s)) {
       ASSERT_TRUE(sim.advance(s)) << "dt = " << dt << ": " << sim.failure().message;
       if (s.step % 10 != 0) continue;
-      const Observables o = observe(b->dyn, s);
+      const Observables o = observe(*b->dyn, s);
       bal.add(o);
       residual = std::max(residual, o.joints[0].residual);
     }
@@ -72,18 +72,18 @@ TEST(JointExtremes, AStageIntoAStopIsRedoneWithTheStopResolved) {
 // the free motion (to 1.3) with the balance only dissipating.
 TEST(JointExtremes, AnInstabilityThatSaturatesIsCaughtByTheEnergyBalance) {
   const auto probe = build({});
-  const StepLimit l = stepLimit(probe->dyn, probe->dyn.initialState().q, probe->model.solver);
+  const StepLimit l = stepLimit(*probe->dyn, probe->dyn->initialState().q, probe->model.solver);
   for (double f : {1.0, 0.85}) {
     char dt[64];
     std::snprintf(dt, sizeof dt, "solver.dt=%.17g", f * l.limit());
     const auto b = build({dt, "solver.t_end=1.3"});
     Simulator sim(b->dyn, b->model.solver);
-    State s = b->dyn.initialState();
+    State s = b->dyn->initialState();
     bool ok = true;
     double worst = -INFINITY;
     while (ok && !sim.finished(s)) {
       ok = sim.advance(s);
-      worst = std::max(worst, observe(b->dyn, s).total());
+      worst = std::max(worst, observe(*b->dyn, s).total());
     }
     if (f == 1.0) {
       ASSERT_FALSE(ok) << "the limit at t = 0 ran through";
@@ -108,13 +108,13 @@ TEST(JointExtremes, SliderAtTheRailEndAtTimeZeroIsPushedOffTheStop) {
   const Joint& j = b->model.joints[0];
   EXPECT_DOUBLE_EQ(j.railX0, b->model.beams[1].length);
   Simulator sim(b->dyn, b->model.solver);
-  State s = b->dyn.initialState();
-  const double e0 = b->dyn.stopEnergy(s.q);
+  State s = b->dyn->initialState();
+  const double e0 = b->dyn->stopEnergy(s.q);
   EXPECT_NEAR(e0, 0.5 * j.stopStiffness * j.stopGap * j.stopGap, 1e-9 * e0);
   double worst = 0.0, residual = 0.0, maxXi = -INFINITY;
   while (!sim.finished(s)) {
     ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
-    const Observables o = observe(b->dyn, s);
+    const Observables o = observe(*b->dyn, s);
     worst = std::max(worst, std::abs(o.total() - e0));
     residual = std::max(residual, o.joints[0].residual);
     maxXi = std::max(maxXi, s.q[j.xi]);
@@ -125,7 +125,7 @@ TEST(JointExtremes, SliderAtTheRailEndAtTimeZeroIsPushedOffTheStop) {
   EXPECT_EQ(c.tStart, 0.0);
   EXPECT_GE(c.tEnd, 0.0);
   EXPECT_LT(c.tEnd, 1e-3) << "released within the first base step";
-  EXPECT_EQ(b->dyn.stopEnergy(s.q), 0.0);
+  EXPECT_EQ(b->dyn->stopEnergy(s.q), 0.0);
   EXPECT_LT(s.q[j.xi], -0.1) << "the slider moved along the rail";
   EXPECT_LT(maxXi, 1e-4) << "it never passed the end by more than the stop's travel";
   EXPECT_LT(worst, 5e-3 * e0);
@@ -141,7 +141,7 @@ TEST(JointExtremes, SliderLeavingARailWithoutStopIsAFailure) {
   const auto b = build({"beam.N.start=[4.0, 0.0]", "beam.N.end=[24.0, 0.0]",
                         "joint.B.end_stop.enabled=false", "solver.t_end=1"});
   Simulator sim(b->dyn, b->model.solver);
-  State s = b->dyn.initialState();
+  State s = b->dyn->initialState();
   bool ok = true;
   while (ok && !sim.finished(s)) ok = sim.advance(s);
   ASSERT_FALSE(ok);
@@ -169,7 +169,7 @@ TEST(JointExtremes, EndStopStiffnessFrom1e6To1e12) {
   SolverSpec pre = base->model.solver;
   pre.tEnd = 1.345;
   Simulator warm(base->dyn, pre);
-  State s0 = base->dyn.initialState();
+  State s0 = base->dyn->initialState();
   while (!warm.finished(s0)) ASSERT_TRUE(warm.advance(s0)) << warm.failure().message;
   ASSERT_TRUE(warm.contacts().empty());
   for (const char* mode : {"substeps", "impulse"}) {
@@ -183,11 +183,11 @@ TEST(JointExtremes, EndStopStiffnessFrom1e6To1e12) {
       spec.tEnd = 1.352;
       Simulator sim(b->dyn, spec);
       State s = s0;
-      const double e0 = observe(b->dyn, s).total();
+      const double e0 = observe(*b->dyn, s).total();
       double worst = 0.0;
       while (!sim.finished(s)) {
         ASSERT_TRUE(sim.advance(s)) << mode << " k = " << k << ": " << sim.failure().message;
-        worst = std::max(worst, std::abs(observe(b->dyn, s).total() - e0));
+        worst = std::max(worst, std::abs(observe(*b->dyn, s).total() - e0));
       }
       ASSERT_EQ(sim.contacts().size(), 1u) << mode << " k = " << k;
       const Contact& c = sim.contacts().front();

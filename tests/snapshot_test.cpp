@@ -16,10 +16,11 @@ using namespace efgsim;
 TEST(Snapshot, DescribesTheStateOfTheJointMechanism) {
   const Scene scene = loadScene(test::scenepath("translational_joint.toml"));
   const Model model = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(model);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  const Dynamics& dyn = *dynamics;
   SolverSpec spec = model.solver;
   spec.tEnd = 0.9;
-  Simulator sim(dyn, spec);
+  Simulator sim(dynamics, spec);
   State s = dyn.initialState();
   while (!sim.finished(s)) ASSERT_TRUE(sim.advance(s));
   const Snapshot snap = makeSnapshot(dyn, s, 101);

@@ -94,7 +94,8 @@ TEST(StepLimit, EstimateIsTheLargestEigenvalueOfTheTangent) {
 // bound (the real axis's 2.785 is 1.5 % lower: "just above" it would run stably).
 TEST(StepLimit, JustBelowTheLimitIsStableJustAboveIsDetected) {
   const Model m = Model::build(simplySupported(21));
-  const Dynamics dyn = Dynamics::build(m);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
   State s0 = dyn.initialState();
   s0.qdot[m.freeIndex[3 * 7 + 1]] = 1e-3;  // v of node 7
   const StepLimit limit = stepLimit(dyn, s0.q, m.solver);
@@ -104,7 +105,7 @@ TEST(StepLimit, JustBelowTheLimitIsStableJustAboveIsDetected) {
     SolverSpec spec = m.solver;
     spec.dt = f * limit.limit();
     spec.tEnd = 3000 * spec.dt;
-    Simulator sim(dyn, spec);
+    Simulator sim(dynamics, spec);
     State s = s0;
     bool ok = true;
     while (ok && !sim.finished(s)) ok = sim.advance(s);
@@ -123,7 +124,7 @@ TEST(StepLimit, JustBelowTheLimitIsStableJustAboveIsDetected) {
     // the suggestion runs as long without failing
     spec.dt = fail.suggestedDt;
     spec.tEnd = 3000 * spec.dt;
-    Simulator again(dyn, spec);
+    Simulator again(dynamics, spec);
     State s2 = s0;
     while (!again.finished(s2)) ASSERT_TRUE(again.advance(s2)) << again.failure().message;
   }
@@ -156,8 +157,9 @@ TEST(StepLimit, AutoStepRunsTheFlyingSpaghetti) {
   const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=auto"});
   const Model m = buildModel(scene);
   ASSERT_TRUE(m.solver.autoDt);
-  const Dynamics dyn = Dynamics::build(m);
-  Simulator sim(dyn, m.solver);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, m.solver);
   const StepLimit l = stepLimit(dyn, dyn.initialState().q, m.solver);
   EXPECT_DOUBLE_EQ(sim.dt(), kAutoStepSafety * l.limit());
   State s = dyn.initialState();

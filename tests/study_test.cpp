@@ -22,11 +22,12 @@ TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
   // dt = 3e-3 puts none of the times on a step; 2.5 is also the end of the load pulse.
   const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=3e-3", "solver.t_end=4.5"});
   const Model model = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(model);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  const Dynamics& dyn = *dynamics;
   const std::vector<double> times{0.01, 1.0, 2.5, 4.0001};
   std::vector<int> visits(times.size(), 0);
   std::vector<double> seen(times.size(), NAN);
-  Simulator landing(dyn, model.solver), plain(dyn, model.solver);
+  Simulator landing(dynamics, model.solver), plain(dynamics, model.solver);
   landing.setLandingTimes(times, [&](std::size_t k, const State& s) {
     ++visits[k];
     seen[k] = s.t;
@@ -43,8 +44,9 @@ TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
   // run's own RK4 error (against dt = 2.5e-4).
   const Scene fine = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=2.5e-4", "solver.t_end=4.5"});
   const Model fineModel = buildModel(fine);
-  const Dynamics fineDyn = Dynamics::build(fineModel);
-  Simulator ref(fineDyn, fineModel.solver);
+  const auto fineDynamics = std::make_shared<const Dynamics>(Dynamics::build(fineModel));
+  const Dynamics& fineDyn = *fineDynamics;
+  Simulator ref(fineDynamics, fineModel.solver);
   State c = fineDyn.initialState();
   while (!ref.finished(c)) ASSERT_TRUE(ref.advance(c));
   const double change = (a.q - b.q).cwiseAbs().maxCoeff(), own = (b.q - c.q).cwiseAbs().maxCoeff();

@@ -17,14 +17,14 @@ namespace {
 struct Built {
   Scene scene;
   Model model;
-  Dynamics dyn;
+  std::shared_ptr<const Dynamics> dyn;
 };
 
 std::unique_ptr<Built> build(const std::vector<std::string>& sets) {
   auto b = std::make_unique<Built>();
   b->scene = loadScene(test::scenepath("translational_joint.toml"), sets);
   b->model = buildModel(b->scene);
-  b->dyn = Dynamics::build(b->model);
+  b->dyn = std::make_shared<const Dynamics>(Dynamics::build(b->model));
   return b;
 }
 
@@ -56,18 +56,17 @@ Eigen::MatrixXd jacobianFd(const Dynamics& dyn, const Eigen::VectorXd& q) {
 
 // Runs the scene; `each` sees every step.
 void run(const Built& b, double tEnd, const std::function<void(const State&)>& each,
-         Simulator** simOut = nullptr) {
+         std::unique_ptr<Simulator>* simOut = nullptr) {
   SolverSpec spec = b.model.solver;
   spec.tEnd = tEnd;
-  static std::unique_ptr<Simulator> keep;
-  keep = std::make_unique<Simulator>(b.dyn, spec);
-  Simulator& sim = *keep;
-  State s = b.dyn.initialState();
+  auto owned = std::make_unique<Simulator>(b.dyn, spec);
+  Simulator& sim = *owned;
+  State s = b.dyn->initialState();
   while (!sim.finished(s)) {
     ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
     each(s);
   }
-  if (simOut) *simOut = &sim;
+  if (simOut) *simOut = std::move(owned);
 }
 
 }  // namespace
@@ -77,17 +76,17 @@ void run(const Built& b, double tEnd, const std::function<void(const State&)>& e
 TEST(TranslationalJoint, ExactMassMatrixIsJtMJ) {
   const auto b = build({});
   const Eigen::VectorXd q = randomQ(b->model, 0.2, 7.3, 1);
-  const Eigen::MatrixXd J = jacobianFd(b->dyn, q);
-  const Eigen::MatrixXd Mf(b->dyn.fullMass());
+  const Eigen::MatrixXd J = jacobianFd(*b->dyn, q);
+  const Eigen::MatrixXd Mf(b->dyn->fullMass());
   const Eigen::MatrixXd ref = J.transpose() * Mf * J;
-  const Eigen::MatrixXd M = b->dyn.generalizedMass(q);
+  const Eigen::MatrixXd M = b->dyn->generalizedMass(q);
   EXPECT_LT((M - ref).cwiseAbs().maxCoeff(), 1e-8 * ref.cwiseAbs().maxCoeff());
   // ... and it is not constant (the paper's Eq. 44 remark does not hold with the joint).
-  const Eigen::MatrixXd M0 = b->dyn.generalizedMass(Eigen::VectorXd::Zero(b->model.freeSize));
+  const Eigen::MatrixXd M0 = b->dyn->generalizedMass(Eigen::VectorXd::Zero(b->model.freeSize));
   EXPECT_GT((M - M0).cwiseAbs().maxCoeff(), 1e-3 * ref.cwiseAbs().maxCoeff());
   // The velocity map is J too.
   const Eigen::VectorXd qd = randomQ(b->model, 1.0, 2.0, 2);
-  EXPECT_LT((b->dyn.fullVelocity(q, qd) - J * qd).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((b->dyn->fullVelocity(q, qd) - J * qd).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 // The implemented accelerations satisfy Lagrange's equations of T = 1/2 qd' M(q) qd and
@@ -95,7 +94,7 @@ TEST(TranslationalJoint, ExactMassMatrixIsJtMJ) {
 // differences of the energies, independently of the implementation's terms).
 TEST(TranslationalJoint, AccelerationsSatisfyLagrangesEquations) {
   const auto b = build({});
-  const Dynamics& d = b->dyn;
+  const Dynamics& d = *b->dyn;
   const int n = b->model.freeSize;
   for (double xi : {3.1, -3.9995}) {  // free, and inside the start stop's gap
     const Eigen::VectorXd q = randomQ(b->model, 0.1, xi, 3);
@@ -127,9 +126,9 @@ TEST(TranslationalJoint, AccelerationsSatisfyLagrangesEquations) {
 TEST(TranslationalJoint, ConstraintHoldsToRoundoff) {
   const auto b = build({});
   double worst = 0.0;
-  Simulator* sim = nullptr;
+  std::unique_ptr<Simulator> sim;
   run(*b, 1.6, [&](const State& s) {
-    if (s.step % 5 == 0) worst = std::max(worst, b->dyn.jointResidual(0, s.q));
+    if (s.step % 5 == 0) worst = std::max(worst, b->dyn->jointResidual(0, s.q));
   }, &sim);
   ASSERT_GE(sim->contacts().size(), 2u) << "the run must include contacts";
   EXPECT_LT(worst, 1e-13);
@@ -145,7 +144,7 @@ TEST(TranslationalJoint, EnergyBalanceHoldsThroughContacts) {
     double worst = 0.0, work = 0.0;
     run(*b, 1.6, [&](const State& s) {
       if (s.step % 10 != 0) return;
-      const Observables o = observe(b->dyn, s);
+      const Observables o = observe(*b->dyn, s);
       worst = std::max(worst, std::abs(o.total()));
       work = std::max(work, std::abs(o.work));
     });
@@ -161,11 +160,11 @@ TEST(TranslationalJoint, EndStopStiffnessRangeIsStableAtBaseStep) {
   std::vector<double> firstContact;
   for (double k : {1e8, 1e9, 1e10, 1e11}) {
     const auto b = build({"joint.B.end_stop.stiffness=" + std::to_string(k)});
-    Simulator* sim = nullptr;
+    std::unique_ptr<Simulator> sim;
     double worst = 0.0, work = 0.0;
     run(*b, 1.4, [&](const State& s) {
       if (s.step % 10 != 0) return;
-      const Observables o = observe(b->dyn, s);
+      const Observables o = observe(*b->dyn, s);
       worst = std::max(worst, std::abs(o.total()));
       work = std::max(work, std::abs(o.work));
     }, &sim);
@@ -263,7 +262,7 @@ TEST(TranslationalJoint, StiffLimitMatchesRigidSliderCrank) {
       y += dtR / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
       tR += dtR;
     }
-    b->dyn.expand(s.q, full);
+    b->dyn->expand(s.q, full);
     const Beam& M = b->model.beams[0];
     const Eigen::Vector2d B = M.reference(M.length) + fieldAt(M, full, M.length).head<2>();
     double theta = std::atan2(B.y(), B.x());
@@ -300,7 +299,7 @@ TEST(TranslationalJoint, WorksAtNonzeroAlpha) {
                         "beam.N.end=" + exact(D), "joint.B.alpha=0.8"});
   double worst = 0.0, moved = 0.0;
   run(*b, 0.6, [&](const State& s) {
-    worst = std::max(worst, b->dyn.jointResidual(0, s.q));
+    worst = std::max(worst, b->dyn->jointResidual(0, s.q));
     moved = std::max(moved, std::abs(s.q[b->model.joints[0].xi]));
   });
   EXPECT_LT(worst, 1e-13);
@@ -343,9 +342,9 @@ TEST(TranslationalJoint, InteriorSliderPointHoldsToRoundoff) {
   double worst = 0.0, moved = 0.0, work = 0.0, balance = 0.0;
   run(*b, 0.8, [&](const State& s) {
     if (s.step % 20 != 0) return;
-    worst = std::max(worst, b->dyn.jointResidual(0, s.q));
+    worst = std::max(worst, b->dyn->jointResidual(0, s.q));
     moved = std::max(moved, std::abs(s.q[j.xi]));
-    const Observables o = observe(b->dyn, s);
+    const Observables o = observe(*b->dyn, s);
     work = std::max(work, std::abs(o.work));
     balance = std::max(balance, std::abs(o.total()));
   });
@@ -365,10 +364,10 @@ TEST(TranslationalJoint, ImpulseStopIntegrationIsStableAtBaseStep) {
     const auto b = build({"solver.end_stop_integration=impulse",
                           "joint.B.end_stop.stiffness=" + std::to_string(k)});
     double worst = 0.0, work = 0.0, residual = 0.0;
-    Simulator* sim = nullptr;
+    std::unique_ptr<Simulator> sim;
     run(*b, 1.6, [&](const State& s) {
       if (s.step % 10 != 0) return;
-      const Observables o = observe(b->dyn, s);
+      const Observables o = observe(*b->dyn, s);
       worst = std::max(worst, std::abs(o.total()));
       work = std::max(work, std::abs(o.work));
       residual = std::max(residual, o.joints[0].residual);

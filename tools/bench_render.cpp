@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
   const int W = 1280, H = 720;
   const Scene scene = loadScene(std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml");
   const Model model = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(model);
-  Simulator sim(dyn, model.solver);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  const Dynamics& dyn = *dynamics;
+  Simulator sim(dynamics, model.solver);
   State s = dyn.initialState();
   std::vector<Snapshot> snaps;
   std::vector<render::OverlayData> data;

@@ -24,14 +24,15 @@ void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double
               bool stableDt, const char* sceneName = "flying_spaghetti.toml", long batch = 1000) {
   Scene scene = loadScene(scenePath(sceneName), sets);
   Model model = buildModel(scene);
-  const Dynamics dyn = Dynamics::build(model);
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  const Dynamics& dyn = *dynamics;
   SolverSpec spec = model.solver;
   if (stableDt) {
-    Simulator probe(dyn, spec);
+    Simulator probe(dynamics, spec);
     spec.dt = 0.5 * probe.stableStep(dyn.initialState());
   }
   spec.tEnd = 1e9;
-  Simulator sim(dyn, spec);
+  Simulator sim(dynamics, spec);
   State s = dyn.initialState();
   while (s.t < t0)
     if (!sim.advance(s)) bs.SkipWithError("the warm-up run failed");

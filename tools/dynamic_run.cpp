@@ -72,9 +72,9 @@ void noteOutputBelowStep(const Scene& scene, const SolverSpec& spec) {
 
 int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out,
                std::vector<double> shapeTimes) {
-  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const Dynamics& dyn = *dynamics;
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
   Simulator& sim = *simulator;
   const SolverSpec& spec = sim.solver();  // the step in use (solver.dt = "auto" resolved)
   State s = dyn.initialState();

@@ -167,11 +167,11 @@ int main(int argc, char** argv) {
     if (*check) {
       // A dynamic scene builds its dynamics too (the mass matrix, the step): check then
       // finds what run would refuse, and reports the step against its stability limit.
-      std::unique_ptr<Dynamics> dyn;
+      std::shared_ptr<const Dynamics> dyn;
       std::unique_ptr<Simulator> sim;
       if (model.solver.kind == SolverKind::Dynamic) {
         dyn = buildDynamics(scene, model);
-        sim = buildSimulator(scene, *dyn);
+        sim = buildSimulator(scene, dyn);
       }
       fmt::print("{}ok\n", modelReport(scene, model, dyn.get(), sim.get()));
       return 0;

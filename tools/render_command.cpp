@@ -76,9 +76,9 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   } else {
     prepareOutputDir(o.out);
   }
-  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const Dynamics& dyn = *dynamics;
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
   Simulator& sim = *simulator;
   reportStep(sim, model.solver);
   State s = dyn.initialState();

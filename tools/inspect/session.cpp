@@ -49,34 +49,28 @@ InspectSession::InspectSession(const std::string& sceneFile, std::vector<std::st
   track_.sample(*dyn_, s_, true);
 }
 
-InspectSession::~InspectSession() {
-  sim_.reset();  // before the dynamics it refers to, and that before its model
-  dyn_.reset();
-}
+InspectSession::~InspectSession() = default;
 
 InspectSession::Built InspectSession::build(const std::vector<std::string>& sets,
                                             const std::string& text, const std::string& file) const {
   Built b;
   b.scene = std::make_unique<Scene>(parseScene(text, file, sets));
-  b.model = std::make_unique<Model>(buildModel(*b.scene));
-  if (b.model->solver.kind != SolverKind::Dynamic)
+  Model model = buildModel(*b.scene);
+  if (model.solver.kind != SolverKind::Dynamic)
     throw SceneError(b.scene->ctx.locate("solver.kind", nullptr), "solver.kind",
                      "inspect needs a dynamic scene (solver.kind = \"dynamic\")");
-  b.dyn = buildDynamics(*b.scene, *b.model);
-  b.sim = buildSimulator(*b.scene, *b.dyn);
+  b.dyn = buildDynamics(*b.scene, std::move(model));
+  b.sim = buildSimulator(*b.scene, b.dyn);
   return b;
 }
 
 void InspectSession::adopt(Built b) {
-  sim_.reset();
-  dyn_.reset();
-  model_ = std::move(b.model);
   dyn_ = std::move(b.dyn);
   sim_ = std::move(b.sim);
   scene_ = std::move(b.scene);
   // The ring keeps at most 10000 recent states and at most about 256 MiB of them (a state is
   // q and qdot, 16 bytes per coordinate), but always a few.
-  const double bytes = 16.0 * static_cast<double>(dyn_->size()) + 64.0 * static_cast<double>(model_->joints.size()) + 256.0;
+  const double bytes = 16.0 * static_cast<double>(dyn_->size()) + 64.0 * static_cast<double>(model().joints.size()) + 256.0;
   const auto capacity = static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 4.0, 10000.0));
   if (ring_.size() != capacity || (!ring_.empty() && ring_[0].s.q.size() != dyn_->size())) {
     ring_.assign(capacity, Entry{});
@@ -92,7 +86,7 @@ void InspectSession::push() {
   sim_->save(e.memo);
   e.scale = track_.scale();
   e.dt = sim_->dt();
-  e.integrator = model_->solver.integrator;
+  e.integrator = model().solver.integrator;
   e.generation = generation_;
   head_ = (head_ + 1) % static_cast<long>(ring_.size());
   count_ = std::min(count_ + 1, static_cast<long>(ring_.size()));
@@ -143,14 +137,14 @@ RunResult InspectSession::until(double target) {
 
 RunResult InspectSession::untilContact() {
   bool stops = false;
-  for (const Joint& j : model_->joints) stops = stops || j.stop;
+  for (const Joint& j : model().joints) stops = stops || j.stop;
   if (!stops) throw CommandError("until contact: no joint of this scene has an end stop");
   const std::size_t before = sim_->contacts().size();
   return run(LONG_MAX, [&](RunResult& r) {
     if (sim_->contacts().size() <= before) return false;
     const Contact& c = sim_->contacts()[before];
     r.message = fmt::format("contact {}: joint '{}' engaged at the rail's {} at t = {:.6f}",
-                            before + 1, model_->joints[static_cast<std::size_t>(c.joint)].name,
+                            before + 1, model().joints[static_cast<std::size_t>(c.joint)].name,
                             c.side > 0 ? "end" : "start", c.tStart);
     return true;
   });
@@ -183,7 +177,7 @@ long InspectSession::back(long n) {
 // of the old model is not that of the new one (EI x 200 at t = 3 on the spaghetti was reported
 // as "energy was created"). Counters and contact records are kept.
 void InspectSession::conform(SimulatorMemo& m, double wasDt, SolverSpec::Integrator was) const {
-  const SolverSpec::Integrator now = model_->solver.integrator;
+  const SolverSpec::Integrator now = model().solver.integrator;
   if (now != was) m.h = sim_->dt();
   if (sim_->dt() != wasDt || now != was) {
     m.tBase = s_.t;
@@ -193,7 +187,7 @@ void InspectSession::conform(SimulatorMemo& m, double wasDt, SolverSpec::Integra
 }
 
 void InspectSession::reset() {
-  sim_ = buildSimulator(*scene_, *dyn_);
+  sim_ = buildSimulator(*scene_, dyn_);
   s_ = dyn_->initialState();
   clearHistory();
   track_.clear();
@@ -205,7 +199,7 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
   sets.push_back(path + "=" + value);
   Built b = build(sets, text_, file_);
   const std::string change = layoutChange(scene_->spec, b.scene->spec);
-  const SolverSpec& now = b.model->solver;
+  const SolverSpec& now = b.dyn->model().solver;
   // A state past t_end would be one that no run of the new scene reaches (and that `load`
   // refuses): the end cannot move before the state.
   if (change.empty() && now.tEnd < s_.t)
@@ -217,7 +211,7 @@ std::string InspectSession::set(const std::string& path, const std::string& valu
   sim_->save(memo);
   // The step in use (dt = "auto" resolves it in the simulator).
   const double oldDt = sim_->dt();
-  const SolverSpec::Integrator oldIntegrator = model_->solver.integrator;
+  const SolverSpec::Integrator oldIntegrator = model().solver.integrator;
   sets_ = std::move(sets);
   adopt(std::move(b));
   if (!change.empty()) {

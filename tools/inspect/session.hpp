@@ -57,7 +57,7 @@ public:
   void onStep(std::function<void(const State&)> f) { onStep_ = std::move(f); }
 
   const Scene& scene() const { return *scene_; }
-  const Model& model() const { return *model_; }
+  const Model& model() const { return dyn_->model(); }
   const Dynamics& dynamics() const { return *dyn_; }
   const Simulator& simulator() const { return *sim_; }
   const State& state() const { return s_; }
@@ -71,8 +71,7 @@ private:
   // session's (so that a failed build changes nothing).
   struct Built {
     std::unique_ptr<Scene> scene;
-    std::unique_ptr<Model> model;
-    std::unique_ptr<Dynamics> dyn;
+    std::shared_ptr<const Dynamics> dyn;  // owns its Model
     std::unique_ptr<Simulator> sim;
   };
   struct Entry {
@@ -101,8 +100,7 @@ private:
   const volatile std::sig_atomic_t* interrupt_;
   std::function<void(const State&)> onStep_;
   std::unique_ptr<Scene> scene_;
-  std::unique_ptr<Model> model_;
-  std::unique_ptr<Dynamics> dyn_;
+  std::shared_ptr<const Dynamics> dyn_;  // owns its Model, shared with sim_
   std::unique_ptr<Simulator> sim_;
   State s_;
   OverlayTrack track_{4000};

@@ -2,17 +2,18 @@
 
 namespace efgsim {
 
-std::unique_ptr<Dynamics> buildDynamics(const Scene& scene, const Model& model) {
+std::shared_ptr<const Dynamics> buildDynamics(const Scene& scene, Model model) {
   try {
-    return std::make_unique<Dynamics>(Dynamics::build(model));
+    return std::make_shared<const Dynamics>(Dynamics::build(std::move(model)));
   } catch (const ModelError& e) {
     throw locate(scene, e);
   }
 }
 
-std::unique_ptr<Simulator> buildSimulator(const Scene& scene, const Dynamics& dyn) {
+std::unique_ptr<Simulator> buildSimulator(const Scene& scene, std::shared_ptr<const Dynamics> dyn) {
   try {
-    return std::make_unique<Simulator>(dyn, dyn.model().solver);
+    const SolverSpec& solver = dyn->model().solver;
+    return std::make_unique<Simulator>(std::move(dyn), solver);
   } catch (const ModelError& e) {
     throw locate(scene, e);
   }

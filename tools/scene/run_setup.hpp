@@ -9,8 +9,9 @@
 
 namespace efgsim {
 
-// Throws SceneError.
-std::unique_ptr<Dynamics> buildDynamics(const Scene& scene, const Model& model);
-std::unique_ptr<Simulator> buildSimulator(const Scene& scene, const Dynamics& dyn);
+// Throws SceneError. The Simulator shares the Dynamics, the Dynamics its Model: each lives as
+// long as whatever holds it.
+std::shared_ptr<const Dynamics> buildDynamics(const Scene& scene, Model model);
+std::unique_ptr<Simulator> buildSimulator(const Scene& scene, std::shared_ptr<const Dynamics> dyn);
 
 }  // namespace efgsim

@@ -74,10 +74,10 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
     r.wallBuild = since(tb);
     return runStaticCase(scene, model, metrics, std::move(r));
   }
-  const std::unique_ptr<Dynamics> dynamics = buildDynamics(scene, model);
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const Dynamics& dyn = *dynamics;
   // The simulator (with dt = "auto" its stability estimate) is part of the build cost.
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dyn);
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
   Simulator& sim = *simulator;
   r.wallBuild = since(tb);
   r.unknowns = dyn.size();
