@@ -35,7 +35,7 @@ add_executable(efgsim_tests
   test_support.cpp
   translational_joint_test.cpp
 )
-target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study GTest::gtest_main efgsim_warnings)
+target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")

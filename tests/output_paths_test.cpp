@@ -14,7 +14,7 @@
 #include "io/output_path.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 
 namespace fs = std::filesystem;
 using efgsim::OutputError;

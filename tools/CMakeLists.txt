@@ -1,33 +1,50 @@
+# tools/: the efgsim command and what it is built from, by kind.
+#   common/   exit statuses, the input-error type, interrupts, outputs, the overlay's data,
+#             history.csv, the progress bar: shared by every command (efgsim_tool_common)
+#   scene/    the scene loader (efgsim_scene, its own CMakeLists; linked by tests and fuzz)
+#   inspect/  the inspect session (efgsim_inspect)   study/  a study's cases and plan (efgsim_study)
+#   efgsim/   the command: main.cpp parses the command line and dispatches to one file per command
+#   bench/    benchmarks   paper/  the paper's tables (cantilever_study, history_compare)
+#   scripts/  install-deps.sh, sanitize-and-fuzz.sh, fuzz.sh   sanitizers/  ASan/LSan settings
+
+# What every command shares (no GL context, no terminal): also linked by the tests.
+add_library(efgsim_tool_common STATIC common/interrupt.cpp common/output_files.cpp
+                                      common/overlay_data.cpp common/history_writer.cpp
+                                      common/progress_bar.cpp)
+target_link_libraries(efgsim_tool_common PUBLIC efgsim_scene efgsim_render efgsim_io fmt::fmt
+                                         nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
+
 # The inspect session (no GL, no terminal): also linked by the tests.
-add_library(efgsim_inspect STATIC interrupt.cpp output_files.cpp overlay_data.cpp inspect/checkpoint.cpp
-                                  inspect/session.cpp inspect/state_report.cpp)
-target_link_libraries(efgsim_inspect PUBLIC efgsim_scene efgsim_render efgsim_io fmt::fmt
-                                     nlohmann_json::nlohmann_json PRIVATE efgsim_warnings)
+add_library(efgsim_inspect STATIC inspect/checkpoint.cpp inspect/session.cpp inspect/state_report.cpp)
+target_link_libraries(efgsim_inspect PUBLIC efgsim_tool_common PRIVATE efgsim_warnings)
 
 # A study's cases and plan (no processes, no charts): also linked by the tests.
-add_library(efgsim_study STATIC history_writer.cpp study/case_run.cpp study/chart_names.cpp study/closed_form.cpp
+add_library(efgsim_study STATIC study/case_run.cpp study/chart_names.cpp study/closed_form.cpp
             study/metric.cpp study/study_plan.cpp)
-target_link_libraries(efgsim_study PUBLIC efgsim_inspect PRIVATE efgsim_warnings)
+target_link_libraries(efgsim_study PUBLIC efgsim_tool_common PRIVATE efgsim_warnings)
 
-add_executable(efgsim efgsim.cpp dynamic_run.cpp
-                      progress_bar.cpp render_command.cpp compare_command.cpp
-                      static_report.cpp step_report.cpp model_report.cpp inspect/inspect_command.cpp inspect/snap.cpp
+# The command: main.cpp dispatches; one file per command.
+add_executable(efgsim efgsim/main.cpp
+                      efgsim/dynamic_run.cpp efgsim/static_report.cpp efgsim/step_report.cpp
+                      efgsim/model_report.cpp efgsim/render_command.cpp efgsim/compare_command.cpp
+                      inspect/inspect_command.cpp inspect/snap.cpp
                       study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp)
-target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_scene efgsim_render CLI11::CLI11 fmt::fmt
+target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_tool_common efgsim_scene
+                                     efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
-add_executable(cantilever_study cantilever_study.cpp)
+# The paper's tables (tools/paper/README.md says how each overlaps efgsim study / compare).
+add_executable(cantilever_study paper/cantilever_study.cpp)
 target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)
-
-# Benchmarks (Google Benchmark, installed by tools/install-deps.sh; not part of the tests).
-find_package(benchmark REQUIRED)
-add_executable(efgsim_bench bench_step.cpp)
-target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
-target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-add_executable(history_compare history_compare.cpp)
+add_executable(history_compare paper/history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
 
-add_executable(efgsim_bench_render bench_render.cpp)
-target_link_libraries(efgsim_bench_render PRIVATE efgsim_inspect efgsim_scene efgsim_render fmt::fmt efgsim_warnings)
+# Benchmarks (Google Benchmark, installed by tools/scripts/install-deps.sh; not part of the tests).
+find_package(benchmark REQUIRED)
+add_executable(efgsim_bench bench/bench_step.cpp)
+target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
+target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(efgsim_bench_render bench/bench_render.cpp)
+target_link_libraries(efgsim_bench_render PRIVATE efgsim_tool_common efgsim_scene efgsim_render
+                                                  fmt::fmt efgsim_warnings)
 target_compile_definitions(efgsim_bench_render PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

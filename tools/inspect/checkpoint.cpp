@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 
 namespace efgsim {
 namespace {

@@ -30,7 +30,7 @@ struct Checkpoint {
   std::vector<long> energySteps;
 };
 
-// Throws OutputError (tools/output_files.hpp) if the file cannot be written; never leaves a
+// Throws OutputError (tools/common/output_files.hpp) if the file cannot be written; never leaves a
 // partial file under `path`.
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c);
 // Throws CheckpointError naming the file and what is wrong.

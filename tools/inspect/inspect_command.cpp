@@ -17,8 +17,8 @@
 #include "tools/inspect/session.hpp"
 #include "tools/inspect/snap.hpp"
 #include "tools/inspect/state_report.hpp"
-#include "tools/output_files.hpp"
-#include "tools/progress_bar.hpp"
+#include "tools/common/output_files.hpp"
+#include "tools/common/progress_bar.hpp"
 
 namespace efgsim {
 namespace {

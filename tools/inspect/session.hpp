@@ -11,7 +11,7 @@
 #include "engine/dynamics.hpp"
 #include "engine/simulator.hpp"
 #include "tools/inspect/checkpoint.hpp"
-#include "tools/overlay_data.hpp"
+#include "tools/common/overlay_data.hpp"
 #include "tools/scene/scene_loader.hpp"
 
 namespace efgsim {

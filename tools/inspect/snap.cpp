@@ -7,7 +7,7 @@
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
 #include "render/view.hpp"
-#include "tools/overlay_data.hpp"
+#include "tools/common/overlay_data.hpp"
 
 namespace efgsim {
 

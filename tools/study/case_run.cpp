@@ -10,7 +10,7 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "engine/static_solver.hpp"
-#include "tools/history_writer.hpp"
+#include "tools/common/history_writer.hpp"
 #include "tools/scene/run_setup.hpp"
 
 namespace efgsim {

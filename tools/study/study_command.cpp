@@ -13,7 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/scene/set_override.hpp"
 #include "tools/study/case_run.hpp"

@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "render/image_output.hpp"
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
 #include "tools/study/chart_names.hpp"

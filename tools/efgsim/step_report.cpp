@@ -1,4 +1,4 @@
-#include "tools/step_report.hpp"
+#include "tools/efgsim/step_report.hpp"
 
 #include <cmath>
 #include <fmt/format.h>

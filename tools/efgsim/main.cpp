@@ -10,17 +10,17 @@
 #include <memory>
 
 #include "render/offscreen_gl.hpp"
-#include "tools/compare_command.hpp"
-#include "tools/dynamic_run.hpp"
+#include "tools/efgsim/compare_command.hpp"
+#include "tools/efgsim/dynamic_run.hpp"
 #include "tools/inspect/inspect_command.hpp"
 #include "tools/study/study_command.hpp"
-#include "tools/interrupt.hpp"
-#include "tools/model_report.hpp"
-#include "tools/render_command.hpp"
-#include "tools/output_files.hpp"
+#include "tools/common/interrupt.hpp"
+#include "tools/efgsim/model_report.hpp"
+#include "tools/efgsim/render_command.hpp"
+#include "tools/common/output_files.hpp"
 #include "tools/scene/run_setup.hpp"
 #include "tools/scene/scene_loader.hpp"
-#include "tools/static_report.hpp"
+#include "tools/efgsim/static_report.hpp"
 
 namespace {
 

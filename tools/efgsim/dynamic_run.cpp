@@ -1,4 +1,4 @@
-#include "tools/dynamic_run.hpp"
+#include "tools/efgsim/dynamic_run.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "tools/scene/run_setup.hpp"
-#include "tools/history_writer.hpp"
-#include "tools/interrupt.hpp"
-#include "tools/output_files.hpp"
-#include "tools/progress_bar.hpp"
-#include "tools/static_report.hpp"
-#include "tools/step_report.hpp"
+#include "tools/common/history_writer.hpp"
+#include "tools/common/interrupt.hpp"
+#include "tools/common/output_files.hpp"
+#include "tools/common/progress_bar.hpp"
+#include "tools/efgsim/static_report.hpp"
+#include "tools/efgsim/step_report.hpp"
 
 #include <algorithm>
 #include <memory>
@@ -86,7 +86,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
 
   prepareOutputDir(out);
   // From here on a Ctrl-C stops the run at the next step and the outputs are finished with
-  // what is complete (tools/interrupt.hpp).
+  // what is complete (tools/common/interrupt.hpp).
   DeferInterrupts defer;
   HistoryWriter history(out, model);
   OutputSchedule schedule = OutputSchedule::make(spec);

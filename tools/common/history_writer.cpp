@@ -1,4 +1,4 @@
-#include "tools/history_writer.hpp"
+#include "tools/common/history_writer.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <iterator>
 #include <unistd.h>
 
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 
 namespace efgsim {
 namespace {

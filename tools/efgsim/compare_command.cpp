@@ -1,4 +1,4 @@
-#include "tools/compare_command.hpp"
+#include "tools/efgsim/compare_command.hpp"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -18,8 +18,8 @@
 #include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
-#include "tools/interrupt.hpp"
-#include "tools/output_files.hpp"
+#include "tools/common/interrupt.hpp"
+#include "tools/common/output_files.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;

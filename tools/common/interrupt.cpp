@@ -1,4 +1,4 @@
-#include "tools/interrupt.hpp"
+#include "tools/common/interrupt.hpp"
 
 #include <atomic>
 #include <csignal>

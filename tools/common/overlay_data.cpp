@@ -1,4 +1,4 @@
-#include "tools/overlay_data.hpp"
+#include "tools/common/overlay_data.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "tools/progress_bar.hpp"
+#include "tools/common/progress_bar.hpp"
 
 #include <cstdio>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "tools/model_report.hpp"
+#include "tools/efgsim/model_report.hpp"
 
 #include <cmath>
 #include <fmt/format.h>

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
-#include "tools/overlay_data.hpp"
+#include "tools/common/overlay_data.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"

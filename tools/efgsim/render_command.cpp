@@ -1,4 +1,4 @@
-#include "tools/render_command.hpp"
+#include "tools/efgsim/render_command.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -15,11 +15,11 @@
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
-#include "tools/interrupt.hpp"
-#include "tools/output_files.hpp"
-#include "tools/overlay_data.hpp"
-#include "tools/progress_bar.hpp"
-#include "tools/step_report.hpp"
+#include "tools/common/interrupt.hpp"
+#include "tools/common/output_files.hpp"
+#include "tools/common/overlay_data.hpp"
+#include "tools/common/progress_bar.hpp"
+#include "tools/efgsim/step_report.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;

@@ -1,10 +1,10 @@
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 
 #include <cerrno>
 #include <cstring>
 #include <unistd.h>
 
-#include "tools/interrupt.hpp"
+#include "tools/common/interrupt.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;

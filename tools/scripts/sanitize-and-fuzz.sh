@@ -4,7 +4,7 @@
 # index checks), then about a minute of libFuzzer on the scene loader from the committed seed
 # corpus. Any sanitizer report, assert or fuzzer finding fails it. docs/reliability.md.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 # Debug for the asserts, at -O2: at -O1 (and with the engine instrumented for the fuzzer) a
 # physics test took 176 s against 49 s at -O2 (9 s in Release), and the suite 8 min 48 s.
 cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
@@ -13,4 +13,4 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debu
 cmake --build build-asan -j2 --target efgsim efgsim_tests efgsim_bad_scenes_test \
   efgsim_fuzz_replay efgsim_scene_fuzzer
 ctest --test-dir build-asan --output-on-failure -j2
-bash tools/fuzz.sh "${EFGSIM_FUZZ_SECONDS:-60}"
+bash tools/scripts/fuzz.sh "${EFGSIM_FUZZ_SECONDS:-60}"

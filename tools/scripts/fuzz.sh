@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # libFuzzer on the scene loader and the --set parser (fuzz/, docs/reliability.md).
-#   bash tools/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s; e.g. 3600 for an hour
-# Needs build-asan (tools/sanitize-and-fuzz.sh builds it). The corpus it grows is kept in
+#   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s; e.g. 3600 for an hour
+# Needs build-asan (tools/scripts/sanitize-and-fuzz.sh builds it). The corpus it grows is kept in
 # build-asan/fuzz-corpus between runs; a crash, hang or oversized allocation is written to
 # build-asan/fuzz-artifacts/ and the script fails: add the file to fuzz/regressions/.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 seconds=${1:-60}
 shift $(( $# > 0 ? 1 : 0 ))
 fuzzer=build-asan/fuzz/efgsim_scene_fuzzer
-[[ -x $fuzzer ]] || { echo "fuzz: $fuzzer not built (bash tools/sanitize-and-fuzz.sh)" >&2; exit 2; }
+[[ -x $fuzzer ]] || { echo "fuzz: $fuzzer not built (bash tools/scripts/sanitize-and-fuzz.sh)" >&2; exit 2; }
 mkdir -p build-asan/fuzz-corpus build-asan/fuzz-artifacts
 # -malloc_limit_mb: one allocation over 256 MiB is a finding (absurd sizes must be refused
 # before they are allocated). -timeout: an input taking over 10 s is a hang.

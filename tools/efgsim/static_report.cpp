@@ -1,4 +1,4 @@
-#include "tools/static_report.hpp"
+#include "tools/efgsim/static_report.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
