@@ -24,7 +24,7 @@ add_library(efgsim_study STATIC study/case_run.cpp study/chart_names.cpp study/c
 target_link_libraries(efgsim_study PUBLIC efgsim_tool_common PRIVATE efgsim_warnings)
 
 # The command: main.cpp dispatches; one file per command.
-add_executable(efgsim efgsim/main.cpp
+add_executable(efgsim efgsim/main.cpp efgsim/run_command.cpp efgsim/check_command.cpp
                       efgsim/dynamic_run.cpp efgsim/static_report.cpp efgsim/step_report.cpp
                       efgsim/model_report.cpp efgsim/render_command.cpp efgsim/compare_command.cpp
                       inspect/inspect_command.cpp inspect/snap.cpp
@@ -38,6 +38,7 @@ add_executable(cantilever_study paper/cantilever_study.cpp)
 target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)
 add_executable(history_compare paper/history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
+target_include_directories(history_compare PRIVATE ${PROJECT_SOURCE_DIR})  # tools/common/exit_status.hpp
 
 # Benchmarks (Google Benchmark, installed by tools/scripts/install-deps.sh; not part of the tests).
 find_package(benchmark REQUIRED)

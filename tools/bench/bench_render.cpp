@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "tools/common/exit_status.hpp"
 #include "tools/common/overlay_data.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
       track.sample(dyn, s, true);
       data.push_back(overlayData(dyn, s, track));
     }
-    if (!sim.finished(s) && !sim.advance(s)) return 3;
+    if (!sim.finished(s) && !sim.advance(s)) return efgsim::kExitSolver;
     if (sim.finished(s) && static_cast<int>(snaps.size()) < count) {
       snaps.push_back(snaps.back());
       data.push_back(data.back());
@@ -149,5 +150,5 @@ int main(int argc, char** argv) {
   fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n", mp4Rate,
              100.0 * mp4Rate / ffmpegRate);
   fmt::print("PNG pipeline        {:7.1f} frames/s (target 60)\n", pngRate);
-  return 0;
+  return efgsim::kExitDone;
 }

@@ -10,9 +10,9 @@
 // SIGXFSZ is ignored: past a file-size limit (ulimit -f) write() then fails with EFBIG and the
 // writers report it, instead of the process being killed with a half-written file.
 
-namespace efgsim {
+#include "tools/common/exit_status.hpp"
 
-inline constexpr int kExitInterrupted = 130;
+namespace efgsim {
 
 void installInterruptHandlers();
 bool interrupted();    // a signal arrived inside a DeferInterrupts scope (and was not cleared)

@@ -18,6 +18,7 @@
 #include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/png_read.hpp"
+#include "tools/common/exit_status.hpp"
 #include "tools/common/interrupt.hpp"
 #include "tools/common/output_files.hpp"
 
@@ -26,10 +27,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kExitDiffer = 1, kExitOutput = 1, kExitInput = 2;
+constexpr int kExitDiffer = kExitOutput;  // the images differ (or a diff was not written)
 
-// A missing, unreadable or mismatched input (exit 2); output problems are OutputError (exit 1).
-struct InputError : std::runtime_error {
+// A missing, unreadable or mismatched image (exit 2); output problems are OutputError (exit 1).
+// Its message is "PATH: what", as that of InputError (tools/common/input_error.hpp), but not escaped (as before).
+struct ImageInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
@@ -55,7 +57,7 @@ fs::file_type typeOf(const fs::path& p) {
   std::error_code ec;
   const fs::file_status s = fs::status(p, ec);
   if (s.type() == fs::file_type::not_found) return s.type();
-  if (ec) throw InputError(p.string() + ": " + ec.message());
+  if (ec) throw ImageInputError(p.string() + ": " + ec.message());
   return s.type();
 }
 
@@ -65,26 +67,26 @@ std::vector<Pair> directoryPairs(const CompareOptions& o) {
   for (fs::directory_iterator it(o.ref, ec), end; !ec && it != end; it.increment(ec))
     if (it->path().extension() == ".png")
       pairs.push_back({it->path(), fs::path(o.test) / it->path().filename()});
-  if (ec) throw InputError(o.ref + ": cannot list the directory: " + ec.message());
-  if (pairs.empty()) throw InputError(o.ref + ": no PNG files");
+  if (ec) throw ImageInputError(o.ref + ": cannot list the directory: " + ec.message());
+  if (pairs.empty()) throw ImageInputError(o.ref + ": no PNG files");
   std::sort(pairs.begin(), pairs.end());
   for (const Pair& p : pairs)
     if (typeOf(p.test) == fs::file_type::not_found)
-      throw InputError(p.test.string() + ": missing (it is in " + o.ref + ")");
+      throw ImageInputError(p.test.string() + ": missing (it is in " + o.ref + ")");
   return pairs;
 }
 
 std::vector<Pair> inputPairs(const CompareOptions& o) {
   const fs::file_type ref = typeOf(o.ref), test = typeOf(o.test);
   for (const auto& [path, type] : {std::pair{o.ref, ref}, std::pair{o.test, test}})
-    if (type == fs::file_type::not_found) throw InputError(path + ": no such file or directory");
+    if (type == fs::file_type::not_found) throw ImageInputError(path + ": no such file or directory");
   if (ref == fs::file_type::directory) {
     if (test != fs::file_type::directory)
-      throw InputError(o.test + ": expected a directory like " + o.ref);
+      throw ImageInputError(o.test + ": expected a directory like " + o.ref);
     return directoryPairs(o);
   }
   if (test == fs::file_type::directory)
-    throw InputError(o.test + ": a directory, but " + o.ref + " is a file");
+    throw ImageInputError(o.test + ": a directory, but " + o.ref + " is a file");
   return {{o.ref, o.test}};
 }
 
@@ -218,7 +220,7 @@ void DiffOutput::commit() {
 Result compareOne(const Pair& pair, const CompareOptions& o, DiffOutput* diffs) {
   const render::Image ra = render::readPng(pair.ref), rb = render::readPng(pair.test);
   if (ra.width != rb.width || ra.height != rb.height)
-    throw InputError(fmt::format("{}: size {}x{} differs from {}: {}x{}", pair.test.string(),
+    throw ImageInputError(fmt::format("{}: size {}x{} differs from {}: {}x{}", pair.test.string(),
                                  rb.width, rb.height, pair.ref.string(), ra.width, ra.height));
   Result r;
   r.name = pair.test.filename().string();
@@ -290,7 +292,7 @@ int compareAll(const CompareOptions& o) {
   }
   const bool all =
       std::all_of(results.begin(), results.end(), [](const Result& r) { return r.match; });
-  return all ? 0 : kExitDiffer;
+  return all ? kExitDone : kExitDiffer;
 }
 
 }  // namespace
@@ -298,7 +300,7 @@ int compareAll(const CompareOptions& o) {
 int runCompare(const CompareOptions& o) {
   try {
     return compareAll(o);
-  } catch (const InputError& e) {
+  } catch (const ImageInputError& e) {
     complain(e.what());
   } catch (const render::RenderError& e) {  // readPng: an unreadable input
     complain(e.what());

@@ -212,11 +212,11 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     files.commit();
   } catch (const OutputError& e) {
     fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
-    return 1;
+    return kExitOutput;
   }
   if (!history.ok()) {
     fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
-    return 1;
+    return kExitOutput;
   }
   if (stopped) {
     fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
@@ -226,7 +226,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
     fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
                (out / "history.csv").string());
-    return 3;
+    return kExitSolver;
   }
   fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
              scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
@@ -237,7 +237,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
                c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
                c.peakForce);
   fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
-  return 0;
+  return kExitDone;
 }
 
 }  // namespace efgsim

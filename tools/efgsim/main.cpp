@@ -1,112 +1,79 @@
 // efgsim: simulate planar flexible beams with the element free Galerkin method.
-// Exit status: 0 done, 1 an output could not be written, 2 bad input (scene, --set, command
-// line), 3 the solver failed (no output is written).
+// Exit status (tools/common/exit_status.hpp): 0 done, 1 an output could not be written, 2 bad
+// input (scene, --set, command line), 3 the solver failed (no output is written), 130
+// interrupted. This file parses the command line and dispatches; each command has its file.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <fmt/format.h>
-#include <iostream>
-#include <memory>
+#include <new>
+#include <string>
+#include <vector>
 
 #include "render/offscreen_gl.hpp"
-#include "tools/efgsim/compare_command.hpp"
-#include "tools/efgsim/dynamic_run.hpp"
-#include "tools/inspect/inspect_command.hpp"
-#include "tools/study/study_command.hpp"
+#include "tools/common/exit_status.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/common/interrupt.hpp"
-#include "tools/efgsim/model_report.hpp"
-#include "tools/efgsim/render_command.hpp"
 #include "tools/common/output_files.hpp"
-#include "tools/scene/run_setup.hpp"
+#include "tools/efgsim/check_command.hpp"
+#include "tools/efgsim/compare_command.hpp"
+#include "tools/efgsim/render_command.hpp"
+#include "tools/efgsim/run_command.hpp"
+#include "tools/inspect/inspect_command.hpp"
 #include "tools/scene/scene_loader.hpp"
-#include "tools/efgsim/static_report.hpp"
+#include "tools/study/study_command.hpp"
 
 namespace {
 
 using namespace efgsim;
-namespace fs = std::filesystem;
 
-constexpr int kExitOutput = 1, kExitInput = 2, kExitSolver = 3;
-
-int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool createdOut) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const StaticResult r = solveStatic(model);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!r.converged) {
-    fmt::print(stderr, "efgsim: {}: static solve failed: {}\n", scene.file, r.message);
-    if (createdOut) removeIfEmpty(out);
-    return kExitSolver;
-  }
-  {
-    DeferInterrupts defer;  // a Ctrl-C now waits until both files are in place
-    StagedOutput files(out);
-    files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    files.add("deformed.csv", deformedCsv(model, r.d));
-    files.commit();
-  }
-  if (interrupted()) {
-    fmt::print(stderr, "efgsim: interrupted after the results were written\n");
-    return kExitInterrupted;
-  }
-  if (const std::string w = stabilityWarning(model, r); !w.empty())
-    fmt::print(stderr, "efgsim: {}: warning: {}\n", scene.file, w);
-  for (const Beam& b : model.beams) {
-    const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
-    fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1],
-               tip[2]);
-  }
-  fmt::print("wrote {} and {} ({:.3f} s)\n", (out / "summary.json").string(),
-             (out / "deformed.csv").string(), wall);
-  return 0;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  installInterruptHandlers();
-  CLI::App app{
-      "efgsim: planar flexible beams by the element free Galerkin method (EFG) with the modified "
-      "shape function, FEM for comparison.\nExit status: 0 done, 1 output not written, 2 bad "
-      "input, 3 solver failure."};
-  app.require_subcommand(1);
-  std::string scenePath;
+// Every command's options; run, render and check share the scene and its --set overrides.
+struct CommandLine {
+  RunOptions run;
   std::vector<std::string> sets;
-  std::string outDir;
+  RenderOptions render;
+  std::string sizeText = "1280x720";
+  bool noOverlay = false, noNodes = false;
+  CompareOptions compare;
+  InspectOptions inspect;
+  StudyOptions study;
+  bool noPlots = false;
+};
 
+CLI::App* addRun(CLI::App& app, CommandLine& c) {
   auto* run = app.add_subcommand("run", "Run a scene: static (summary.json, deformed.csv) or dynamic (history.csv, summary.json)");
-  run->add_option("scene", scenePath, "Scene file (TOML, see docs/scene-format.md)")->required();
-  run->add_option("--set", sets,
+  run->add_option("scene", c.run.scene, "Scene file (TOML, see docs/scene-format.md)")->required();
+  run->add_option("--set", c.sets,
                   "Override a scene value, PATH=VALUE; entries of [[beam]], [[support]], [[load]] "
                   "by name or index, e.g. beam.cantilever.discretization.support=500")
       ->take_all();
-  run->add_option("--out", outDir, "Output directory (default: out/<scene name>)");
-  std::vector<double> shapeTimes;
-  run->add_option("--shapes", shapeTimes,
+  run->add_option("--out", c.run.out, "Output directory (default: out/<scene name>)");
+  run->add_option("--shapes", c.run.shapeTimes,
                   "Dynamic scenes: times T1,T2,... at which the deformed centerlines are written "
                   "to shapes.csv")
       ->delimiter(',');
+  return run;
+}
 
-  RenderOptions ro;
-  std::string sizeText = "1280x720";
-  bool noOverlay = false;
+CLI::App* addRender(CLI::App& app, CommandLine& c) {
+  RenderOptions& ro = c.render;
   auto* render = app.add_subcommand(
       "render", "Simulate a dynamic scene and render it headlessly to an MP4 movie (ffmpeg) or PNG frames");
-  render->add_option("scene", scenePath, "Scene file (TOML)")->required();
+  render->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
   render->add_option("-o,--output", ro.out, "OUT.mp4, or a directory for frame_000000.png ...")->required();
   render->add_flag("--png", ro.png, "Write a PNG sequence into OUT even if it ends in .mp4");
   render->add_option("--fps", ro.fps, "Frames per second of the movie")->capture_default_str();
   render->add_option("--speed", ro.speed, "Frames every 1/(fps*speed) of simulated time: one second of movie shows 1/speed seconds of motion")->capture_default_str();
-  render->add_option("--size", sizeText, "Image size WxH")->capture_default_str();
-  render->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
-  render->add_flag("--no-overlay", noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
+  render->add_option("--size", c.sizeText, "Image size WxH")->capture_default_str();
+  render->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
+  render->add_flag("--no-overlay", c.noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
   render->add_option("--at", ro.at,
                      "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the first step at or after T)")
       ->delimiter(',');
-  bool noNodes = false;
-  render->add_flag("--no-nodes", noNodes, "No node markers on the beams");
+  render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
+  return render;
+}
 
-  CompareOptions co;
+CLI::App* addCompare(CLI::App& app, CompareOptions& co) {
   auto* compare = app.add_subcommand(
       "compare", "Compare PNG images (or directories of them, matched by name): exit 0 match, 1 differ, 2 error");
   compare->add_option("ref", co.ref, "Reference PNG or directory")->required();
@@ -117,17 +84,21 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   compare->add_option("--diff", co.diffDir, "Write diff images (differing pixels in red) here");
   compare->add_flag("--json", co.json, "One line of JSON instead of the summary lines");
+  return compare;
+}
 
-  InspectOptions io;
+CLI::App* addInspect(CLI::App& app, InspectOptions& io) {
   auto* inspect = app.add_subcommand(
       "inspect", "Step a dynamic scene interactively (or by a script), inspect its state, take snapshots, checkpoints");
   inspect->add_option("scene", io.scene, "Scene file (TOML)")->required();
   inspect->add_option("--set", io.sets, "Override a scene value, PATH=VALUE")->take_all();
   inspect->add_option("--script", io.script, "Run the commands of this file and exit (also: commands piped on standard input)");
   inspect->add_flag("--echo", io.echo, "Print each command before its output");
+  return inspect;
+}
 
-  StudyOptions so;
-  bool noPlots = false;
+CLI::App* addStudy(CLI::App& app, CommandLine& c) {
+  StudyOptions& so = c.study;
   auto* study = app.add_subcommand(
       "study", "Accuracy against cost: the cross product of --vary settings, each case's metrics, error and cost");
   study->add_option("scene", so.scene, "Scene file (TOML)");
@@ -143,51 +114,69 @@ int main(int argc, char** argv) {
   study->add_flag("--plan", so.plan, "Print one self-contained command per case (for GNU Parallel or a Slurm array) instead of running");
   study->add_option("--only", so.only, "Run only case K (what the --plan commands do)");
   study->add_option("--collect", so.collect, "Merge the case results in DIR into the tables and charts");
-  study->add_flag("--no-plots", noPlots, "No gnuplot charts");
+  study->add_flag("--no-plots", c.noPlots, "No gnuplot charts");
+  return study;
+}
 
+CLI::App* addCheck(CLI::App& app, CommandLine& c) {
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
-  check->add_option("scene", scenePath, "Scene file (TOML)")->required();
-  check->add_option("--set", sets, "Override a scene value, PATH=VALUE")->take_all();
+  check->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
+  check->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
+  return check;
+}
 
+struct Commands {
+  CLI::App *run, *render, *compare, *inspect, *study, *check;
+};
+
+int dispatch(const Commands& cmd, CommandLine& c) {
+  if (*cmd.inspect) return runInspect(c.inspect);
+  if (*cmd.study) {
+    c.study.plots = !c.noPlots;
+    return runStudy(c.study);
+  }
+  const Scene scene = loadScene(c.run.scene, c.sets);
+  const Model model = buildModel(scene);
+  if (*cmd.check) return runCheck(scene, model);
+  if (*cmd.render) {
+    RenderOptions& ro = c.render;
+    ro.overlay = !c.noOverlay;
+    ro.nodes = !c.noNodes;
+    if (std::sscanf(c.sizeText.c_str(), "%dx%d", &ro.width, &ro.height) != 2)
+      throw InputError("--size " + c.sizeText, "", "expected WxH, e.g. 1280x720");
+    return runRender(scene, model, ro);
+  }
+  return runScene(scene, model, c.run);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  installInterruptHandlers();
+  CLI::App app{
+      "efgsim: planar flexible beams by the element free Galerkin method (EFG) with the modified "
+      "shape function, FEM for comparison.\nExit status: 0 done, 1 output not written, 2 bad "
+      "input, 3 solver failure."};
+  app.require_subcommand(1);
+  CommandLine c;
+  Commands cmd{};
+  cmd.run = addRun(app, c);
+  cmd.render = addRender(app, c);
+  cmd.compare = addCompare(app, c.compare);
+  cmd.inspect = addInspect(app, c.inspect);
+  cmd.study = addStudy(app, c);
+  cmd.check = addCheck(app, c);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : kExitInput;
+    return code == 0 ? kExitDone : kExitInput;
   }
-  if (*compare) return runCompare(co);
+  if (*cmd.compare) return runCompare(c.compare);
+  const std::string& scenePath = c.run.scene;
   try {
-    if (*inspect) return runInspect(io);
-    if (*study) {
-      so.plots = !noPlots;
-      return runStudy(so);
-    }
-    const Scene scene = loadScene(scenePath, sets);
-    const Model model = buildModel(scene);
-    if (*check) {
-      // A dynamic scene builds its dynamics too (the mass matrix, the step): check then
-      // finds what run would refuse, and reports the step against its stability limit.
-      std::unique_ptr<Dynamics> dyn;
-      std::unique_ptr<Simulator> sim;
-      if (model.solver.kind == SolverKind::Dynamic) {
-        dyn = buildDynamics(scene, model);
-        sim = buildSimulator(scene, *dyn);
-      }
-      fmt::print("{}ok\n", modelReport(scene, model, dyn.get(), sim.get()));
-      return 0;
-    }
-    if (*render) {
-      ro.overlay = !noOverlay;
-      ro.nodes = !noNodes;
-      if (std::sscanf(sizeText.c_str(), "%dx%d", &ro.width, &ro.height) != 2)
-        throw SceneError("--size " + sizeText, "", "expected WxH, e.g. 1280x720");
-      return runRender(scene, model, ro);
-    }
-    const fs::path out = outDir.empty() ? fs::path("out") / fs::path(scenePath).stem() : fs::path(outDir);
-    if (model.solver.kind == SolverKind::Dynamic) return runDynamic(scene, model, out, shapeTimes);
-    const bool created = prepareOutputDir(out);
-    return runStatic(scene, model, out, created);
-  } catch (const SceneError& e) {
+    return dispatch(cmd, c);
+  } catch (const InputError& e) {
     fmt::print(stderr, "efgsim: {}\n", e.what());
     return kExitInput;
   } catch (const OutputError& e) {
@@ -201,7 +190,7 @@ int main(int argc, char** argv) {
                scenePath);
     return kExitOutput;
   } catch (const std::exception& e) {
-    // Not expected: every input error is a SceneError. Say so instead of aborting.
+    // Not expected: every input error is an InputError. Say so instead of aborting.
     fmt::print(stderr, "efgsim: {}: internal error: {}\n", scenePath, e.what());
     return kExitOutput;
   }

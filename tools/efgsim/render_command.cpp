@@ -15,6 +15,7 @@
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/common/interrupt.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/common/overlay_data.hpp"
@@ -36,22 +37,22 @@ struct Frame {
 int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (model.solver.kind != SolverKind::Dynamic)
     throw SceneError(scene.file, "solver.kind", "render needs a dynamic scene");
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw SceneError("--fps", "", "must be in (0, 240]");
-  if (!(o.speed > 0.0)) throw SceneError("--speed", "", "must be positive");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError("--fps", "", "must be in (0, 240]");
+  if (!(o.speed > 0.0)) throw InputError("--speed", "", "must be positive");
   const bool mp4 = !o.png && o.at.empty() && fs::path(o.out).extension() == ".mp4";
   // The size is input: refused here (status 2), not by the GL context or ffmpeg later.
   const std::string size = fmt::format("--size {}x{}", o.width, o.height);
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-    throw SceneError(size, "", "width and height must be 16 to 8192 pixels");
+    throw InputError(size, "", "width and height must be 16 to 8192 pixels");
   if (mp4 && (o.width % 2 != 0 || o.height % 2 != 0))
-    throw SceneError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
+    throw InputError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
   // Frame times: every 1/(fps * speed), or the requested --at times (one PNG each).
   const double frameDt = 1.0 / (o.fps * o.speed);
   std::vector<double> times = o.at;
   std::sort(times.begin(), times.end());
   for (double t : times)
     if (!(t >= 0.0 && t <= model.solver.tEnd))
-      throw SceneError("--at", "", fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
+      throw InputError("--at", "", fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
   if (times.empty()) {
     // Frame k at k * frameDt. Their count is checked as a double before it becomes a long and
     // a vector: --speed 1e300 asks for more frames than a long counts (0 frames and exit 0 were
@@ -59,7 +60,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     constexpr double kMaxFrames = 100000;
     const double last = std::floor(model.solver.tEnd / frameDt + 1e-9);
     if (!(last < kMaxFrames))
-      throw SceneError("--speed", "",
+      throw InputError("--speed", "",
                        fmt::format("--fps {:g} x --speed {:g} over t_end = {:g} asks "
                                    "for {:.3g} frames; at most {:g} are drawn",
                                    o.fps, o.speed, model.solver.tEnd, last + 1, kMaxFrames));

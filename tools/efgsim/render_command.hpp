@@ -19,7 +19,7 @@ struct RenderOptions {
   std::vector<double> at;  // render only these times, one PNG each (t_<T>.png)
 };
 
-// Returns the exit status (0, 1 output, 3 solver). Throws SceneError for bad input.
+// Returns the exit status (0, 1 output, 3 solver). Throws InputError for bad input.
 int runRender(const Scene& scene, const Model& model, const RenderOptions& o);
 
 }  // namespace efgsim

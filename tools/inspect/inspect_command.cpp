@@ -17,6 +17,8 @@
 #include "tools/inspect/session.hpp"
 #include "tools/inspect/snap.hpp"
 #include "tools/inspect/state_report.hpp"
+#include "tools/common/exit_status.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/common/progress_bar.hpp"
 
@@ -40,7 +42,6 @@ struct InterruptHandler {
   ~InterruptHandler() { sigaction(SIGINT, &old, nullptr); }
 };
 
-constexpr int kOk = 0, kOutput = 1, kInput = 2, kSolver = 3, kInterrupted = 130;
 
 struct Help {
   const char* name;
@@ -123,41 +124,41 @@ public:
   bool quit = false;
   std::string where;  // "script.txt:3: " in scripts, for the caption
 
-  // Runs one command line; returns an exit-status class (kOk if fine).
+  // Runs one command line; returns an exit-status class (kExitDone if fine).
   int execute(const std::string& line) {
     // No command takes a control byte (a NUL cut the messages short, an escape sequence would
     // act on the terminal): refused, with the whole line shown (tabs separate, a CR ends a line).
     for (const char c : line) {
       const auto u = static_cast<unsigned char>(c);
       if ((u < 0x20 && c != '\t' && c != '\r') || u == 0x7f)
-        return complain(kInput, fmt::format("the line '{}' holds a control byte (\\x{:02x})",
+        return complain(kExitInput, fmt::format("the line '{}' holds a control byte (\\x{:02x})",
                                             printable(line), u));
     }
     std::vector<std::string> tok;
     try {
       tok = tokenize(line);
     } catch (const CommandError& e) {
-      return complain(kInput, e.what());
+      return complain(kExitInput, e.what());
     }
-    if (tok.empty() || tok[0][0] == '#') return kOk;
+    if (tok.empty() || tok[0][0] == '#') return kExitDone;
     const std::string& cmd = tok[0];
     try {
       return dispatch(cmd, tok, line);
     } catch (const CommandError& e) {
-      return complain(kInput, e.what());
-    } catch (const SceneError& e) {
-      return complain(kInput, fmt::format("{}: {}", cmd, e.what()));
+      return complain(kExitInput, e.what());
+    } catch (const InputError& e) {
+      return complain(kExitInput, fmt::format("{}: {}", cmd, e.what()));
     } catch (const CheckpointError& e) {
-      return complain(kInput, fmt::format("{}: {}", cmd, e.what()));
+      return complain(kExitInput, fmt::format("{}: {}", cmd, e.what()));
     } catch (const OutputError& e) {
-      return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
+      return complain(kExitOutput, fmt::format("{}: {}", cmd, e.what()));
     } catch (const render::RenderError& e) {
-      return complain(kOutput, fmt::format("{}: {}", cmd, e.what()));
+      return complain(kExitOutput, fmt::format("{}: {}", cmd, e.what()));
     } catch (const std::bad_alloc&) {
-      return complain(kOutput, fmt::format("{}: out of memory", cmd));
+      return complain(kExitOutput, fmt::format("{}: out of memory", cmd));
     } catch (const std::exception& e) {
       // Not expected: say so, keep the session (the state is that before the command).
-      return complain(kOutput, fmt::format("{}: internal error: {}", cmd, e.what()));
+      return complain(kExitOutput, fmt::format("{}: internal error: {}", cmd, e.what()));
     }
   }
 
@@ -217,11 +218,11 @@ private:
     if (!r.message.empty() && !r.failed) fmt::print("{}\n", r.message);
     if (r.interrupted) {
       fmt::print("interrupted\n");
-      return kInterrupted;
+      return kExitInterrupted;
     }
-    if (r.failed) return complain(kSolver, "the solver failed: " + r.message + " (the state is the last good one)");
+    if (r.failed) return complain(kExitSolver, "the solver failed: " + r.message + " (the state is the last good one)");
     if (r.finished) fmt::print("reached t_end = {:g}\n", s_.model().solver.tEnd);
-    return kOk;
+    return kExitDone;
   }
 
   int dispatch(const std::string& cmd, const std::vector<std::string>& tok, const std::string& line) {
@@ -229,7 +230,7 @@ private:
     if (cmd == "quit" || cmd == "exit") {
       arity(tok, 0, 0);
       quit = true;
-      return kOk;
+      return kExitDone;
     }
     if (cmd == "help") {
       arity(tok, 0, 1);
@@ -237,9 +238,9 @@ private:
         if (tok.size() == 1)
           fmt::print("  {:<28} {}\n", h.usage, h.text);
         else if (tok[1] == h.name)
-          return fmt::print("{}\n  {}\n", h.usage, h.text), kOk;
+          return fmt::print("{}\n  {}\n", h.usage, h.text), kExitDone;
       if (tok.size() == 2) throw CommandError(fmt::format("help: no command '{}'", tok[1]));
-      return kOk;
+      return kExitDone;
     }
     if (cmd == "step") {
       arity(tok, 0, 1);
@@ -275,7 +276,7 @@ private:
       arity(tok, 0, 1);
       if (tok.size() == 2 && tok[1] != "--json") throw CommandError("usage: state [--json]");
       fmt::print("{}", tok.size() == 2 ? stateJson(s_) + "\n" : stateTable(s_));
-      return kOk;
+      return kExitDone;
     }
     if (cmd == "snap") {
       int w = 1280, h = 720;
@@ -295,7 +296,7 @@ private:
                       madeBy_.empty() ? "the initial state" : madeBy_, where, line);
       snap_.snap(s_, tok[1], w, h, caption);
       fmt::print("wrote {} ({}x{}, t = {:.6f})\n", tok[1], w, h, s_.state().t);
-      return kOk;
+      return kExitDone;
     }
     if (cmd == "set") {
       // set PATH VALUE (VALUE is the rest of the line, e.g. an array), or set PATH=VALUE.
@@ -315,31 +316,31 @@ private:
       while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
       if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
       fmt::print("{}\n", s_.set(path, value));
-      return changed(line, kOk);
+      return changed(line, kExitDone);
     }
     if (cmd == "save") {
       arity(tok, 1, 1);
       s_.save(outputName(cmd, tok[1]));
       fmt::print("saved {} (t = {:.6f}, step {})\n", tok[1], s_.state().t, s_.state().step);
-      return kOk;
+      return kExitDone;
     }
     if (cmd == "load") {
       arity(tok, 1, 1);
       fmt::print("{}\n", s_.load(tok[1]));
-      return changed(line, kOk);
+      return changed(line, kExitDone);
     }
     if (cmd == "back") {
       arity(tok, 0, 1);
       const long n = s_.back(tok.size() > 1 ? count(cmd, tok[1]) : 1);
       fmt::print("back {}: t = {:.6f}, step {} ({} earlier states kept)\n", n, s_.state().t,
                  s_.state().step, s_.historySize());
-      return changed(line, kOk);
+      return changed(line, kExitDone);
     }
     if (cmd == "reset") {
       arity(tok, 0, 0);
       s_.reset();
       fmt::print("reset to t = 0\n");
-      return changed(line, kOk);
+      return changed(line, kExitDone);
     }
     throw CommandError(fmt::format("unknown command '{}'{} (help lists the commands)", cmd, suggestion(cmd)));
   }
@@ -371,9 +372,9 @@ int runInspect(const InspectOptions& o) {
   if (!o.script.empty()) {
     std::error_code ec;
     if (std::filesystem::is_directory(o.script, ec))
-      throw SceneError(o.script, "", "is a directory, not a script of commands");
+      throw InputError(o.script, "", "is a directory, not a script of commands");
     file.open(o.script);
-    if (!file) throw SceneError(o.script, "", "cannot open the script");
+    if (!file) throw InputError(o.script, "", "cannot open the script");
   }
   std::istream& in = o.script.empty() ? std::cin : file;
   const bool interactive = o.script.empty() && ::isatty(STDIN_FILENO);
@@ -410,21 +411,21 @@ int runInspect(const InspectOptions& o) {
     shell.where = interactive ? "" : fmt::format("{}:{}: ", name, lineNo);
     const int status = shell.execute(line);
     std::fflush(stdout);
-    if (status == kOk) continue;
+    if (status == kExitDone) continue;
     if (interactive) {
-      if (status != kInterrupted) fmt::print(stderr, "{}\n", shell.lastError);
+      if (status != kExitInterrupted) fmt::print(stderr, "{}\n", shell.lastError);
       continue;
     }
-    if (status == kInterrupted) {
+    if (status == kExitInterrupted) {
       fmt::print(stderr, "efgsim inspect: {}:{}: interrupted\n", name, lineNo);
-      return kInterrupted;
+      return kExitInterrupted;
     }
     fmt::print(stderr, "efgsim inspect: {}:{}: {}\n", name, lineNo, shell.lastError);
     return status;
   }
   if (in.bad())
-    throw SceneError(name, "", fmt::format("cannot read the script after line {}", lineNo));
-  return 0;
+    throw InputError(name, "", fmt::format("cannot read the script after line {}", lineNo));
+  return kExitDone;
 }
 
 }  // namespace efgsim

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/static_solver.hpp"
+#include "tools/common/exit_status.hpp"
 #include "tools/scene/scene_loader.hpp"
 
 using namespace efgsim;
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
         const StaticResult r = solveStatic(m);
         if (!r.converged) {
           fmt::print(stderr, "r/L = {}: {}: {}\n", ratio, method, r.message);
-          return 3;
+          return kExitSolver;
         }
         w.push_back(-fieldAt(m.beams[0], r.d, m.beams[0].length)[1]);
       }
@@ -61,7 +62,7 @@ int main(int argc, char** argv) {
     }
   } catch (const SceneError& e) {
     fmt::print(stderr, "cantilever_study: {}\n", e.what());
-    return 2;
+    return kExitInput;
   }
-  return 0;
+  return kExitDone;
 }

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tools/common/exit_status.hpp"
+
 namespace {
 
 struct History {
@@ -93,7 +95,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "history_compare: {}\n", e.what());
-    return 2;
+    return efgsim::kExitInput;
   }
-  return 0;
+  return efgsim::kExitDone;
 }

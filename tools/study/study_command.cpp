@@ -13,6 +13,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tools/common/exit_status.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/scene/set_override.hpp"
@@ -31,9 +33,9 @@ volatile std::sig_atomic_t gStop = 0;
 extern "C" void onStudyInterrupt(int) { gStop = 1; }
 
 StudyPlan makePlan(const StudyOptions& o) {
-  if (o.scene.empty()) throw SceneError("study", "", "a scene file is needed (or --collect DIR)");
-  if (o.vary.empty()) throw SceneError("study", "", "at least one --vary PATH=V1,V2,...");
-  if (o.metrics.empty()) throw SceneError("study", "", "at least one --metric");
+  if (o.scene.empty()) throw InputError("study", "", "a scene file is needed (or --collect DIR)");
+  if (o.vary.empty()) throw InputError("study", "", "at least one --vary PATH=V1,V2,...");
+  if (o.metrics.empty()) throw InputError("study", "", "at least one --metric");
   StudyPlan p;
   p.scene = fs::absolute(o.scene).lexically_normal().string();
   p.sets = o.sets;
@@ -44,7 +46,7 @@ StudyPlan makePlan(const StudyOptions& o) {
   }
   if (!o.reference.empty()) p.reference = o.reference;
   p.check();
-  if (p.caseCount() > 100000) throw SceneError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
+  if (p.caseCount() > 100000) throw InputError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
   return p;
 }
 
@@ -71,7 +73,7 @@ void checkDistinctKeys(const std::string& text, const StudyPlan& p) {
     for (std::size_t j = 0; j < i; ++j)
       for (const auto& k : keys[i])
         if (std::find(keys[j].begin(), keys[j].end(), k) != keys[j].end())
-          throw SceneError("--vary " + p.vary[i].path, k,
+          throw InputError("--vary " + p.vary[i].path, k,
                            fmt::format("the same scene key as --vary {}: vary each setting once", p.vary[j].path));
   }
 }
@@ -115,7 +117,7 @@ void writePlan(const StudyPlan& p, const fs::path& dir) {
 
 int runOne(const StudyPlan& p, long k, const fs::path& dir) {
   if (k < 0 || k >= p.caseCount())
-    throw SceneError(fmt::format("--only {}", k), "", fmt::format("the study has cases 0..{}", p.caseCount() - 1));
+    throw InputError(fmt::format("--only {}", k), "", fmt::format("the study has cases 0..{}", p.caseCount() - 1));
   const Scene scene = loadScene(p.scene, p.caseSets(k));
   std::vector<Metric> metrics;
   for (const auto& m : p.metrics) metrics.push_back(Metric::parse(m));
@@ -147,7 +149,7 @@ pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::pa
 
 int runStudy(const StudyOptions& o) {
   if (!o.collect.empty()) return collectStudy({o.collect, o.reference, o.plots});
-  if (o.out.empty()) throw SceneError("study", "", "-o DIR is needed");
+  if (o.out.empty()) throw InputError("study", "", "-o DIR is needed");
   const StudyPlan p = makePlan(o);
   const fs::path dir = fs::absolute(o.out).lexically_normal();
   if (o.only != StudyOptions::kNoCase) return runOne(p, o.only, dir);
@@ -157,7 +159,7 @@ int runStudy(const StudyOptions& o) {
     for (const auto& m : p.metrics) metrics.push_back(Metric::parse(m));
     if (const ClosedReference c = closedReference(p, metrics); !c.applies()) throw closedRefused(c);
   }
-  if (!(o.jobs >= 1 && o.jobs <= 256)) throw SceneError("--jobs", "", "must be 1 to 256");
+  if (!(o.jobs >= 1 && o.jobs <= 256)) throw InputError("--jobs", "", "must be 1 to 256");
   if (!o.plan && o.plots && findGnuplot().empty())
     throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
   writePlan(p, dir);
@@ -214,7 +216,7 @@ int runStudy(const StudyOptions& o) {
   if (gStop) {
     fmt::print(stderr, "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
                        "needs all of them)\n", dir.string());
-    return 130;
+    return kExitInterrupted;
   }
   if (failure) {
     fmt::print(stderr, "efgsim study: {}\n", failureText);
