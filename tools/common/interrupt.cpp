@@ -21,6 +21,9 @@ extern "C" void onSignal(int) {
   gSignals.fetch_add(1);
 }
 
+volatile std::sig_atomic_t gStop = 0;
+extern "C" void onStopSignal(int) { gStop = 1; }
+
 }  // namespace
 
 void installInterruptHandlers() {
@@ -38,5 +41,23 @@ void clearInterrupt() { gSignals.store(0); }
 
 DeferInterrupts::DeferInterrupts() { gDeferred.fetch_add(1); }
 DeferInterrupts::~DeferInterrupts() { gDeferred.fetch_sub(1); }
+
+StopOnInterrupt::StopOnInterrupt(Signals which) : term_(which == Signals::IntAndTerm) {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking read or waitpid returns EINTR
+  sigaction(SIGINT, &sa, &oldInt_);
+  if (term_) sigaction(SIGTERM, &sa, &oldTerm_);
+}
+
+StopOnInterrupt::~StopOnInterrupt() {
+  sigaction(SIGINT, &oldInt_, nullptr);
+  if (term_) sigaction(SIGTERM, &oldTerm_, nullptr);
+}
+
+const volatile std::sig_atomic_t* stopFlag() { return &gStop; }
+bool stopRequested() { return gStop != 0; }
+void clearStop() { gStop = 0; }
 
 }  // namespace efgsim

@@ -19,28 +19,13 @@
 #include "tools/inspect/state_report.hpp"
 #include "tools/common/exit_status.hpp"
 #include "tools/common/input_error.hpp"
+#include "tools/common/interrupt.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/common/progress_bar.hpp"
 
 namespace efgsim {
 namespace {
 
-volatile std::sig_atomic_t gInterrupt = 0;
-extern "C" void onInspectInterrupt(int) { gInterrupt = 1; }
-
-// SIGINT sets a flag that stops a running command (not the session); installed without
-// SA_RESTART so that Ctrl-C at the prompt abandons the line being typed.
-struct InterruptHandler {
-  struct sigaction old {};
-  InterruptHandler() {
-    struct sigaction sa {};
-    sa.sa_handler = onInspectInterrupt;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    sigaction(SIGINT, &sa, &old);
-  }
-  ~InterruptHandler() { sigaction(SIGINT, &old, nullptr); }
-};
 
 
 struct Help {
@@ -364,9 +349,10 @@ private:
 }  // namespace
 
 int runInspect(const InspectOptions& o) {
-  InterruptHandler handler;
-  gInterrupt = 0;
-  InspectSession session(o.scene, o.sets, &gInterrupt);
+  // Ctrl-C stops a running command, not the session, and abandons the line being typed.
+  StopOnInterrupt handler(StopOnInterrupt::Signals::Int);
+  clearStop();
+  InspectSession session(o.scene, o.sets, stopFlag());
   Shell shell(session);
   std::ifstream file;
   if (!o.script.empty()) {
@@ -393,9 +379,9 @@ int runInspect(const InspectOptions& o) {
       fmt::print("inspect t={:.4f}> ", session.state().t);
       std::fflush(stdout);
     }
-    gInterrupt = 0;
+    clearStop();
     if (!std::getline(in, line)) {
-      if (interactive && gInterrupt) {  // Ctrl-C at the prompt: a fresh prompt
+      if (interactive && stopRequested()) {  // Ctrl-C at the prompt: a fresh prompt
         std::cin.clear();
         std::clearerr(stdin);
         fmt::print("\n");

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <cstring>
 #include <fcntl.h>
 #include <spawn.h>
@@ -15,6 +16,7 @@
 
 #include "tools/common/exit_status.hpp"
 #include "tools/common/input_error.hpp"
+#include "tools/common/interrupt.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/scene/set_override.hpp"
@@ -28,9 +30,6 @@
 namespace efgsim {
 namespace fs = std::filesystem;
 namespace {
-
-volatile std::sig_atomic_t gStop = 0;
-extern "C" void onStudyInterrupt(int) { gStop = 1; }
 
 StudyPlan makePlan(const StudyOptions& o) {
   if (o.scene.empty()) throw InputError("study", "", "a scene file is needed (or --collect DIR)");
@@ -170,19 +169,16 @@ int runStudy(const StudyOptions& o) {
     fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}\n", n, exe, dir.string());
     return 0;
   }
-  struct sigaction sa {}, oldInt {}, oldTerm {};
-  sa.sa_handler = onStudyInterrupt;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &oldInt);
-  sigaction(SIGTERM, &sa, &oldTerm);
-  gStop = 0;
+  std::optional<StopOnInterrupt> stop;  // until the cases have ended: then Ctrl-C exits again
+  stop.emplace(StopOnInterrupt::Signals::IntAndTerm);
+  clearStop();
   std::map<pid_t, long> running;
   long next = 0, done = 0;
   int failure = 0;
   std::string failureText;
   fmt::print("efgsim study: {} cases, {} at a time -> {}\n", n, o.jobs, dir.string());
-  while ((next < n && !failure && !gStop) || !running.empty()) {
-    while (next < n && !failure && !gStop && static_cast<int>(running.size()) < o.jobs) {
+  while ((next < n && !failure && !stopRequested()) || !running.empty()) {
+    while (next < n && !failure && !stopRequested() && static_cast<int>(running.size()) < o.jobs) {
       running[spawnCase(exe, p, next, dir)] = next;
       ++next;
     }
@@ -190,7 +186,7 @@ int runStudy(const StudyOptions& o) {
     const pid_t pid = ::waitpid(-1, &status, 0);
     if (pid < 0) {
       if (errno == EINTR) {
-        if (gStop)
+        if (stopRequested())
           for (const auto& [c, k] : running) ::kill(c, SIGTERM);
         continue;
       }
@@ -205,15 +201,14 @@ int runStudy(const StudyOptions& o) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 0) {
       fmt::print("[{}/{}] {}\n", done, n, log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));
-    } else if (!failure && !gStop) {
+    } else if (!failure && !stopRequested()) {
       failure = code == 2 ? 2 : 1;
       failureText = fmt::format("case {} ({}) failed with status {}:\n{}", k, fmt::join(p.caseValues(k), ", "), code, log);
       for (const auto& [c, kk] : running) ::kill(c, SIGTERM);
     }
   }
-  sigaction(SIGINT, &oldInt, nullptr);
-  sigaction(SIGTERM, &oldTerm, nullptr);
-  if (gStop) {
+  stop.reset();
+  if (stopRequested()) {
     fmt::print(stderr, "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
                        "needs all of them)\n", dir.string());
     return kExitInterrupted;
