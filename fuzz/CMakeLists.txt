@@ -7,6 +7,7 @@ if(EFGSIM_BUILD_TESTS)
   add_test(NAME SceneFuzz.ReplaySeedsAndRegressions
            COMMAND efgsim_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/seeds
                    ${CMAKE_CURRENT_SOURCE_DIR}/regressions ${PROJECT_SOURCE_DIR}/tests/bad_scenes)
+  set_tests_properties(SceneFuzz.ReplaySeedsAndRegressions PROPERTIES LABELS unit)
 endif()
 
 if(EFGSIM_FUZZ)

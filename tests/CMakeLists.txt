@@ -40,7 +40,28 @@ target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")
 add_dependencies(efgsim_tests efgsim)
-gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60)
+# ctest labels by kind, so that a developer runs the part they touch (ctest -L physics):
+#   physics  the solvers against closed forms and the paper's scenes
+#   cli      the efgsim binary: commands, messages, exit statuses, outputs
+#   render   snapshots and PNG images
+#   unit     everything else (shape functions, quadrature, loader, study plan, session, ...),
+#            also every suite not named below, so that no test is left out of ctest.
+set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
+    TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
+    StepLimit Extremes JointExtremes)
+set(efgsim_cli_suites Cli Compare StudyCli OutputFaults OutputPath OutputPaths)
+set(efgsim_render_suites Snapshot PngRead)
+set(efgsim_labelled_filters "")
+foreach(kind physics cli render)
+  list(TRANSFORM efgsim_${kind}_suites APPEND ".*" OUTPUT_VARIABLE filters)
+  list(JOIN filters ":" filter)
+  gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
+                       PROPERTIES LABELS ${kind})
+  list(APPEND efgsim_labelled_filters ${filters})
+endforeach()
+list(JOIN efgsim_labelled_filters ":" filter)
+gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
+                     PROPERTIES LABELS unit)
 
 # The bad-scene corpus in a binary of its own: it watches allocations with its own operator new.
 add_executable(efgsim_bad_scenes_test bad_scenes_test.cpp)
@@ -49,4 +70,4 @@ target_compile_definitions(efgsim_bad_scenes_test PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")
 add_dependencies(efgsim_bad_scenes_test efgsim)
-gtest_discover_tests(efgsim_bad_scenes_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(efgsim_bad_scenes_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
