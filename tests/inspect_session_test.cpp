@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "test_support.hpp"
-#include "tools/history_writer.hpp"
+#include "tools/common/history_writer.hpp"
 #include "tools/inspect/session.hpp"
 #include "tools/inspect/state_report.hpp"
 

@@ -10,7 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "tools/output_files.hpp"
+#include "tools/common/output_files.hpp"
 #include "tools/study/chart_names.hpp"
 #include "tools/study/spawn_logged.hpp"
 #include "tools/study/study_collect.hpp"

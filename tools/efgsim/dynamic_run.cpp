@@ -1,4 +1,4 @@
-#include "tools/dynamic_run.hpp"
+#include "tools/efgsim/dynamic_run.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "tools/scene/run_setup.hpp"
-#include "tools/history_writer.hpp"
-#include "tools/interrupt.hpp"
-#include "tools/output_files.hpp"
-#include "tools/progress_bar.hpp"
-#include "tools/static_report.hpp"
-#include "tools/step_report.hpp"
+#include "tools/common/history_writer.hpp"
+#include "tools/common/interrupt.hpp"
+#include "tools/common/output_files.hpp"
+#include "tools/common/progress_bar.hpp"
+#include "tools/efgsim/static_report.hpp"
+#include "tools/efgsim/step_report.hpp"
 
 #include <algorithm>
 #include <memory>
@@ -84,7 +84,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
 
   prepareOutputDir(out);
   // From here on a Ctrl-C stops the run at the next step and the outputs are finished with
-  // what is complete (tools/interrupt.hpp).
+  // what is complete (tools/common/interrupt.hpp).
   DeferInterrupts defer;
   HistoryWriter history(out, model);
   OutputSchedule schedule = OutputSchedule::make(spec);
@@ -210,11 +210,11 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     files.commit();
   } catch (const OutputError& e) {
     fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
-    return 1;
+    return kExitOutput;
   }
   if (!history.ok()) {
     fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
-    return 1;
+    return kExitOutput;
   }
   if (stopped) {
     fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
@@ -224,7 +224,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
     fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
     fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
                (out / "history.csv").string());
-    return 3;
+    return kExitSolver;
   }
   fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
              scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
@@ -235,7 +235,7 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
                c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
                c.peakForce);
   fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
-  return 0;
+  return kExitDone;
 }
 
 }  // namespace efgsim
