@@ -154,9 +154,10 @@ TEST(OutputPath, NamesThatCannotBeAFileAreRefused) {
       {s.dir / std::string(NAME_MAX + 1, 'n'), "File name too long"},
       {s.dir / "loop1", "Too many levels of symbolic links"},
       {"", "empty"}};
-  for (const auto& [p, says] : cases) {
+  for (const auto& c : cases) {  // not a structured binding: clang 14 cannot capture one
+    const fs::path& p = c.first;
     const std::string why = refusal([&] { efgsim::io::outputTarget(p); });
-    EXPECT_TRUE(has(why, says)) << p << ": " << why;
+    EXPECT_TRUE(has(why, c.second)) << p << ": " << why;
   }
 }
 
