@@ -115,6 +115,11 @@ CLI::App* addStudy(CLI::App& app, CommandLine& c) {
   study->add_option("--only", so.only, "Run only case K (what the --plan commands do)");
   study->add_option("--collect", so.collect, "Merge the case results in DIR into the tables and charts");
   study->add_flag("--no-plots", c.noPlots, "No gnuplot charts");
+  study->add_option("--pivot", so.pivot,
+                    "ROW,COLUMN: two --vary settings (paths or their last parts); writes pivot.md, the metric "
+                    "with ROW's values as rows and COLUMN's as columns");
+  study->add_option("--pivot-cells", so.pivotCells,
+                    "What the --pivot cells show: value (default), ratio (value / reference), relative_error");
   return study;
 }
 

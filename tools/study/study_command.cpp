@@ -23,6 +23,7 @@
 #include "tools/study/case_run.hpp"
 #include "tools/study/closed_form.hpp"
 #include "tools/study/spawn_logged.hpp"
+#include "tools/study/study_pivot.hpp"
 #include "tools/study/study_plan.hpp"
 #include "tools/study/study_report.hpp"
 
@@ -148,9 +149,12 @@ pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::pa
 }  // namespace
 
 int runStudy(const StudyOptions& o) {
-  if (!o.collect.empty()) return collectStudy({o.collect, o.reference, o.plots});
+  if (!o.collect.empty()) return collectStudy({o.collect, o.reference, o.plots, o.pivot, o.pivotCells});
   if (o.out.empty()) throw InputError("study", "", "-o DIR is needed");
   const StudyPlan p = makePlan(o);
+  std::vector<Metric> parsed;  // by makePlan
+  for (const auto& m : p.metrics) parsed.push_back(Metric::parse(m));
+  const Pivot pivot = parsePivot(o.pivot, o.pivotCells, p, parsed);  // refused before anything runs
   const fs::path dir = fs::absolute(o.out).lexically_normal();
   if (o.only != StudyOptions::kNoCase) return runOne(p, o.only, dir);
   validate(p);
@@ -167,7 +171,8 @@ int runStudy(const StudyOptions& o) {
   const long n = p.caseCount();
   if (o.plan) {
     for (long k = 0; k < n; ++k) fmt::print("{}\n", p.caseCommand(k, exe, dir.string()));
-    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}\n", n, exe, dir.string());
+    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}{}\n", n, exe, dir.string(),
+               pivotArguments(pivot));
     return 0;
   }
   std::optional<StopOnInterrupt> stop;  // until the cases have ended: then Ctrl-C exits again
@@ -218,7 +223,7 @@ int runStudy(const StudyOptions& o) {
     fmt::print(stderr, "efgsim study: {}\n", failureText);
     return failure;
   }
-  return collectStudy({dir.string(), "", o.plots});
+  return collectStudy({dir.string(), "", o.plots, o.pivot, o.pivotCells});
 }
 
 }  // namespace efgsim

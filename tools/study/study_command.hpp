@@ -18,6 +18,7 @@ struct StudyOptions {
   static constexpr long kNoCase = -9223372036854775807L - 1;
   std::string collect;
   bool plots = true;
+  std::string pivot, pivotCells;  // --pivot ROW,COLUMN, --pivot-cells (study_pivot.hpp)
 };
 
 // Exit status: 0 done, 1 an output could not be written, 2 bad input, 130 interrupted.

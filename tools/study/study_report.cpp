@@ -14,6 +14,7 @@
 #include "tools/study/case_run.hpp"
 #include "tools/study/closed_form.hpp"
 #include "tools/study/study_collect.hpp"
+#include "tools/study/study_pivot.hpp"
 #include "tools/study/study_plan.hpp"
 
 namespace efgsim {
@@ -218,6 +219,7 @@ int collectStudy(const CollectOptions& o) {
   if (o.plots && findGnuplot().empty())
     throw OutputError("gnuplot is not on PATH (apt-get install gnuplot-nox), or use --no-plots");
   for (const auto& m : s.plan.metrics) s.metrics.push_back(Metric::parse(m));
+  const Pivot pivot = parsePivot(o.pivot, o.pivotCells, s.plan, s.metrics);
   s.n = s.plan.caseCount();
   const std::vector<long> missing = loadCases(s);
   if (!missing.empty()) {
@@ -238,6 +240,8 @@ int collectStudy(const CollectOptions& o) {
 
   StagedOutput out(s.dir);
   out.add("study.csv", csvTable(s));
+  const std::string pivotMd = pivot.enabled ? pivotTables(s, pivot) : std::string();
+  if (pivot.enabled) out.add("pivot.md", pivotMd);
   // Charts: gnuplot renders into temporary files that are committed with the tables.
   std::optional<PlotDir> tmp;
   std::vector<std::string> pngs;
@@ -251,8 +255,9 @@ int collectStudy(const CollectOptions& o) {
       if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
   for (const auto& p : pngs) out.adopt(tmp->path() / p, p);
   out.commit();
-  fmt::print("{}: {} cases, reference {}; wrote study.csv, study.md{}\n", s.dir.string(), s.n, s.refText,
-             pngs.empty() ? "" : fmt::format(" and {} charts", pngs.size()));
+  fmt::print("{}: {} cases, reference {}; wrote study.csv, study.md{}{}\n", s.dir.string(), s.n, s.refText,
+             pivot.enabled ? ", pivot.md" : "", pngs.empty() ? "" : fmt::format(" and {} charts", pngs.size()));
+  if (pivot.enabled) fmt::print("\n{}", pivotMd);
   return 0;
 }
 
