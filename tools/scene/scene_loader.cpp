@@ -375,7 +375,7 @@ Scene parseScene(const std::string& text, const std::string& file,
       if (key == "source")
         scene.referenceSource = rr.string("source");
       else if (key == "closed_form")
-        scene.referenceClosedForm = rr.choice("closed_form", {"timoshenko_cantilever"});
+        scene.referenceClosedForm = rr.choice("closed_form", {"timoshenko_cantilever", "euler_bernoulli_cantilever"});
       else
         scene.reference[key] = rr.number(key);
     }

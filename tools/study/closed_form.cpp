@@ -152,8 +152,22 @@ ClosedForm timoshenkoCantilever(const ModelSpec& s) {
   return r;
 }
 
+ClosedForm eulerBernoulliCantilever(const ModelSpec& s) {
+  ModelSpec rigid = s;
+  for (BeamSpec& b : rigid.beams) b.section.GA = INFINITY;  // (pL^2/2 + PL)/GA_s = 0
+  ClosedForm r = timoshenkoCantilever(rigid);
+  if (r.applies())
+    r.source =
+        "the linear Euler-Bernoulli cantilever (no shear deformation) from each case's own L, EI, "
+        "EA and loads: phi(L) = (pL^3/6 + PL^2/2 + ML)/EI, v(L) = (pL^4/8 + PL^3/3 + ML^2/2)/EI, "
+        "u(L) = (q_a L^2/2 + F_a L)/EA";
+  return r;
+}
+
 ClosedForm closedFormOf(const Scene& scene, const Scene& file) {
   if (scene.referenceClosedForm == "timoshenko_cantilever") return timoshenkoCantilever(scene.spec);
+  if (scene.referenceClosedForm == "euler_bernoulli_cantilever")
+    return eulerBernoulliCantilever(scene.spec);
   if (!scene.referenceClosedForm.empty())
     return notApplicable("reference.closed_form",
                          "unknown closed form " + scene.referenceClosedForm);

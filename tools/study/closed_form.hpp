@@ -2,6 +2,8 @@
 // The closed-form reference of one study case, from the scene's `[reference]`:
 //   closed_form = "timoshenko_cantilever"  computed from the case's own data (its EI, GA_s, EA,
 //                                           length and loads), where the case is such a beam;
+//   closed_form = "euler_bernoulli_cantilever"  the same without shear deformation (GA_s -> oo),
+//                                           e.g. the paper's w_ex = pL^4/(8EI) of Fig. 6;
 //   literal values ("BEAM.end.v" = ...)     valid only for the physical data they were written
 //                                           for: the scene file's, without any --set or --vary.
 // Where a closed form does not apply, `setting` names the case's setting that makes it so.
@@ -34,6 +36,8 @@ struct ClosedForm {
 //   u_a(L) = (q_a L^2 / 2 + F_a L) / EA
 // and BEAM.end.u, .v are the global components of u_a e + v n, BEAM.end.phi = phi(L).
 ClosedForm timoshenkoCantilever(const ModelSpec& spec);
+// Its shear-rigid limit GA_s -> oo (Euler-Bernoulli): v(L) without the (pL^2/2 + PL)/GA_s term.
+ClosedForm eulerBernoulliCantilever(const ModelSpec& spec);
 
 // The reference of a case whose scene is `scene`; `file` is the scene as written (no
 // overrides), for literal values. Without a [reference], why says so.
