@@ -31,6 +31,7 @@ add_executable(efgsim_tests
   static_stability_test.cpp
   step_limit_test.cpp
   study_cli_test.cpp
+  study_pivot_test.cpp
   study_reference_test.cpp
   study_test.cpp
   test_support.cpp
@@ -50,7 +51,7 @@ add_dependencies(efgsim_tests efgsim)
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
     StepLimit Extremes JointExtremes)
-set(efgsim_cli_suites Cli Compare StudyCli OutputFaults OutputPath OutputPaths)
+set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths)
 set(efgsim_render_suites Snapshot PngRead)
 set(efgsim_labelled_filters "")
 foreach(kind physics cli render)
