@@ -153,6 +153,24 @@ TEST(StudyPivot, CellsAreTheValuesOfStudyCsvOneTablePerValueOfTheOtherSettings) 
   fs::remove_all(out);
 }
 
+TEST(StudyPivot, ACaseTheSolverCouldNotFinishIsADashWithItsMessageUnderTheTable) {
+  const fs::path out = scratch("failed");
+  // One Newton iteration cannot solve the nonlinear cantilever's first load step.
+  const Outcome r = study({efgsim::test::scenepath("cantilever.toml"), "--set", "solver.linear=false",
+                           "--vary", "solver.max_iterations=1,30", "--vary", kBoundary + "=modified,penalty",
+                           "--metric", "cantilever.end.v", "--pivot", "max_iterations,boundary", "--no-plots",
+                           "-o", out.string()});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string md = text(out / "pivot.md");
+  const auto rows = tables(md).at("cantilever.end.v");
+  ASSERT_EQ(rows.size(), 4u) << md;
+  EXPECT_EQ(rows[2], (std::vector<std::string>{"1", "-", "-"})) << md;
+  EXPECT_NE(rows[3][1], "-") << md;
+  EXPECT_NE(md.find("Case 0 (1, modified): Newton did not converge"), std::string::npos) << md;
+  EXPECT_NE(md.find("Case 1 (1, penalty): Newton did not converge"), std::string::npos) << md;
+  fs::remove_all(out);
+}
+
 TEST(StudyPivot, ArgumentsThatDoNotNameTwoVariedSettingsAreRefusedBeforeAnythingRuns) {
   const fs::path out = scratch("refused");
   const auto refused = [&](std::vector<std::string> args, const std::vector<std::string>& named) {
