@@ -4,7 +4,7 @@
 #   scene/    the scene loader (efgsim_scene, its own CMakeLists; linked by tests and fuzz)
 #   inspect/  the inspect session (efgsim_inspect)   study/  a study's cases and plan (efgsim_study)
 #   efgsim/   the command: main.cpp parses the command line and dispatches to one file per command
-#   bench/    benchmarks   paper/  the paper's tables (cantilever_study, history_compare)
+#   bench/    benchmarks   paper/  the paper's tables (history_compare)
 #   scripts/  install-deps.sh, sanitize-and-fuzz.sh, fuzz.sh   sanitizers/  ASan/LSan settings
 
 # What every command shares (no GL context, no terminal): also linked by the tests.
@@ -35,9 +35,7 @@ target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_tool_com
                                      efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 
-# The paper's tables (tools/paper/README.md says how each overlaps efgsim study / compare).
-add_executable(cantilever_study paper/cantilever_study.cpp)
-target_link_libraries(cantilever_study PRIVATE efgsim_scene CLI11::CLI11 fmt::fmt efgsim_warnings)
+# The paper's tables (tools/paper/README.md says how it overlaps efgsim study / compare).
 add_executable(history_compare paper/history_compare.cpp)
 target_link_libraries(history_compare PRIVATE CLI11::CLI11 fmt::fmt efgsim_warnings)
 target_include_directories(history_compare PRIVATE ${PROJECT_SOURCE_DIR})  # tools/common/exit_status.hpp
