@@ -16,6 +16,15 @@ option(EFGSIM_WERROR "Treat compiler warnings as errors" OFF)
 option(EFGSIM_FUZZ "Build the libFuzzer target of the scene loader (clang, fuzz/)" OFF)
 option(EFGSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(EFGSIM_BUILD_TOOLS "Build the efgsim command and study tools" ${PROJECT_IS_TOP_LEVEL})
+option(EFGSIM_PCH "Precompile the heavy headers of the tests and the efgsim command" ON)
+
+# efgsim_precompile(TARGET HEADER...): the third-party and standard headers most files of TARGET
+# include, parsed once per target instead of once per file (a clean build is what CI runs).
+function(efgsim_precompile target)
+  if(EFGSIM_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 add_library(efgsim_warnings INTERFACE)
 target_compile_options(efgsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -25,7 +34,10 @@ if(EFGSIM_WERROR)
 endif()
 
 if(EFGSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # Line tables are all a sanitizer report's stack needs (file:line, inlined frames); full
+  # debug information made the sanitizer build's compile about a fifth slower.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   add_link_options(-fsanitize=address,undefined)
   # The runtime options (and LeakSanitizer's suppressions for third-party libraries) are
   # compiled into every program: tools/sanitizers/defaults.cpp.

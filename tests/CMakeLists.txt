@@ -36,6 +36,8 @@ add_executable(efgsim_tests
   test_support.cpp
   translational_joint_test.cpp
 )
+efgsim_precompile(efgsim_tests <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
+                  <filesystem> <fstream> <string> <vector> <cmath> <functional>)
 target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -30,6 +30,8 @@ add_executable(efgsim efgsim/main.cpp efgsim/run_command.cpp efgsim/check_comman
                       inspect/inspect_command.cpp inspect/snap.cpp
                       study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp
                       study/study_table.cpp study/study_orders.cpp study/study_charts.cpp)
+efgsim_precompile(efgsim <fmt/format.h> <Eigen/Dense> <nlohmann/json.hpp> <filesystem> <string>
+                  <vector> <algorithm> <cmath>)
 target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_tool_common efgsim_scene
                                      efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)

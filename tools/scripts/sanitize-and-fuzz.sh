@@ -8,7 +8,7 @@ cd "$(dirname "$0")/../.."
 # Debug for the asserts, at -O2: at -O1 (and with the engine instrumented for the fuzzer) a
 # physics test took 176 s against 49 s at -O2 (9 s in Release), and the suite 8 min 48 s.
 cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g" -DEFGSIM_SANITIZE=ON -DEFGSIM_FUZZ=ON >/dev/null
+  -DCMAKE_CXX_FLAGS_DEBUG="-O2 -gline-tables-only" -DEFGSIM_SANITIZE=ON -DEFGSIM_FUZZ=ON >/dev/null
 # What the tests run, not the studies and benchmarks.
 cmake --build build-asan -j2 --target efgsim efgsim_tests efgsim_bad_scenes_test \
   efgsim_fuzz_replay efgsim_scene_fuzzer
