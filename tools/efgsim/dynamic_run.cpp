@@ -68,33 +68,38 @@ void noteOutputBelowStep(const Scene& scene, const SolverSpec& spec) {
                scene.file, spec.outputDt, spec.dt, spec.autoDt ? " (auto)" : "");
 }
 
-}  // namespace
+// One dynamic run: the stages of runDynamic and the state they share. Built once the history is
+// open; integrate() runs the time loop, then summary() and finish() write and report the end.
+struct DynamicRun {
+  const Scene& scene;
+  const Model& model;
+  const Dynamics& dyn;
+  Simulator& sim;
+  const SolverSpec& spec;  // the step in use (solver.dt = "auto" resolved)
+  HistoryWriter& history;
+  std::vector<double> shapeTimes;  // sorted by integrate()
+  State s;
 
-int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out,
-               std::vector<double> shapeTimes) {
-  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
-  const Dynamics& dyn = *dynamics;
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
-  Simulator& sim = *simulator;
-  const SolverSpec& spec = sim.solver();  // the step in use (solver.dt = "auto" resolved)
-  State s = dyn.initialState();
-  reportStep(sim, model.solver);
-  noteOutputBelowStep(scene, spec);
-  const StepLimit limit = sim.initialLimit();
-
-  prepareOutputDir(out);
-  // From here on a Ctrl-C stops the run at the next step and the outputs are finished with
-  // what is complete (tools/common/interrupt.hpp).
-  DeferInterrupts defer;
-  HistoryWriter history(out, model);
-  OutputSchedule schedule = OutputSchedule::make(spec);
-  ProgressBar bar("efgsim run");
+  DynamicRun(const Scene& scene_, const Model& model_, const Dynamics& dyn_, Simulator& sim_,
+             HistoryWriter& history_, std::vector<double> shapeTimes_)
+      : scene(scene_), model(model_), dyn(dyn_), sim(sim_), spec(sim_.solver()), history(history_),
+        shapeTimes(std::move(shapeTimes_)), s(dyn_.initialState()) {}
 
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
-  std::vector<double> maxResidual(model.joints.size(), 0.0);
+  std::vector<double> maxResidual = std::vector<double>(model.joints.size(), 0.0);
   long recordedStep = -1;
-  auto record = [&](const State& st) {
+  std::size_t nextShape = 0;
+  std::string shapes = "t,beam,s,x,y,u,v,phi\n";
+  // The end of the loop: ok = no step failed; stopped = a Ctrl-C ended it early.
+  bool ok = true;
+  bool stopped = false;
+  double wall = 0.0;
+  Observables last;
+
+  // A history row for st, and the statistics over the rows: the largest residual of each joint
+  // and the energy drift since the loads stopped.
+  Observables record(const State& st) {
     recordedStep = st.step;
     const Observables o = observe(dyn, st);
     for (std::size_t k = 0; k < o.joints.size(); ++k)
@@ -108,134 +113,179 @@ int runDynamic(const Scene& scene, const Model& model, const std::filesystem::pa
       eRef = NAN;
     }
     return o;
-  };
+  }
 
-  std::sort(shapeTimes.begin(), shapeTimes.end());
-  std::size_t nextShape = 0;
-  std::string shapes = "t,beam,s,x,y,u,v,phi\n";
-  auto shapeDue = [&](const State& st) {
+  // The deformed centerlines (shapes.csv rows) of every shape time that st reaches.
+  void shapeDue(const State& st) {
     Eigen::VectorXd full(model.fullSize);
     while (nextShape < shapeTimes.size() && st.t >= shapeTimes[nextShape] - 1e-9 * spec.dt) {
       dyn.expand(st.q, full);
       shapes += deformedRows(model, full, fmt::format("{:.17g},", st.t));
       ++nextShape;
     }
-  };
+  }
 
-  const auto t0 = std::chrono::steady_clock::now();
-  Observables last = record(s);
-  shapeDue(s);
-  bool ok = true;
-  // A history that cannot be written (a full disk) stops the run: its rows are the result.
-  while (!sim.finished(s) && !interrupted() && history.ok()) {
-    if (!sim.advance(s)) {
-      ok = false;
-      break;
+  // The time loop: steps until t_end, a failed step, a Ctrl-C or a history that cannot be
+  // written, with a history row at each output time and at the end. Sets ok, stopped, wall, last.
+  void integrate() {
+    OutputSchedule schedule = OutputSchedule::make(spec);
+    ProgressBar bar("efgsim run");
+    std::sort(shapeTimes.begin(), shapeTimes.end());
+    const auto t0 = std::chrono::steady_clock::now();
+    last = record(s);
+    shapeDue(s);
+    // A history that cannot be written (a full disk) stops the run: its rows are the result.
+    while (!sim.finished(s) && !interrupted() && history.ok()) {
+      if (!sim.advance(s)) {
+        ok = false;
+        break;
+      }
+      const bool final = sim.finished(s);
+      if (nextShape < shapeTimes.size()) shapeDue(s);
+      if (schedule.due(s, spec.dt) || final) last = record(s);
+      bar.update(s.t / spec.tEnd, fmt::format("t = {:.4g}/{:g}, {} steps", s.t, spec.tEnd, s.step));
     }
-    const bool final = sim.finished(s);
-    if (nextShape < shapeTimes.size()) shapeDue(s);
-    if (schedule.due(s, spec.dt) || final) last = record(s);
-    bar.update(s.t / spec.tEnd, fmt::format("t = {:.4g}/{:g}, {} steps", s.t, spec.tEnd, s.step));
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    bar.done();
+    stopped = ok && interrupted() && !sim.finished(s);
+    // The last good state (after a failure) or the state at the stop closes the history, unless
+    // the loop wrote its row already (a failed step leaves the state of the last row written).
+    if ((!ok || stopped) && recordedStep != s.step) last = record(s);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.done();
-  const bool stopped = ok && interrupted() && !sim.finished(s);
-  // The last good state (after a failure) or the state at the stop closes the history, unless
-  // the loop wrote its row already (a failed step leaves the state of the last row written).
-  if ((!ok || stopped) && recordedStep != s.step) last = record(s);
-  history.finish();
 
-  nlohmann::json j;
-  j["scene"] = scene.file;
-  j["kind"] = "dynamic";
-  j["status"] = !ok ? "failed" : !history.ok() ? "output_failed" : stopped ? "interrupted" : "completed";
-  j["integrator"] = sim.table().name;
-  j["dt"] = spec.dt;  // the step used, also when solver.dt = "auto"
-  j["dt_auto"] = model.solver.autoDt;
-  if (spec.integrator != SolverSpec::Integrator::Rk4) {
-    j["rtol"] = spec.rtol;
-    j["atol"] = spec.atol;
-    j["rejected_steps"] = sim.rejectedSteps();
+  // summary.json: the run's status, solver, counts, final energies and momenta.
+  nlohmann::json summary(const StepLimit& limit) const {
+    nlohmann::json j;
+    j["scene"] = scene.file;
+    j["kind"] = "dynamic";
+    j["status"] = !ok ? "failed" : !history.ok() ? "output_failed" : stopped ? "interrupted" : "completed";
+    j["integrator"] = sim.table().name;
+    j["dt"] = spec.dt;  // the step used, also when solver.dt = "auto"
+    j["dt_auto"] = model.solver.autoDt;
+    if (spec.integrator != SolverSpec::Integrator::Rk4) {
+      j["rtol"] = spec.rtol;
+      j["atol"] = spec.atol;
+      j["rejected_steps"] = sim.rejectedSteps();
+    }
+    j["dofs"] = dyn.size();
+    j["steps"] = s.step;
+    j["rhs_evals"] = sim.rhsEvaluations();
+    j["t_end"] = s.t;
+    j["wall_s"] = wall;
+    j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
+    // The base step's stability limit at t = 0 (engine/step_limit.hpp) and its frequency.
+    auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["stable_dt_at_start"] = finiteOrNull(limit.limit());
+    j["omega_max_at_start"] = finiteOrNull(limit.omegaMax);
+    j["history_rows"] = history.rows();
+    if (!history.ok()) j["history_error"] = history.error();
+    j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.elastic()}, {"E_stop", last.stop},
+                  {"W_ext", last.work},     {"E_total", last.total()}};
+    j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
+    j["final"]["H_z"] = last.angularMomentum;
+    if (std::isnan(eRef))
+      j["max_energy_drift_no_load"] = nullptr;
+    else
+      j["max_energy_drift_no_load"] = maxDrift;
+    j["substeps"] = sim.substeps();
+    addJointsAndFailure(j);
+    return j;
   }
-  j["dofs"] = dyn.size();
-  j["steps"] = s.step;
-  j["rhs_evals"] = sim.rhsEvaluations();
-  j["t_end"] = s.t;
-  j["wall_s"] = wall;
-  j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
-  // The base step's stability limit at t = 0 (engine/step_limit.hpp) and its frequency.
-  auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  j["stable_dt_at_start"] = finiteOrNull(limit.limit());
-  j["omega_max_at_start"] = finiteOrNull(limit.omegaMax);
-  j["history_rows"] = history.rows();
-  if (!history.ok()) j["history_error"] = history.error();
-  j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.elastic()}, {"E_stop", last.stop},
-                {"W_ext", last.work},     {"E_total", last.total()}};
-  j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
-  j["final"]["H_z"] = last.angularMomentum;
-  if (std::isnan(eRef))
-    j["max_energy_drift_no_load"] = nullptr;
-  else
-    j["max_energy_drift_no_load"] = maxDrift;
-  j["substeps"] = sim.substeps();
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const Contact& c : sim.contacts())
-    contacts.push_back({{"joint", model.joints[c.joint].name},
-                        {"end", c.side > 0 ? "end" : "start"},
-                        {"start_time", c.tStart},
-                        {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
-                        {"peak_force", c.peakForce}});
-  if (!model.joints.empty()) {
-    j["contacts"] = contacts;
-    double worst = 0.0;
-    for (std::size_t k = 0; k < model.joints.size(); ++k)
-      worst = std::max(worst, maxResidual[k]);
-    j["max_joint_residual"] = worst;
+
+  // summary.json's end-stop contacts and largest joint residual (with joints) and the failed
+  // step (after a failure).
+  void addJointsAndFailure(nlohmann::json& j) const {
+    nlohmann::json contacts = nlohmann::json::array();
+    for (const Contact& c : sim.contacts())
+      contacts.push_back({{"joint", model.joints[c.joint].name},
+                          {"end", c.side > 0 ? "end" : "start"},
+                          {"start_time", c.tStart},
+                          {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
+                          {"peak_force", c.peakForce}});
+    if (!model.joints.empty()) {
+      j["contacts"] = contacts;
+      double worst = 0.0;
+      for (std::size_t k = 0; k < model.joints.size(); ++k)
+        worst = std::max(worst, maxResidual[k]);
+      j["max_joint_residual"] = worst;
+    }
+    if (!ok) {
+      const StepFailure& f = sim.failure();
+      j["failure"] = {{"message", f.message}, {"t", f.t}, {"step", f.step},
+                      {"suggested_dt", std::isfinite(f.suggestedDt) ? nlohmann::json(f.suggestedDt)
+                                                                    : nlohmann::json(nullptr)}};
+    }
   }
-  if (!ok) {
-    const StepFailure& f = sim.failure();
-    j["failure"] = {{"message", f.message}, {"t", f.t}, {"step", f.step},
-                    {"suggested_dt", std::isfinite(f.suggestedDt) ? nlohmann::json(f.suggestedDt)
-                                                                  : nlohmann::json(nullptr)}};
+
+  // Writes summary.json (and shapes.csv) and reports how the run ended: the exit status.
+  int finish(const std::filesystem::path& out, const nlohmann::json& j) const {
+    // What history.csv holds, for the messages after a failure.
+    const std::string kept =
+        history.rows() > 0 ? fmt::format("{} keeps the {} complete rows up to t = {}",
+                                         history.path().string(), history.rows(), history.lastTime())
+                           : fmt::format("no {} was written", history.path().string());
+    try {
+      StagedOutput files(out);
+      files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
+      files.commit();
+    } catch (const OutputError& e) {
+      fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
+      return kExitOutput;
+    }
+    if (!history.ok()) {
+      fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
+      return kExitOutput;
+    }
+    if (stopped) {
+      fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
+      return kExitInterrupted;
+    }
+    if (!ok) {
+      fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
+      fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
+                 (out / "history.csv").string());
+      return kExitSolver;
+    }
+    reportCompleted(out);
+    return kExitDone;
   }
-  // What history.csv holds, for the messages after a failure.
-  const std::string kept =
-      history.rows() > 0 ? fmt::format("{} keeps the {} complete rows up to t = {}",
-                                       history.path().string(), history.rows(), history.lastTime())
-                         : fmt::format("no {} was written", history.path().string());
-  try {
-    StagedOutput files(out);
-    files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
-    files.commit();
-  } catch (const OutputError& e) {
-    fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
-    return kExitOutput;
+
+  // stdout after a completed run: steps, speed, final energy, the contacts and the files.
+  void reportCompleted(const std::filesystem::path& out) const {
+    fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
+               scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
+               last.total());
+    for (const Contact& c : sim.contacts())
+      fmt::print("contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}\n",
+                 model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
+                 c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
+                 c.peakForce);
+    fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
   }
-  if (!history.ok()) {
-    fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
-    return kExitOutput;
-  }
-  if (stopped) {
-    fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
-    return kExitInterrupted;
-  }
-  if (!ok) {
-    fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
-    fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
-               (out / "history.csv").string());
-    return kExitSolver;
-  }
-  fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
-             scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
-             last.total());
-  for (const Contact& c : sim.contacts())
-    fmt::print("contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}\n",
-               model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
-               c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
-               c.peakForce);
-  fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
-  return kExitDone;
+};
+
+}  // namespace
+
+int runDynamic(const Scene& scene, const Model& model, const std::filesystem::path& out,
+               std::vector<double> shapeTimes) {
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
+  Simulator& sim = *simulator;
+  const SolverSpec& spec = sim.solver();  // the step in use (solver.dt = "auto" resolved)
+  reportStep(sim, model.solver);
+  noteOutputBelowStep(scene, spec);
+  const StepLimit limit = sim.initialLimit();
+
+  prepareOutputDir(out);
+  // From here on a Ctrl-C stops the run at the next step and the outputs are finished with
+  // what is complete (tools/common/interrupt.hpp).
+  DeferInterrupts defer;
+  HistoryWriter history(out, model);
+  DynamicRun run(scene, model, *dynamics, sim, history, std::move(shapeTimes));
+  run.integrate();
+  history.finish();
+  return run.finish(out, run.summary(limit));
 }
 
 }  // namespace efgsim
