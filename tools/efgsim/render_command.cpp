@@ -32,9 +32,8 @@ struct Frame {
   render::OverlayData data;
 };
 
-}  // namespace
-
-int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
+// Refuses options that cannot render (status 2) and says whether the output is an MP4.
+bool checkOptions(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (model.solver.kind != SolverKind::Dynamic)
     throw SceneError(scene.file, "solver.kind", "render needs a dynamic scene");
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError("--fps", "", "must be in (0, 240]");
@@ -46,7 +45,11 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     throw InputError(size, "", "width and height must be 16 to 8192 pixels");
   if (mp4 && (o.width % 2 != 0 || o.height % 2 != 0))
     throw InputError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
-  // Frame times: every 1/(fps * speed), or the requested --at times (one PNG each).
+  return mp4;
+}
+
+// Frame times: every 1/(fps * speed), or the requested --at times (one PNG each), sorted.
+std::vector<double> frameTimes(const Model& model, const RenderOptions& o) {
   const double frameDt = 1.0 / (o.fps * o.speed);
   std::vector<double> times = o.at;
   std::sort(times.begin(), times.end());
@@ -67,8 +70,11 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     for (long k = 0; k <= static_cast<long>(last); ++k)
       times.push_back(static_cast<double>(k) * frameDt);
   }
-  const long nFrames = static_cast<long>(times.size());
-  // Check the output before simulating.
+  return times;
+}
+
+// Checks the output (ffmpeg on PATH, the movie's or the frames' directory) before simulating.
+void prepareOutputs(const RenderOptions& o, bool mp4) {
   if (mp4) {
     if (render::findOnPath("ffmpeg").empty())
       throw OutputError("ffmpeg is not on PATH; install it (apt-get install ffmpeg) or use --png");
@@ -77,16 +83,24 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   } else {
     prepareOutputDir(o.out);
   }
-  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
-  const Dynamics& dyn = *dynamics;
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
-  Simulator& sim = *simulator;
-  reportStep(sim, model.solver);
-  State s = dyn.initialState();
-  // Simulate first, keeping a snapshot at every frame time (the first step at or after it),
-  // so that the view can frame the whole motion and stay fixed.
+}
+
+// What the simulation leaves for the drawing: a frame at each time reached; ok = no step
+// failed; stopped = a Ctrl-C stopped the simulation.
+struct Captured {
   std::vector<Frame> frames;
-  frames.reserve(static_cast<std::size_t>(nFrames));
+  bool ok = true;
+  bool stopped = false;
+};
+
+// Simulates first, keeping a snapshot at every frame time (the first step at or after it), so
+// that the view can frame the whole motion and stay fixed. Says so if a step fails or a Ctrl-C
+// stops it; the frames so far are drawn anyway.
+Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
+                  double tEnd, ProgressBar& bar) {
+  const long nFrames = static_cast<long>(times.size());
+  Captured c;
+  c.frames.reserve(static_cast<std::size_t>(nFrames));
   // The energy plot samples about 1200 steps over the run, whatever the frames.
   OverlayTrack track;
   auto capture = [&] {
@@ -94,35 +108,36 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
     f.snap = makeSnapshot(dyn, s, 240);
     track.sample(dyn, s, true);
     f.data = overlayData(dyn, s, track);
-    frames.push_back(std::move(f));
+    c.frames.push_back(std::move(f));
   };
-  // SIGINT and SIGTERM now stop the simulation or the drawing at the next frame.
-  DeferInterrupts defer;
-  ProgressBar bar("efgsim render");
   auto due = [&] {
-    return static_cast<long>(frames.size()) < nFrames &&
-           s.t >= times[frames.size()] - 1e-9 * sim.dt();
+    return static_cast<long>(c.frames.size()) < nFrames &&
+           s.t >= times[c.frames.size()] - 1e-9 * sim.dt();
   };
   while (due()) capture();
-  bool ok = true;
-  while (!sim.finished(s) && static_cast<long>(frames.size()) < nFrames && !interrupted()) {
+  while (!sim.finished(s) && static_cast<long>(c.frames.size()) < nFrames && !interrupted()) {
     if (!sim.advance(s)) {
-      ok = false;
+      c.ok = false;
       break;
     }
     track.sample(dyn, s);
     while (due()) capture();
-    bar.update(0.5 * s.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", s.t));
+    bar.update(0.5 * s.t / tEnd, fmt::format("simulating t = {:.3f}", s.t));
   }
-  if (!ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
+  if (!c.ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
   // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
   // second Ctrl-C stops the drawing too), so that the movie is never empty.
-  const bool stoppedSimulating = interrupted();
-  if (stoppedSimulating) {
-    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, frames.size());
+  c.stopped = interrupted();
+  if (c.stopped) {
+    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, c.frames.size());
     clearInterrupt();
   }
-  // The view: the bounding box of the whole run (centerlines and supports), with a margin.
+  return c;
+}
+
+// The view: the scene's [view], or the bounding box of the whole run (centerlines and
+// supports) with a margin, leaving the band of the overlay's panel (about 290 of 720 pixels) free.
+render::View viewOf(const Scene& scene, const RenderOptions& o, const std::vector<Frame>& frames) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
   for (const Frame& f : frames) {
     lo = lo.cwiseMin(f.snap.lower());
@@ -132,12 +147,23 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
       hi = hi.cwiseMax(sp.position);
     }
   }
-  // The view leaves the band of the overlay's panel (about 290 of 720 pixels) free.
-  const render::View view =
-      scene.view.given
-          ? render::View::given(scene.view.centre, scene.view.width, o.width, o.height)
-          : render::View::frame(lo, hi, o.width, o.height, 0.06,
-                                static_cast<int>((o.overlay ? 0.40 : 0.12) * o.height));
+  return scene.view.given
+             ? render::View::given(scene.view.centre, scene.view.width, o.width, o.height)
+             : render::View::frame(lo, hi, o.width, o.height, 0.06,
+                                   static_cast<int>((o.overlay ? 0.40 : 0.12) * o.height));
+}
+
+// The frames drawn and the drawing's wall time [s].
+struct Drawn {
+  std::size_t count = 0;
+  double wall = 0.0;
+};
+
+// Draws the frames (until a Ctrl-C) and encodes them: the MP4 through ffmpeg's pipe, or one
+// PNG each. Says so if interrupted.
+Drawn drawFrames(const RenderOptions& o, bool mp4, const std::vector<double>& times,
+                 const std::vector<Frame>& frames, const render::View& view, ProgressBar& bar,
+                 bool stoppedSimulating) {
   render::OffscreenGl gl(o.width, o.height);
   render::Painter painter;
   std::unique_ptr<render::Overlay> overlay;
@@ -174,12 +200,30 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   bar.done();
   if (interrupted() || stoppedSimulating)
     fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {drawn, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
+}  // namespace
+
+int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
+  const bool mp4 = checkOptions(scene, model, o);
+  const std::vector<double> times = frameTimes(model, o);
+  prepareOutputs(o, mp4);
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
+  reportStep(*simulator, model.solver);
+  State s = dynamics->initialState();
+  // SIGINT and SIGTERM now stop the simulation or the drawing at the next frame.
+  DeferInterrupts defer;
+  ProgressBar bar("efgsim render");
+  const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, bar);
+  const render::View view = viewOf(scene, o, c.frames);
+  const Drawn d = drawFrames(o, mp4, times, c.frames, view, bar, c.stopped);
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
-             scene.file, drawn, o.width, o.height, o.fps, s.t, wall,
-             static_cast<double>(drawn) / std::max(wall, 1e-9), o.out);
-  if (interrupted() || stoppedSimulating) return kExitInterrupted;
-  return ok ? 0 : 3;
+             scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
+             static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);
+  if (interrupted() || c.stopped) return kExitInterrupted;
+  return c.ok ? 0 : 3;
 }
 
 }  // namespace efgsim
