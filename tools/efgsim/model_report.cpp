@@ -34,90 +34,111 @@ std::string dependentOf(const Model& model, int beam) {
   return out;
 }
 
-}  // namespace
+// The report's text, a line at a time.
+struct Report {
+  std::string text;
+  void line(const std::string& s) { text += s + "\n"; }
+};
 
-std::string modelReport(const Scene& scene, const Model& model, const Dynamics* dyn,
-                        const Simulator* sim) {
-  std::string o;
-  auto line = [&o](const std::string& s) { o += s + "\n"; };
-  const SolverSpec& s = model.solver;
-  const bool dynamic = s.kind == SolverKind::Dynamic && dyn && sim;
-  line(fmt::format("scene {}{}", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")"));
+// The scene's name and title and the solver: static (linear or Newton) or dynamic (integrator,
+// step, t_end).
+void solverLines(Report& r, const Scene& scene, const SolverSpec& s, const Simulator* sim) {
+  r.line(fmt::format("scene {}{}", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")"));
   if (s.kind == SolverKind::Static)
-    line(fmt::format("solver: static, {}",
-                     s.linear ? "linear (linearised Timoshenko beam)"
-                              : fmt::format("geometrically nonlinear, Newton, {} load steps",
-                                            s.loadSteps)));
+    r.line(fmt::format("solver: static, {}",
+                       s.linear ? "linear (linearised Timoshenko beam)"
+                                : fmt::format("geometrically nonlinear, Newton, {} load steps",
+                                              s.loadSteps)));
   else
-    line(fmt::format("solver: dynamic, {}, dt = {}{}, t_end = {}",
-                     s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)",
-                     sim ? fmt::format("{:.6g}", sim->dt()) : std::string("?"),
-                     s.autoDt ? " (auto)" : "", s.tEnd));
+    r.line(fmt::format("solver: dynamic, {}, dt = {}{}, t_end = {}",
+                       s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)",
+                       sim ? fmt::format("{:.6g}", sim->dt()) : std::string("?"),
+                       s.autoDt ? " (auto)" : "", s.tEnd));
+}
+
+// Each beam: section (and density, dynamic), method, nodes and Gauss points, support radius,
+// penalty, unknowns. Returns the Gauss points of all beams.
+int beamLines(Report& r, const Scene& scene, const Model& model, bool dynamic) {
   int gauss = 0;
   for (std::size_t i = 0; i < model.beams.size(); ++i) {
     const Beam& b = model.beams[i];
     const auto& d = scene.spec.beams[i].disc;
-    line(fmt::format("beam '{}': L = {:g}, phi0 = {:g} rad, EA = {:g}, GA = {:g}, EI = {:g}{}",
-                     b.name, b.length, b.phi0, b.section.EA, b.section.GA, b.section.EI,
-                     dynamic ? fmt::format(", rhoA = {:g}, rhoI = {:g}", b.rhoA, b.rhoI) : ""));
-    line(fmt::format("  {}", methodName(d.method, b.boundary)));
-    line(fmt::format("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear",
-                     b.nodes(), b.bending->points(), d.gauss, b.membrane->points()));
+    r.line(fmt::format("beam '{}': L = {:g}, phi0 = {:g} rad, EA = {:g}, GA = {:g}, EI = {:g}{}",
+                       b.name, b.length, b.phi0, b.section.EA, b.section.GA, b.section.EI,
+                       dynamic ? fmt::format(", rhoA = {:g}, rhoI = {:g}", b.rhoA, b.rhoI) : ""));
+    r.line(fmt::format("  {}", methodName(d.method, b.boundary)));
+    r.line(fmt::format("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear",
+                       b.nodes(), b.bending->points(), d.gauss, b.membrane->points()));
     if (d.method == ShapeMethod::Efg)
-      line(fmt::format("  support radius r = {:g} (r/L = {:g}), at most {} nodes per point",
-                       d.support, d.support / b.length, b.shape->maxSupport()));
-    if (b.boundary == BoundaryMethod::Penalty) line(fmt::format("  penalty factor {:g}", b.penalty));
+      r.line(fmt::format("  support radius r = {:g} (r/L = {:g}), at most {} nodes per point",
+                         d.support, d.support / b.length, b.shape->maxSupport()));
+    if (b.boundary == BoundaryMethod::Penalty) r.line(fmt::format("  penalty factor {:g}", b.penalty));
     const Model::BeamDofs dofs = model.dofs(static_cast<int>(i));
     std::string rest;
     if (dofs.fixed > 0) rest += fmt::format(", {} fixed by supports", dofs.fixed);
     if (dofs.dependent > 0)
       rest += fmt::format(", {} dependent (the slider point of {})", dofs.dependent,
                           dependentOf(model, static_cast<int>(i)));
-    line(fmt::format("  unknowns: {} of its {} parameters (u, v, phi per node){}", dofs.free,
-                     b.params(), rest));
+    r.line(fmt::format("  unknowns: {} of its {} parameters (u, v, phi per node){}", dofs.free,
+                       b.params(), rest));
     gauss += gaussPoints(b);
   }
-  const int xis = static_cast<int>(model.joints.size());
-  const int penalty = static_cast<int>(model.constraints.size()) - model.lagrangeCount();
+  return gauss;
+}
+
+// Each joint: what slides along what, its unknown (Eq. 31-32), its end stops and mass matrix.
+void jointLines(Report& r, const Model& model) {
+  const SolverSpec& s = model.solver;
   for (const Joint& j : model.joints) {
     const Beam& M = model.beams[j.slider];
     const Beam& N = model.beams[j.rail];
-    line(fmt::format("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' "
-                     "from x = {:g}",
-                     j.name, j.sliderX, M.name, N.name, j.railX0));
-    line(fmt::format("  unknowns: 1 sliding coordinate xi (index {}); u, v of '{}' at x = {:g} "
-                     "eliminated (Eq. 31-32)",
-                     j.xi, M.name, j.sliderX));
+    r.line(fmt::format("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' "
+                       "from x = {:g}",
+                       j.name, j.sliderX, M.name, N.name, j.railX0));
+    r.line(fmt::format("  unknowns: 1 sliding coordinate xi (index {}); u, v of '{}' at x = {:g} "
+                       "eliminated (Eq. 31-32)",
+                       j.xi, M.name, j.sliderX));
     if (j.stop) {
       std::string how = s.stopIntegration == SolverSpec::StopIntegration::Substeps
                             ? "RK4 sub-steps, omega_stop dt_sub <= 0.1"
                             : "impulse split (the stop's exact flow)";
-      line(fmt::format("  end stops: k = {:g} within {:g} of either end of '{}'; engaged: {}",
-                       j.stopStiffness, j.stopGap, N.name, how));
+      r.line(fmt::format("  end stops: k = {:g} within {:g} of either end of '{}'; engaged: {}",
+                         j.stopStiffness, j.stopGap, N.name, how));
     } else {
-      line("  end stops: none (nothing stops the slider at the rail's ends; leaving the rail "
-           "is a solver failure)");
+      r.line("  end stops: none (nothing stops the slider at the rail's ends; leaving the rail "
+             "is a solver failure)");
     }
-    line(fmt::format("  mass matrix: {}", s.jointMass == SolverSpec::JointMass::Exact
-                                              ? "exact M(q) = J' M J with velocity-quadratic terms"
-                                              : "the paper's constant M(q0)"));
+    r.line(fmt::format("  mass matrix: {}", s.jointMass == SolverSpec::JointMass::Exact
+                                                ? "exact M(q) = J' M J with velocity-quadratic terms"
+                                                : "the paper's constant M(q0)"));
   }
-  line(fmt::format("unknowns: {} = {} free parameters + {}{}{}", model.freeSize + model.lagrangeCount(),
-                   model.freeSize - xis, plural(xis, "sliding coordinate", "sliding coordinates"),
-                   model.lagrangeCount() > 0
-                       ? " + " + plural(model.lagrangeCount(), "Lagrange multiplier", "Lagrange multipliers")
-                       : "",
-                   penalty > 0 ? "; " + plural(penalty, "penalty constraint", "penalty constraints") : ""));
+}
 
-  // What a run evaluates, and what it does not build.
+// The count of unknowns: free parameters, sliding coordinates, multipliers; penalty constraints.
+void unknownsLine(Report& r, const Model& model) {
+  const int xis = static_cast<int>(model.joints.size());
+  const int penalty = static_cast<int>(model.constraints.size()) - model.lagrangeCount();
+  r.line(fmt::format("unknowns: {} = {} free parameters + {}{}{}", model.freeSize + model.lagrangeCount(),
+                     model.freeSize - xis, plural(xis, "sliding coordinate", "sliding coordinates"),
+                     model.lagrangeCount() > 0
+                         ? " + " + plural(model.lagrangeCount(), "Lagrange multiplier", "Lagrange multipliers")
+                         : "",
+                     penalty > 0 ? "; " + plural(penalty, "penalty constraint", "penalty constraints") : ""));
+}
+
+// What a run evaluates (static: energy, forces, stiffness and the LU; dynamic: forces per
+// right-hand side, the mass matrix and its factor, the joints), and what it does not build.
+void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dynamic, int gauss) {
+  const SolverSpec& s = model.solver;
+  const int xis = static_cast<int>(model.joints.size());
   const int n = model.freeSize;
   std::vector<std::string> notBuilt;
   if (!dynamic) {
-    line(fmt::format("evaluated: strain energy, internal forces and tangent stiffness (Eq. 39) "
-                     "at {} Gauss points {}; {}; sparse LU of {} unknowns",
-                     gauss, s.linear ? "once" : "per Newton iteration",
-                     plural(static_cast<int>(model.loads.size()), "load", "loads"),
-                     n + model.lagrangeCount()));
+    r.line(fmt::format("evaluated: strain energy, internal forces and tangent stiffness (Eq. 39) "
+                       "at {} Gauss points {}; {}; sparse LU of {} unknowns",
+                       gauss, s.linear ? "once" : "per Newton iteration",
+                       plural(static_cast<int>(model.loads.size()), "load", "loads"),
+                       n + model.lagrangeCount()));
     notBuilt.push_back("mass matrix (static)");
   } else {
     std::string mass = fmt::format("consistent mass matrix {} x {}, banded LDL^T (half-bandwidth "
@@ -129,12 +150,12 @@ std::string modelReport(const Scene& scene, const Model& model, const Dynamics* 
                   : fmt::format(", the rank-{} update frozen at q0", 5 * xis);
     if (model.lagrangeCount() > 0)
       mass += fmt::format(", {} projected out", plural(model.lagrangeCount(), "constraint", "constraints"));
-    line(fmt::format("evaluated per right-hand side: internal forces (Eq. 39) at {} Gauss points; "
-                     "{}; {}",
-                     gauss, plural(static_cast<int>(model.loads.size()), "load", "loads"), mass));
+    r.line(fmt::format("evaluated per right-hand side: internal forces (Eq. 39) at {} Gauss points; "
+                       "{}; {}",
+                       gauss, plural(static_cast<int>(model.loads.size()), "load", "loads"), mass));
     for (const Joint& j : model.joints)
-      line(fmt::format("  joint '{}': the rail's N, N', N'' at the slider point{}", j.name,
-                       j.stop ? "; its end stop's force" : ""));
+      r.line(fmt::format("  joint '{}': the rail's N, N', N'' at the slider point{}", j.name,
+                         j.stop ? "; its end stop's force" : ""));
   }
   if (xis == 0) notBuilt.push_back("sliding coordinates (no joints)");
   if (!model.anyStop())
@@ -142,43 +163,61 @@ std::string modelReport(const Scene& scene, const Model& model, const Dynamics* 
   if (!notBuilt.empty()) {
     std::string nb;
     for (const auto& x : notBuilt) nb += (nb.empty() ? "" : ", ") + x;
-    line("not built: " + nb);
+    r.line("not built: " + nb);
   }
+}
 
-  if (dynamic) {
-    const StepLimit& l = sim->initialLimit();
-    const Eigen::VectorXd q0 = dyn->initialState().q;
-    line(fmt::format("stability: highest frequency {:.6g} rad/time at t = 0 (end stops excluded); "
+// A dynamic scene's base step against its stability limit at t = 0, the end stops' frequency
+// (and sub-steps), and a slider that starts inside a stop's gap.
+void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Simulator& sim) {
+  const SolverSpec& s = model.solver;
+  const StepLimit& l = sim.initialLimit();
+  const Eigen::VectorXd q0 = dyn.initialState().q;
+  r.line(fmt::format("stability: highest frequency {:.6g} rad/time at t = 0 (end stops excluded); "
                      "{} limit dt = {:.6g}; dt = {:.6g} is {:.3g} of it{}",
                      l.omegaMax, l.verlet ? "impulse split (Stormer-Verlet)" : "RK4", l.limit(),
-                     sim->dt(), sim->dt() / l.limit(),
+                     sim.dt(), sim.dt() / l.limit(),
                      s.integrator != SolverSpec::Integrator::Rk4
                          ? " (adaptive: the initial step)"
-                     : sim->dt() > l.limit()
+                     : sim.dt() > l.limit()
                          ? " -- warning: above the limit, the run will likely blow up"
                          : ""));
-    if (model.anyStop()) {
-      const double w = dyn->stopFrequency(q0);
-      std::string extra;
-      if (s.stopIntegration == SolverSpec::StopIntegration::Substeps)
-        extra = fmt::format(", {} RK4 sub-steps per engaged base step",
-                            static_cast<long>(std::ceil(sim->dt() * w / Simulator::kStopStepFactor)));
-      line(fmt::format("  end stops: omega_stop = {:.4g} rad/time at t = 0 (the stiffest){}", w,
+  if (model.anyStop()) {
+    const double w = dyn.stopFrequency(q0);
+    std::string extra;
+    if (s.stopIntegration == SolverSpec::StopIntegration::Substeps)
+      extra = fmt::format(", {} RK4 sub-steps per engaged base step",
+                          static_cast<long>(std::ceil(sim.dt() * w / Simulator::kStopStepFactor)));
+    r.line(fmt::format("  end stops: omega_stop = {:.4g} rad/time at t = 0 (the stiffest){}", w,
                        extra));
-    }
-    for (std::size_t k = 0; k < model.joints.size(); ++k) {
-      const Joint& j = model.joints[k];
-      if (j.stop && dyn->stopSide(static_cast<int>(k), q0) != 0) {
-        const double f = dyn->stopForce(static_cast<int>(k), q0);
-        line(fmt::format("  note: the slider of joint '{}' starts inside the stop's gap: the "
+  }
+  for (std::size_t k = 0; k < model.joints.size(); ++k) {
+    const Joint& j = model.joints[k];
+    if (j.stop && dyn.stopSide(static_cast<int>(k), q0) != 0) {
+      const double f = dyn.stopForce(static_cast<int>(k), q0);
+      r.line(fmt::format("  note: the slider of joint '{}' starts inside the stop's gap: the "
                          "spring is compressed by {:g} (force {:.4g}, E_stop = {:.4g}) at t = 0",
                          j.name, std::abs(f) / j.stopStiffness, std::abs(f),
-                         dyn->stopEnergy(q0)));
-      }
+                         dyn.stopEnergy(q0)));
     }
   }
-  line(fmt::format("loads: {}", model.loads.size()));
-  return o;
+}
+
+}  // namespace
+
+std::string modelReport(const Scene& scene, const Model& model, const Dynamics* dyn,
+                        const Simulator* sim) {
+  Report r;
+  const SolverSpec& s = model.solver;
+  const bool dynamic = s.kind == SolverKind::Dynamic && dyn && sim;
+  solverLines(r, scene, s, sim);
+  const int gauss = beamLines(r, scene, model, dynamic);
+  jointLines(r, model);
+  unknownsLine(r, model);
+  evaluatedLines(r, model, dyn, dynamic, gauss);
+  if (dynamic) stabilityLines(r, model, *dyn, *sim);
+  r.line(fmt::format("loads: {}", model.loads.size()));
+  return r.text;
 }
 
 }  // namespace efgsim
