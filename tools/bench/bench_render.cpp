@@ -25,88 +25,107 @@ using namespace efgsim;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 extern "C" void glFinish();
-static void glFinishForBench() { glFinish(); }
 
-int main(int argc, char** argv) {
-  const int count = argc > 1 ? std::atoi(argv[1]) : 90;
-  const int W = 1280, H = 720;
+namespace {
+
+void glFinishForBench() { glFinish(); }
+
+constexpr int W = 1280, H = 720;
+
+// Frames per second of n frames since t0.
+double rate(Clock::time_point t0, int n) {
+  return n / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The frames drawn: a snapshot and the overlay's data at each frame time.
+struct Frames {
+  std::vector<Snapshot> snaps;
+  std::vector<render::OverlayData> data;
+};
+
+// Simulates the translational joint scene and keeps `count` frames evenly over the run (the
+// last repeated if the run ends early); false if a step fails.
+bool simulateFrames(int count, Frames& f) {
   const Scene scene = loadScene(std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml");
   const Model model = buildModel(scene);
   const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
   const Dynamics& dyn = *dynamics;
   Simulator sim(dynamics, model.solver);
   State s = dyn.initialState();
-  std::vector<Snapshot> snaps;
-  std::vector<render::OverlayData> data;
   OverlayTrack track;
   const double frameDt = model.solver.tEnd / (count - 1);
-  while (static_cast<int>(snaps.size()) < count) {
-    if (s.t >= static_cast<double>(snaps.size()) * frameDt - 1e-12) {
-      snaps.push_back(makeSnapshot(dyn, s, 240));
+  while (static_cast<int>(f.snaps.size()) < count) {
+    if (s.t >= static_cast<double>(f.snaps.size()) * frameDt - 1e-12) {
+      f.snaps.push_back(makeSnapshot(dyn, s, 240));
       track.sample(dyn, s, true);
-      data.push_back(overlayData(dyn, s, track));
+      f.data.push_back(overlayData(dyn, s, track));
     }
-    if (!sim.finished(s) && !sim.advance(s)) return efgsim::kExitSolver;
-    if (sim.finished(s) && static_cast<int>(snaps.size()) < count) {
-      snaps.push_back(snaps.back());
-      data.push_back(data.back());
+    if (!sim.finished(s) && !sim.advance(s)) return false;
+    if (sim.finished(s) && static_cast<int>(f.snaps.size()) < count) {
+      f.snaps.push_back(f.snaps.back());
+      f.data.push_back(f.data.back());
     }
   }
-  render::OffscreenGl gl(W, H);
+  return true;
+}
+
+// The GL context, painter and overlay at W x H; draw(k) draws frame k and reads it into rgba.
+struct Drawer {
+  explicit Drawer(const Frames& f) : frames(f) {}
+  const Frames& frames;
+  render::OffscreenGl gl{W, H};
   render::Painter painter;
-  render::Overlay overlay(W, H, 30.0f);
-  const render::View view = render::View::frame({-5, -1}, {21, 6}, W, H, 0.06, static_cast<int>(0.4 * H));
+  render::Overlay overlay{W, H, 30.0f};
+  const render::View view =
+      render::View::frame({-5, -1}, {21, 6}, W, H, 0.06, static_cast<int>(0.4 * H));
   std::vector<std::uint8_t> rgba;
-  auto draw = [&](int k) {
+
+  void draw(int k) {
     gl.begin(1, 1, 1);
-    render::drawSnapshot(painter, snaps[k], view, {});
+    render::drawSnapshot(painter, frames.snaps[k], view, {});
     painter.flush(W, H);
-    overlay.draw(data[k], true);
+    overlay.draw(frames.data[k], true);
     gl.read(rgba);
-  };
-  auto rate = [](Clock::time_point t0, int n) {
-    return n / std::chrono::duration<double>(Clock::now() - t0).count();
-  };
-  const fs::path dir = fs::temp_directory_path() / "efgsim-bench-render";
-  fs::create_directories(dir);
-  draw(0);  // warm-up
-  auto t0 = Clock::now();
-  for (int k = 0; k < count; ++k) draw(k);
-  const double drawRate = rate(t0, count);
-  // Where a frame's time goes.
+  }
+};
+
+// Prints where a frame's time goes: clearing, the scene, the overlay, the read-back.
+void profileFrame(Drawer& d, int count) {
   double tClear = 0, tScene = 0, tOverlay = 0, tRead = 0;
   for (int k = 0; k < count; ++k) {
     auto a = Clock::now();
-    gl.begin(1, 1, 1);
+    d.gl.begin(1, 1, 1);
     glFinishForBench();
     auto b = Clock::now();
-    render::drawSnapshot(painter, snaps[k], view, {});
-    painter.flush(W, H);
+    render::drawSnapshot(d.painter, d.frames.snaps[k], d.view, {});
+    d.painter.flush(W, H);
     glFinishForBench();
     auto c = Clock::now();
-    overlay.draw(data[k], true);
+    d.overlay.draw(d.frames.data[k], true);
     glFinishForBench();
-    auto d = Clock::now();
-    gl.read(rgba);
+    auto e0 = Clock::now();
+    d.gl.read(d.rgba);
     auto e = Clock::now();
     tClear += std::chrono::duration<double>(b - a).count();
     tScene += std::chrono::duration<double>(c - b).count();
-    tOverlay += std::chrono::duration<double>(d - c).count();
-    tRead += std::chrono::duration<double>(e - d).count();
+    tOverlay += std::chrono::duration<double>(e0 - c).count();
+    tRead += std::chrono::duration<double>(e - e0).count();
   }
   fmt::print("per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, read back {:.1f} ms\n",
              1e3 * tClear / count, 1e3 * tScene / count, 1e3 * tOverlay / count, 1e3 * tRead / count);
-  // ffmpeg alone on the same frames, from memory.
+}
+
+// ffmpeg alone on the same frames, from memory: the best of two runs after a warm-up (its
+// start-up and the page cache would otherwise count against it).
+double ffmpegAlone(Drawer& d, int count, const fs::path& dir) {
   std::vector<std::vector<std::uint8_t>> raw;
   for (int k = 0; k < count; ++k) {
-    draw(k);
-    raw.push_back(rgba);
+    d.draw(k);
+    raw.push_back(d.rgba);
   }
-  // ffmpeg alone: the best of two runs after a warm-up (its start-up and the page cache would
-  // otherwise count against it).
   double ffmpegRate = 0.0;
   for (int run = 0; run < 3; ++run) {
-    t0 = Clock::now();
+    const auto t0 = Clock::now();
     {  // the same writer thread as the pipeline, fed from memory instead of drawing
       render::Mp4Writer movie(dir / "alone.mp4", W, H, 30.0);
       render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
@@ -120,30 +139,58 @@ int main(int argc, char** argv) {
     }
     if (run > 0) ffmpegRate = std::max(ffmpegRate, rate(t0, count));
   }
-  t0 = Clock::now();
+  return ffmpegRate;
+}
+
+// The whole pipeline into an MP4: draw, then ffmpeg on a worker's pipe.
+double mp4Pipeline(Drawer& d, int count, const fs::path& dir) {
+  const auto t0 = Clock::now();
   {
     render::Mp4Writer movie(dir / "pipeline.mp4", W, H, 30.0);
     render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
     for (int k = 0; k < count; ++k) {
-      draw(k);
-      writer.push(rgba);
+      d.draw(k);
+      writer.push(d.rgba);
     }
     writer.finish();
     movie.finish();
   }
-  const double mp4Rate = rate(t0, count);
-  t0 = Clock::now();
+  return rate(t0, count);
+}
+
+// The whole pipeline into PNG files: draw, libpng on a worker.
+double pngPipeline(Drawer& d, int count, const fs::path& dir) {
+  const auto t0 = Clock::now();
   {
     render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
       render::writePng(dir / fmt::format("frame_{:06d}.png", k), W, H, f);
     });
     for (int k = 0; k < count; ++k) {
-      draw(k);
-      writer.push(rgba);
+      d.draw(k);
+      writer.push(d.rgba);
     }
     writer.finish();
   }
-  const double pngRate = rate(t0, count);
+  return rate(t0, count);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int count = argc > 1 ? std::atoi(argv[1]) : 90;
+  Frames frames;
+  if (!simulateFrames(count, frames)) return efgsim::kExitSolver;
+  Drawer d(frames);
+  const fs::path dir = fs::temp_directory_path() / "efgsim-bench-render";
+  fs::create_directories(dir);
+  d.draw(0);  // warm-up
+  const auto t0 = Clock::now();
+  for (int k = 0; k < count; ++k) d.draw(k);
+  const double drawRate = rate(t0, count);
+  profileFrame(d, count);
+  const double ffmpegRate = ffmpegAlone(d, count, dir);
+  const double mp4Rate = mp4Pipeline(d, count, dir);
+  const double pngRate = pngPipeline(d, count, dir);
   fs::remove_all(dir);
   fmt::print("frames {} at {}x{}\n", count, W, H);
   fmt::print("draw+read only      {:7.1f} frames/s\n", drawRate);
