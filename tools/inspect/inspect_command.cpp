@@ -210,124 +210,180 @@ private:
     return kExitDone;
   }
 
+  // One command line, split: its name (tok[0]), its words and the whole line.
+  struct Command {
+    const std::string& cmd;
+    const std::vector<std::string>& tok;
+    const std::string& line;
+  };
+  using Handler = int (Shell::*)(const Command&);
+  struct Entry {
+    const char* name;
+    Handler run;
+  };
+
+  // Runs a command by its handler in the table of command names; an unknown name is refused,
+  // with the nearest known one.
   int dispatch(const std::string& cmd, const std::vector<std::string>& tok, const std::string& line) {
-    const long before = s_.state().step;
-    if (cmd == "quit" || cmd == "exit") {
-      arity(tok, 0, 0);
-      quit = true;
-      return kExitDone;
-    }
-    if (cmd == "help") {
-      arity(tok, 0, 1);
-      for (const Help& h : kHelp)
-        if (tok.size() == 1)
-          fmt::print("  {:<28} {}\n", h.usage, h.text);
-        else if (tok[1] == h.name)
-          return fmt::print("{}\n  {}\n", h.usage, h.text), kExitDone;
-      if (tok.size() == 2) throw CommandError(fmt::format("help: no command '{}'", tok[1]));
-      return kExitDone;
-    }
-    if (cmd == "step") {
-      arity(tok, 0, 1);
-      const long n = tok.size() > 1 ? count(cmd, tok[1]) : 1;
-      finishedGuard(cmd);
-      return changed(line, report(withProgress([&] { return s_.step(n); }), before));
-    }
-    if (cmd == "advance") {
-      arity(tok, 1, 1);
-      const double dt = number(cmd, tok[1]);
-      if (!(dt > 0.0)) throw CommandError("advance: DT must be positive");
-      finishedGuard(cmd);
-      return changed(line, report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
-    }
-    if (cmd == "until") {
-      arity(tok, 1, 1);
-      finishedGuard(cmd);
-      if (tok[1] == "contact")
-        return changed(line, report(withProgress([&] { return s_.untilContact(); }), before));
-      const double t = number(cmd, tok[1]);
-      const double tEnd = s_.model().solver.tEnd;
-      if (t > tEnd)
-        throw CommandError(fmt::format(
-            "until: T = {} lies beyond t_end = {} (set solver.t_end to run longer)", roundTrip(t),
-            roundTrip(tEnd)));
-      if (t <= s_.state().t)
-        throw CommandError(fmt::format(
-            "until: T = {} is not after the current t = {} (use back, reset or load to go back)",
-            roundTrip(t), roundTrip(s_.state().t)));
-      return changed(line, report(withProgress([&] { return s_.until(t); }), before));
-    }
-    if (cmd == "state") {
-      arity(tok, 0, 1);
-      if (tok.size() == 2 && tok[1] != "--json") throw CommandError("usage: state [--json]");
-      fmt::print("{}", tok.size() == 2 ? stateJson(s_) + "\n" : stateTable(s_));
-      return kExitDone;
-    }
-    if (cmd == "snap") {
-      int w = 1280, h = 720;
-      if (tok.size() == 4 && tok[2] == "--size") {
-        char x = 0;
-        int n = 0;
-        if (std::sscanf(tok[3].c_str(), "%d%c%d%n", &w, &x, &h, &n) != 3 || x != 'x' ||
-            n != static_cast<int>(tok[3].size()) || w < 16 || h < 16 || w > 8192 || h > 8192)
-          throw CommandError(fmt::format("snap: --size '{}': expected WxH, 16 to 8192 each", tok[3]));
-      } else if (tok.size() != 2) {
-        throw CommandError("usage: snap FILE.png [--size WxH]");
-      }
-      outputName(cmd, tok[1]);
-      const std::string caption =
-          fmt::format("efgsim inspect {}{}\nstate from: {}\nsnapshot: {}{}", s_.scene().file,
-                      s_.sets().empty() ? "" : fmt::format(" (+{} overrides)", s_.sets().size()),
-                      madeBy_.empty() ? "the initial state" : madeBy_, where, line);
-      snap_.snap(s_, tok[1], w, h, caption);
-      fmt::print("wrote {} ({}x{}, t = {:.6f})\n", tok[1], w, h, s_.state().t);
-      return kExitDone;
-    }
-    if (cmd == "set") {
-      // set PATH VALUE (VALUE is the rest of the line, e.g. an array), or set PATH=VALUE.
-      std::string rest = line.substr(line.find("set") + 3);
-      rest.erase(0, rest.find_first_not_of(" \t"));
-      std::string path, value;
-      const auto space = rest.find_first_of(" \t");
-      const auto eq = rest.find('=');
-      if (eq != std::string::npos && (space == std::string::npos || eq < space)) {
-        path = rest.substr(0, eq);
-        value = rest.substr(eq + 1);
-      } else if (space != std::string::npos) {
-        path = rest.substr(0, space);
-        const auto v = rest.find_first_not_of(" \t\r", space);
-        if (v != std::string::npos) value = rest.substr(v);
-      }
-      while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
-      if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
-      fmt::print("{}\n", s_.set(path, value));
-      return changed(line, kExitDone);
-    }
-    if (cmd == "save") {
-      arity(tok, 1, 1);
-      s_.save(outputName(cmd, tok[1]));
-      fmt::print("saved {} (t = {:.6f}, step {})\n", tok[1], s_.state().t, s_.state().step);
-      return kExitDone;
-    }
-    if (cmd == "load") {
-      arity(tok, 1, 1);
-      fmt::print("{}\n", s_.load(tok[1]));
-      return changed(line, kExitDone);
-    }
-    if (cmd == "back") {
-      arity(tok, 0, 1);
-      const long n = s_.back(tok.size() > 1 ? count(cmd, tok[1]) : 1);
-      fmt::print("back {}: t = {:.6f}, step {} ({} earlier states kept)\n", n, s_.state().t,
-                 s_.state().step, s_.historySize());
-      return changed(line, kExitDone);
-    }
-    if (cmd == "reset") {
-      arity(tok, 0, 0);
-      s_.reset();
-      fmt::print("reset to t = 0\n");
-      return changed(line, kExitDone);
-    }
+    static const Entry kCommands[] = {
+        {"quit", &Shell::quitCommand},   {"exit", &Shell::quitCommand},
+        {"help", &Shell::helpCommand},   {"step", &Shell::stepCommand},
+        {"advance", &Shell::advanceCommand}, {"until", &Shell::untilCommand},
+        {"state", &Shell::stateCommand}, {"snap", &Shell::snapCommand},
+        {"set", &Shell::setCommand},     {"save", &Shell::saveCommand},
+        {"load", &Shell::loadCommand},   {"back", &Shell::backCommand},
+        {"reset", &Shell::resetCommand},
+    };
+    const Command c{cmd, tok, line};
+    for (const Entry& e : kCommands)
+      if (cmd == e.name) return (this->*e.run)(c);
     throw CommandError(fmt::format("unknown command '{}'{} (help lists the commands)", cmd, suggestion(cmd)));
+  }
+
+  // quit, exit: ends the session.
+  int quitCommand(const Command& c) {
+    arity(c.tok, 0, 0);
+    quit = true;
+    return kExitDone;
+  }
+
+  // help [COMMAND]: the list of commands, or one command's usage and text.
+  int helpCommand(const Command& c) {
+    const std::vector<std::string>& tok = c.tok;
+    arity(tok, 0, 1);
+    for (const Help& h : kHelp)
+      if (tok.size() == 1)
+        fmt::print("  {:<28} {}\n", h.usage, h.text);
+      else if (tok[1] == h.name)
+        return fmt::print("{}\n  {}\n", h.usage, h.text), kExitDone;
+    if (tok.size() == 2) throw CommandError(fmt::format("help: no command '{}'", tok[1]));
+    return kExitDone;
+  }
+
+  // step [N]: N time steps.
+  int stepCommand(const Command& c) {
+    const long before = s_.state().step;
+    arity(c.tok, 0, 1);
+    const long n = c.tok.size() > 1 ? count(c.cmd, c.tok[1]) : 1;
+    finishedGuard(c.cmd);
+    return changed(c.line, report(withProgress([&] { return s_.step(n); }), before));
+  }
+
+  // advance DT: to the first step at or after t + DT.
+  int advanceCommand(const Command& c) {
+    const long before = s_.state().step;
+    arity(c.tok, 1, 1);
+    const double dt = number(c.cmd, c.tok[1]);
+    if (!(dt > 0.0)) throw CommandError("advance: DT must be positive");
+    finishedGuard(c.cmd);
+    return changed(c.line, report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
+  }
+
+  // until T | until contact: to the first step at or after T (after now, within t_end), or
+  // until an end stop engages anew.
+  int untilCommand(const Command& c) {
+    const long before = s_.state().step;
+    arity(c.tok, 1, 1);
+    finishedGuard(c.cmd);
+    if (c.tok[1] == "contact")
+      return changed(c.line, report(withProgress([&] { return s_.untilContact(); }), before));
+    const double t = number(c.cmd, c.tok[1]);
+    const double tEnd = s_.model().solver.tEnd;
+    if (t > tEnd)
+      throw CommandError(fmt::format(
+          "until: T = {} lies beyond t_end = {} (set solver.t_end to run longer)", roundTrip(t),
+          roundTrip(tEnd)));
+    if (t <= s_.state().t)
+      throw CommandError(fmt::format(
+          "until: T = {} is not after the current t = {} (use back, reset or load to go back)",
+          roundTrip(t), roundTrip(s_.state().t)));
+    return changed(c.line, report(withProgress([&] { return s_.until(t); }), before));
+  }
+
+  // state [--json]: the state as a table, or as one line of JSON.
+  int stateCommand(const Command& c) {
+    arity(c.tok, 0, 1);
+    if (c.tok.size() == 2 && c.tok[1] != "--json") throw CommandError("usage: state [--json]");
+    fmt::print("{}", c.tok.size() == 2 ? stateJson(s_) + "\n" : stateTable(s_));
+    return kExitDone;
+  }
+
+  // snap FILE.png [--size WxH]: the current frame with the overlay panel and a caption saying
+  // where the state came from.
+  int snapCommand(const Command& c) {
+    const std::vector<std::string>& tok = c.tok;
+    int w = 1280, h = 720;
+    if (tok.size() == 4 && tok[2] == "--size") {
+      char x = 0;
+      int n = 0;
+      if (std::sscanf(tok[3].c_str(), "%d%c%d%n", &w, &x, &h, &n) != 3 || x != 'x' ||
+          n != static_cast<int>(tok[3].size()) || w < 16 || h < 16 || w > 8192 || h > 8192)
+        throw CommandError(fmt::format("snap: --size '{}': expected WxH, 16 to 8192 each", tok[3]));
+    } else if (tok.size() != 2) {
+      throw CommandError("usage: snap FILE.png [--size WxH]");
+    }
+    outputName(c.cmd, tok[1]);
+    const std::string caption =
+        fmt::format("efgsim inspect {}{}\nstate from: {}\nsnapshot: {}{}", s_.scene().file,
+                    s_.sets().empty() ? "" : fmt::format(" (+{} overrides)", s_.sets().size()),
+                    madeBy_.empty() ? "the initial state" : madeBy_, where, c.line);
+    snap_.snap(s_, tok[1], w, h, caption);
+    fmt::print("wrote {} ({}x{}, t = {:.6f})\n", tok[1], w, h, s_.state().t);
+    return kExitDone;
+  }
+
+  // set PATH VALUE (VALUE is the rest of the line, e.g. an array), or set PATH=VALUE.
+  int setCommand(const Command& c) {
+    const std::string& line = c.line;
+    std::string rest = line.substr(line.find("set") + 3);
+    rest.erase(0, rest.find_first_not_of(" \t"));
+    std::string path, value;
+    const auto space = rest.find_first_of(" \t");
+    const auto eq = rest.find('=');
+    if (eq != std::string::npos && (space == std::string::npos || eq < space)) {
+      path = rest.substr(0, eq);
+      value = rest.substr(eq + 1);
+    } else if (space != std::string::npos) {
+      path = rest.substr(0, space);
+      const auto v = rest.find_first_not_of(" \t\r", space);
+      if (v != std::string::npos) value = rest.substr(v);
+    }
+    while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
+    if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
+    fmt::print("{}\n", s_.set(path, value));
+    return changed(line, kExitDone);
+  }
+
+  // save FILE: a checkpoint.
+  int saveCommand(const Command& c) {
+    arity(c.tok, 1, 1);
+    s_.save(outputName(c.cmd, c.tok[1]));
+    fmt::print("saved {} (t = {:.6f}, step {})\n", c.tok[1], s_.state().t, s_.state().step);
+    return kExitDone;
+  }
+
+  // load FILE: restores a checkpoint.
+  int loadCommand(const Command& c) {
+    arity(c.tok, 1, 1);
+    fmt::print("{}\n", s_.load(c.tok[1]));
+    return changed(c.line, kExitDone);
+  }
+
+  // back [N]: the state N steps back in the recent history.
+  int backCommand(const Command& c) {
+    arity(c.tok, 0, 1);
+    const long n = s_.back(c.tok.size() > 1 ? count(c.cmd, c.tok[1]) : 1);
+    fmt::print("back {}: t = {:.6f}, step {} ({} earlier states kept)\n", n, s_.state().t,
+               s_.state().step, s_.historySize());
+    return changed(c.line, kExitDone);
+  }
+
+  // reset: t = 0 with the current scene values.
+  int resetCommand(const Command& c) {
+    arity(c.tok, 0, 0);
+    s_.reset();
+    fmt::print("reset to t = 0\n");
+    return changed(c.line, kExitDone);
   }
 
   void finishedGuard(const std::string& cmd) const {
