@@ -61,34 +61,18 @@ CaseResult runStaticCase(const Scene& scene, const Model& model, const std::vect
   return r;
 }
 
-}  // namespace
+// A time the steps land on, with the metric and sample it fills from the history column.
+struct Slot {
+  double t;
+  std::size_t metric, sample, column;
+};
 
-CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
-  CaseResult r;
-  for (const Metric& m : metrics) r.metrics.push_back(m.text);
-  r.values.assign(metrics.size(), {});
-  r.missing.assign(metrics.size(), "");
-  const auto tb = Clock::now();
-  const Model model = buildModel(scene);
-  if (model.solver.kind == SolverKind::Static) {
-    r.wallBuild = since(tb);
-    return runStaticCase(scene, model, metrics, std::move(r));
-  }
-  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
-  const Dynamics& dyn = *dynamics;
-  // The simulator (with dt = "auto" its stability estimate) is part of the build cost.
-  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
-  Simulator& sim = *simulator;
-  r.wallBuild = since(tb);
-  r.unknowns = dyn.size();
+// The landing times of a dynamic case's metrics (COLUMN@T: one; rms:COLUMN: kRmsIntervals + 1
+// over the run), sorted by time; sizes r.values. Refuses a metric that does not fit the scene.
+std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::vector<Metric>& metrics,
+                            CaseResult& r) {
   const double tEnd = model.solver.tEnd;
-  r.tEnd = tEnd;
   const std::vector<std::string> columns = HistoryWriter::columns(model);
-  // The times the steps land on, each with the metric and slot it fills.
-  struct Slot {
-    double t;
-    std::size_t metric, sample, column;
-  };
   std::vector<Slot> slots;
   for (std::size_t k = 0; k < metrics.size(); ++k) {
     const Metric& m = metrics[k];
@@ -116,6 +100,12 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
     }
   }
   std::sort(slots.begin(), slots.end(), [](const Slot& a, const Slot& b) { return a.t < b.t; });
+  return slots;
+}
+
+// Runs the case to t_end, the steps landing on the slots' times, each filling its values from
+// the history's row there. A failed step ends the run with r.ok = false. Returns the last state.
+State integrateCase(const Dynamics& dyn, Simulator& sim, const std::vector<Slot>& slots, CaseResult& r) {
   auto fill = [&](double t, const State& s) {
     const Observables o = observe(dyn, s);
     const std::vector<double> v = HistoryWriter::values(s, o);
@@ -137,8 +127,11 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
       break;
     }
   r.wallRun = since(t0);
-  r.steps = s.step;
-  r.rhsEvaluations = sim.rhsEvaluations();
+  return s;
+}
+
+// The contactN metrics (the start of the N-th contact) and why a value is missing.
+void contactMetrics(const Simulator& sim, const std::vector<Metric>& metrics, CaseResult& r) {
   for (std::size_t k = 0; k < metrics.size(); ++k) {
     const Metric& m = metrics[k];
     if (m.kind == Metric::Kind::Contact) {
@@ -151,6 +144,32 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
       r.missing[k] = "the solver failed";
     }
   }
+}
+
+}  // namespace
+
+CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
+  CaseResult r;
+  for (const Metric& m : metrics) r.metrics.push_back(m.text);
+  r.values.assign(metrics.size(), {});
+  r.missing.assign(metrics.size(), "");
+  const auto tb = Clock::now();
+  const Model model = buildModel(scene);
+  if (model.solver.kind == SolverKind::Static) {
+    r.wallBuild = since(tb);
+    return runStaticCase(scene, model, metrics, std::move(r));
+  }
+  const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
+  // The simulator (with dt = "auto" its stability estimate) is part of the build cost.
+  const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
+  r.wallBuild = since(tb);
+  r.unknowns = dynamics->size();
+  r.tEnd = model.solver.tEnd;
+  const std::vector<Slot> slots = planSlots(scene, model, metrics, r);
+  const State s = integrateCase(*dynamics, *simulator, slots, r);
+  r.steps = s.step;
+  r.rhsEvaluations = simulator->rhsEvaluations();
+  contactMetrics(*simulator, metrics, r);
   return r;
 }
 
