@@ -87,7 +87,7 @@ TEST(NumberText, MetricBeyondTheEndPrintsBothTimesApart) {
   try {
     (void)runCase(fs, {Metric::parse("spaghetti.end.x@1.0000001")});
     ADD_FAILURE() << "accepted";
-  } catch (const SceneError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("T = 1.0000001 lies beyond t_end = 1"), std::string::npos)
         << e.what();
   }

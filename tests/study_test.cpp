@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "engine/dynamics.hpp"
@@ -17,6 +18,21 @@
 
 namespace efgsim {
 namespace {
+
+// True if f throws an InputError that is not a SceneError: an error of study's command line,
+// study.json or a case result, not of a scene file (both are reported with exit status 2).
+bool throwsInputErrorNotSceneError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const SceneError&) {
+    return false;
+  } catch (const InputError&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
+  return false;
+}
 
 TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
   // dt = 3e-3 puts none of the times on a step; 2.5 is also the end of the load pulse.
@@ -94,15 +110,19 @@ TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
 }
 
 TEST(Study, MetricsThatDoNotFitTheSceneAreInputErrors) {
-  EXPECT_THROW(Metric::parse("x@"), SceneError);
-  EXPECT_THROW(Metric::parse("x@-1"), SceneError);
-  EXPECT_THROW(Metric::parse("contact0"), SceneError);
-  EXPECT_THROW(Metric::parse("rms:"), SceneError);
+  for (const char* bad : {"x@", "x@-1", "contact0", "rms:"})
+    EXPECT_TRUE(throwsInputErrorNotSceneError([&] { Metric::parse(bad); })) << bad;
   const Scene fs = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.t_end=0.1"});
-  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.tip.x@0.05")}), SceneError);  // no column
-  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.end.x@0.5")}), SceneError);   // after t_end
-  EXPECT_THROW(runCase(fs, {Metric::parse("contact1")}), SceneError);              // no joint
-  EXPECT_THROW(runCase(fs, {Metric::parse("spaghetti.end.v")}), SceneError);       // static metric
+  for (const char* bad : {"spaghetti.tip.x@0.05",  // no column
+                          "spaghetti.end.x@0.5",   // after t_end
+                          "contact1",              // no joint
+                          "spaghetti.end.v"})      // static metric
+    EXPECT_TRUE(throwsInputErrorNotSceneError([&] { runCase(fs, {Metric::parse(bad)}); })) << bad;
+  const Scene cantilever = loadScene(test::scenepath("cantilever.toml"));
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { runCase(cantilever, {Metric::parse("x@1")}); }));
+  // A case whose scene does not build is the scene's error.
+  const Scene bad = loadScene(test::scenepath("cantilever.toml"), {"beam.cantilever.EI=-1"});
+  EXPECT_THROW(runCase(bad, {Metric::parse("cantilever.end.v")}), SceneError);
 }
 
 TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
@@ -113,8 +133,8 @@ TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
   EXPECT_EQ(p.caseValues(0), (std::vector<std::string>{"1", "x"}));
   EXPECT_EQ(p.caseValues(4), (std::vector<std::string>{"2", "y"}));
   EXPECT_EQ(p.caseSets(5), (std::vector<std::string>{"solver.t_end=1", "a=2", "b=z"}));
-  EXPECT_THROW(StudyPlan::parseVary("a="), SceneError);
-  EXPECT_THROW(StudyPlan::parseVary("a=1,,2"), SceneError);
+  EXPECT_TRUE(throwsInputErrorNotSceneError([] { StudyPlan::parseVary("a="); }));
+  EXPECT_TRUE(throwsInputErrorNotSceneError([] { StudyPlan::parseVary("a=1,,2"); }));
   const StudyPlan q = StudyPlan::fromJson(p.toJson());
   EXPECT_EQ(q.caseSets(3), p.caseSets(3));
 }
@@ -126,8 +146,9 @@ TEST(Study, AVaryThatIsNotAListOfDistinctValuesIsAnInputErrorNamingIt) {
     try {
       StudyPlan::parseVary(bad);
       ADD_FAILURE() << "accepted --vary " << bad;
-    } catch (const SceneError& e) {
+    } catch (const InputError& e) {
       EXPECT_EQ(e.location, std::string("--vary ") + bad);
+      EXPECT_EQ(dynamic_cast<const SceneError*>(&e), nullptr) << "a --vary is not a scene file";
     }
   }
   EXPECT_EQ(StudyPlan::parseVary("a.b=1,x,2.5h").values, (std::vector<std::string>{"1", "x", "2.5h"}));
@@ -142,18 +163,29 @@ TEST(Study, APlanVariesEachSettingOnceAndMeasuresEachMetricOnce) {
   try {
     p.check();
     ADD_FAILURE() << "two --vary of a";
-  } catch (const SceneError& e) {
+  } catch (const InputError& e) {
+    EXPECT_EQ(dynamic_cast<const SceneError*>(&e), nullptr) << "a --vary is not a scene file";
     EXPECT_NE(std::string(e.what()).find("--vary a=31"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("--vary a=11,21"), std::string::npos) << e.what();
   }
   p.vary.pop_back();
   p.metrics.push_back("x@1");
-  EXPECT_THROW(p.check(), SceneError);
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { p.check(); }));
   // A study.json edited by hand is checked as the command line is.
   p.metrics.pop_back();
   nlohmann::json j = p.toJson();
   j["vary"][0]["values"] = {"11", "11"};
-  EXPECT_THROW(StudyPlan::fromJson(j), SceneError);
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { StudyPlan::fromJson(j); }));
+}
+
+// --reference closed where the scene has no closed form: an error of the command line, not
+// of a scene file.
+TEST(Study, ARefusedClosedReferenceIsAnInputError) {
+  ClosedReference c;
+  c.why = "no [reference] in the scene";
+  EXPECT_EQ(std::string(closedRefused(c).what()),
+            "--reference closed: the scene's closed form does not apply: no [reference] in the scene");
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { throw closedRefused(c); }));
 }
 
 TEST(Study, DistinctChartsNeverShareAFileName) {

@@ -11,6 +11,7 @@
 #include "engine/simulator.hpp"
 #include "engine/static_solver.hpp"
 #include "tools/common/history_writer.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/scene/run_setup.hpp"
 
 namespace efgsim {
@@ -24,7 +25,7 @@ std::size_t columnIndex(const std::vector<std::string>& columns, const Metric& m
   if (it == columns.end()) {
     std::string list;
     for (const auto& c : columns) list += (list.empty() ? "" : ", ") + c;
-    throw SceneError("--metric " + m.text, "",
+    throw InputError("--metric " + m.text, "",
                      fmt::format("no column '{}' in {}; the columns are: {}", m.column, scene.file, list));
   }
   return static_cast<std::size_t>(it - columns.begin());
@@ -38,7 +39,7 @@ CaseResult runStaticCase(const Scene& scene, const Model& model, const std::vect
   std::vector<std::size_t> index;
   for (const Metric& m : metrics) {
     if (m.kind != Metric::Kind::Static)
-      throw SceneError("--metric " + m.text, "", scene.file + " is a static scene: metrics are BEAM.start|end.u|v|phi");
+      throw InputError("--metric " + m.text, "", scene.file + " is a static scene: metrics are BEAM.start|end.u|v|phi");
     index.push_back(columnIndex(columns, m, scene));
   }
   const auto t0 = Clock::now();
@@ -78,11 +79,11 @@ std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::v
     const Metric& m = metrics[k];
     switch (m.kind) {
       case Metric::Kind::Static:
-        throw SceneError("--metric " + m.text, "",
+        throw InputError("--metric " + m.text, "",
                          scene.file + " is a dynamic scene: use COLUMN@T, rms:COLUMN or contactN");
       case Metric::Kind::ColumnAt:
         if (m.t > tEnd)
-          throw SceneError("--metric " + m.text, "", fmt::format("T = {} lies beyond t_end = {}", roundTrip(m.t), roundTrip(tEnd)));
+          throw InputError("--metric " + m.text, "", fmt::format("T = {} lies beyond t_end = {}", roundTrip(m.t), roundTrip(tEnd)));
         slots.push_back({m.t, k, 0, columnIndex(columns, m, scene)});
         r.values[k].assign(1, NAN);
         break;
@@ -95,7 +96,7 @@ std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::v
       }
       case Metric::Kind::Contact:
         if (model.joints.empty())
-          throw SceneError("--metric " + m.text, "", scene.file + " has no joint, so no contacts");
+          throw InputError("--metric " + m.text, "", scene.file + " has no joint, so no contacts");
         break;
     }
   }

@@ -23,8 +23,9 @@ struct CaseResult {
   int unknowns = 0;
 };
 
-// Throws SceneError if a metric does not fit the scene (unknown column, time outside the run,
-// a static metric on a dynamic scene, ...). A solver failure is a result (ok = false).
+// Throws InputError (naming the --metric) if a metric does not fit the scene (unknown column, time outside the run,
+// a static metric on a dynamic scene, ...), SceneError if the scene does not build. A solver
+// failure is a result (ok = false).
 CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics);
 
 nlohmann::json toJson(const CaseResult& r);

@@ -193,8 +193,8 @@ ClosedReference closedReference(const StudyPlan& plan, const std::vector<Metric>
   return r;
 }
 
-SceneError closedRefused(const ClosedReference& r) {
-  return SceneError("--reference closed", "", "the scene's closed form does not apply: " + r.why);
+InputError closedRefused(const ClosedReference& r) {
+  return InputError("--reference closed", "", "the scene's closed form does not apply: " + r.why);
 }
 
 }  // namespace efgsim

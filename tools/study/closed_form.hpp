@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/model_spec.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/metric.hpp"
 #include "tools/study/study_plan.hpp"
@@ -51,6 +52,6 @@ struct ClosedReference {
 ClosedReference closedReference(const StudyPlan& plan, const std::vector<Metric>& metrics);
 
 // The error of --reference closed where r does not apply (exit status 2).
-SceneError closedRefused(const ClosedReference& r);
+InputError closedRefused(const ClosedReference& r);
 
 }  // namespace efgsim

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "tools/scene/scene_error.hpp"
+#include "tools/common/input_error.hpp"
 
 namespace efgsim {
 namespace {
 
 [[noreturn]] void bad(const std::string& text, const std::string& why) {
-  throw SceneError("--metric " + text, "", why);
+  throw InputError("--metric " + text, "", why);
 }
 
 }  // namespace

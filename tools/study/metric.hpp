@@ -18,7 +18,7 @@ struct Metric {
   std::string column;  // ColumnAt, Rms, Static
   double t = 0.0;      // ColumnAt [time]
   int contact = 0;     // Contact: 1-based
-  // Throws SceneError naming --metric.
+  // Throws InputError naming --metric.
   static Metric parse(const std::string& text);
 };
 

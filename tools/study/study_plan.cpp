@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 
-#include "tools/scene/scene_error.hpp"
+#include "tools/common/input_error.hpp"
 
 namespace efgsim {
 namespace {
@@ -33,12 +33,12 @@ bool number(const std::string& s, double& x) {
 // A value given twice would be two cases of the same setting, and two equal refinements make
 // an order of convergence 0/0: every value of a variation is distinct, as text and as number.
 void checkValues(const Variation& v, const std::string& where) {
-  if (v.values.empty()) throw SceneError(where, v.path, "no values");
+  if (v.values.empty()) throw InputError(where, v.path, "no values");
   for (std::size_t i = 0; i < v.values.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
       double a = 0, b = 0;
       if (v.values[i] == v.values[j] || (number(v.values[i], a) && number(v.values[j], b) && a == b))
-        throw SceneError(where, v.path, fmt::format("values {} ({}) and {} ({}) are the same: give each value once",
+        throw InputError(where, v.path, fmt::format("values {} ({}) and {} ({}) are the same: give each value once",
                                                     j + 1, v.values[j], i + 1, v.values[i]));
     }
 }
@@ -51,20 +51,20 @@ Variation StudyPlan::parseVary(const std::string& text) {
   const std::string where = "--vary " + text;
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw SceneError(where, "", "expected PATH=V1,V2,..., e.g. solver.dt=2e-3,1e-3,5e-4");
+    throw InputError(where, "", "expected PATH=V1,V2,..., e.g. solver.dt=2e-3,1e-3,5e-4");
   Variation v;
   v.path = text.substr(0, eq);
   if (v.path.find_first_of(" \t\n\r") != std::string::npos || v.path.front() == '.' || v.path.back() == '.' ||
       v.path.find("..") != std::string::npos)
-    throw SceneError(where, v.path, "a key path is dotted keys without spaces, e.g. solver.dt");
-  if (eq + 1 == text.size()) throw SceneError(where, v.path, "no values after '=': give V1,V2,...");
+    throw InputError(where, v.path, "a key path is dotted keys without spaces, e.g. solver.dt");
+  if (eq + 1 == text.size()) throw InputError(where, v.path, "no values after '=': give V1,V2,...");
   const std::string rest = text.substr(eq + 1);
   std::size_t start = 0;
   while (true) {
     const auto comma = rest.find(',', start);
     const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty()) throw SceneError(where, v.path, fmt::format("value {} of the list is empty", v.values.size() + 1));
-    if (v.values.size() == 10000) throw SceneError(where, v.path, "more than 10000 values");
+    if (item.empty()) throw InputError(where, v.path, fmt::format("value {} of the list is empty", v.values.size() + 1));
+    if (v.values.size() == 10000) throw InputError(where, v.path, "more than 10000 values");
     v.values.push_back(item);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -79,12 +79,12 @@ void StudyPlan::check() const {
     checkValues(vary[i], where);
     for (std::size_t j = 0; j < i; ++j)
       if (vary[j].path == vary[i].path)
-        throw SceneError(where, vary[i].path, fmt::format("also varied by --vary {}={}: vary each setting once, "
+        throw InputError(where, vary[i].path, fmt::format("also varied by --vary {}={}: vary each setting once, "
                                                           "with all its values", vary[j].path, join(vary[j].values, ",")));
   }
   for (std::size_t i = 0; i < metrics.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (metrics[i] == metrics[j]) throw SceneError("--metric " + metrics[i], "", "given twice");
+      if (metrics[i] == metrics[j]) throw InputError("--metric " + metrics[i], "", "given twice");
 }
 
 long StudyPlan::caseCount() const {

@@ -21,11 +21,11 @@ struct StudyPlan {
   std::vector<std::string> metrics;
   std::string reference = "auto";    // auto | finest | case:K | FILE (a case.json)
 
-  // "--vary PATH=V1,V2" -> a Variation; throws SceneError naming the --vary: no '=', an
+  // "--vary PATH=V1,V2" -> a Variation; throws InputError naming the --vary: no '=', an
   // empty or spaced path, no values, an empty value, a value given twice (also as a number).
   static Variation parseVary(const std::string& text);
   // Each setting varied by one --vary, each value once, each metric once (the tables and file
-  // names tell them apart by these); throws SceneError naming the arguments.
+  // names tell them apart by these); throws InputError naming the arguments.
   void check() const;
   long caseCount() const;
   // The overrides of case k (0-based): sets, then one PATH=VALUE per variation.

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "render/image_output.hpp"
+#include "tools/common/input_error.hpp"
 #include "tools/common/output_files.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/case_run.hpp"
@@ -23,21 +24,21 @@ using namespace collect;
 
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);
-  if (!in) throw SceneError(p.string(), "", "cannot open");
+  if (!in) throw InputError(p.string(), "", "cannot open");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw SceneError(p.string(), "", std::string("not readable JSON: ") + e.what());
+    throw InputError(p.string(), "", std::string("not readable JSON: ") + e.what());
   }
 }
 
 CaseResult readCase(const fs::path& file) {
   try {
     return caseFromJson(readJson(file));
-  } catch (const SceneError&) {
+  } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw SceneError(file.string(), "", std::string("not a case result: ") + e.what());
+    throw InputError(file.string(), "", std::string("not a case result: ") + e.what());
   }
 }
 
@@ -47,21 +48,21 @@ CaseResult readPlanCase(const fs::path& file, const StudyPlan& plan, long k) {
   const nlohmann::json j = readJson(file);
   const auto field = [&](const char* name) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(name))
-      throw SceneError(file.string(), name, "missing: the file is not a case result of efgsim study --only");
+      throw InputError(file.string(), name, "missing: the file is not a case result of efgsim study --only");
     return j[name];
   };
   if (field("case") != nlohmann::json(k))
-    throw SceneError(file.string(), "case", fmt::format("is {}: this is not the result of case {}", field("case").dump(), k));
+    throw InputError(file.string(), "case", fmt::format("is {}: this is not the result of case {}", field("case").dump(), k));
   if (field("sets") != nlohmann::json(plan.caseSets(k)))
-    throw SceneError(file.string(), "sets", fmt::format("are {}, but case {} of {} has {}", field("sets").dump(), k,
+    throw InputError(file.string(), "sets", fmt::format("are {}, but case {} of {} has {}", field("sets").dump(), k,
                                                         plan.scene, nlohmann::json(plan.caseSets(k)).dump()));
   if (field("metrics") != nlohmann::json(plan.metrics))
-    throw SceneError(file.string(), "metrics", fmt::format("are {}, but the study measures {}", field("metrics").dump(),
+    throw InputError(file.string(), "metrics", fmt::format("are {}, but the study measures {}", field("metrics").dump(),
                                                            nlohmann::json(plan.metrics).dump()));
   try {
     return caseFromJson(j);
   } catch (const std::exception& e) {
-    throw SceneError(file.string(), "", std::string("not a case result: ") + e.what());
+    throw InputError(file.string(), "", std::string("not a case result: ") + e.what());
   }
 }
 
@@ -86,10 +87,10 @@ Error error(const Metric& m, const std::vector<double>& v, const std::vector<dou
 StudyPlan readPlan(const fs::path& dir) {
   try {
     return StudyPlan::fromJson(readJson(dir / "study.json"));
-  } catch (const SceneError&) {
+  } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw SceneError((dir / "study.json").string(), "", std::string("not a study plan: ") + e.what());
+    throw InputError((dir / "study.json").string(), "", std::string("not a study plan: ") + e.what());
   }
 }
 
@@ -107,7 +108,7 @@ std::vector<long> loadCases(StudyData& s) {
     for (std::size_t m = 0; m < s.metrics.size(); ++m) {
       const std::size_t want = s.metrics[m].kind == Metric::Kind::Rms ? kRmsIntervals + 1 : 1;
       if (c.missing[m].empty() && c.values[m].size() != want)
-        throw SceneError(f.string(), "", fmt::format("metric {} has {} values, not {}", s.metrics[m].text, c.values[m].size(), want));
+        throw InputError(f.string(), "", fmt::format("metric {} has {} values, not {}", s.metrics[m].text, c.values[m].size(), want));
     }
   }
   return missing;
@@ -121,11 +122,11 @@ void referenceCase(StudyData& s) {
   if (refSpec.rfind("case:", 0) == 0) {
     double x = 0;
     if (!numeric(refSpec.substr(5), x) || x < 0 || x >= static_cast<double>(n) || x != std::floor(x))
-      throw SceneError("--reference " + refSpec, "", fmt::format("expected case:K with K in 0..{}", n - 1));
+      throw InputError("--reference " + refSpec, "", fmt::format("expected case:K with K in 0..{}", n - 1));
     s.refCase = static_cast<long>(x);
   }
   const CaseResult& r = s.at(s.refCase);
-  if (!r.ok) throw SceneError("--reference " + refSpec, "", fmt::format("the reference case {} failed: {}", s.refCase, r.message));
+  if (!r.ok) throw InputError("--reference " + refSpec, "", fmt::format("the reference case {} failed: {}", s.refCase, r.message));
   s.ref = r.values;
   s.refText = fmt::format("case {} ({}){}", s.refCase, fmt::join(s.plan.caseValues(s.refCase), ", "),
                           s.refCase == n - 1 ? ", the finest: the last case of the cross product" : "");
@@ -144,14 +145,14 @@ void referenceRun(StudyData& s) {
   const fs::path f = referenceFile(s.refSpec);
   // Matched by metric name; an rms metric also needs the same sample times (t_end).
   const CaseResult r = readCase(f);
-  if (!r.ok) throw SceneError(f.string(), "", "the reference run failed: " + r.message);
+  if (!r.ok) throw InputError(f.string(), "", "the reference run failed: " + r.message);
   for (std::size_t m = 0; m < s.metrics.size(); ++m) {
     const auto it = std::find(r.metrics.begin(), r.metrics.end(), s.metrics[m].text);
     if (it == r.metrics.end())
-      throw SceneError(f.string(), "", "the reference run did not measure " + s.metrics[m].text +
+      throw InputError(f.string(), "", "the reference run did not measure " + s.metrics[m].text +
                                            " (it measured " + fmt::format("{}", fmt::join(r.metrics, ", ")) + ")");
     const std::size_t i = static_cast<std::size_t>(it - r.metrics.begin());
-    if (!r.missing[i].empty()) throw SceneError(f.string(), "", s.metrics[m].text + ": " + r.missing[i]);
+    if (!r.missing[i].empty()) throw InputError(f.string(), "", s.metrics[m].text + ": " + r.missing[i]);
     s.ref[m] = r.values[i];
   }
   s.refText = "the run in " + f.string();
@@ -183,11 +184,11 @@ void checkSampleTimes(const StudyData& s) {
     const double t0 = s.cases[0].tEnd;
     for (long k = 0; k < s.n; ++k)
       if (s.at(k).tEnd != t0)
-        throw SceneError(s.plan.scene, "solver.t_end", fmt::format("{}: cases end at different times ({} and {})", s.metrics[m].text, t0, s.at(k).tEnd));
+        throw InputError(s.plan.scene, "solver.t_end", fmt::format("{}: cases end at different times ({} and {})", s.metrics[m].text, t0, s.at(k).tEnd));
     if (!s.closed && s.refCase < 0) {
       const fs::path f = referenceFile(s.refSpec);
       if (readCase(f).tEnd != t0)
-        throw SceneError(f.string(), "solver.t_end", fmt::format("{}: the reference run ends at {}, the cases at {}", s.metrics[m].text, readCase(f).tEnd, t0));
+        throw InputError(f.string(), "solver.t_end", fmt::format("{}: the reference run ends at {}, the cases at {}", s.metrics[m].text, readCase(f).tEnd, t0));
     }
   }
 }

@@ -13,7 +13,8 @@ struct CollectOptions {
   bool plots = true;
 };
 
-// Returns the exit status (0, or 2 when cases are missing); throws SceneError, OutputError.
+// Returns the exit status (0, or 2 when cases are missing); throws InputError (the
+// command line, study.json, the case results), SceneError (the scene), OutputError.
 int collectStudy(const CollectOptions& o);
 
 // Path of gnuplot on PATH, or empty.
