@@ -150,4 +150,25 @@ TEST(StudyCli, APhysicallyImpossibleValueIsRefusedBeforeAnyCaseRuns) {
   fs::remove_all(out);
 }
 
+// Errors of study's command line and of a study directory (InputError, tools/study) print
+// "efgsim: WHERE: WHAT" and exit 2, as scene errors do; nothing is written.
+TEST(StudyCli, CommandLineErrorsPrintWhereAndWhatAndExitTwo) {
+  const fs::path out = scratch("cli-errors");
+  Outcome r = study({"--collect", out.string(), "--no-plots"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output, "efgsim: " + (out / "study.json").string() + ": cannot open\n");
+  r = study({cantilever(), "--vary", "beam.cantilever.discretization.nodes=11", "--metric", "x@",
+             "--no-plots", "-o", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output,
+            "efgsim: --metric x@: expected COLUMN@T with a time T >= 0, e.g. spaghetti.end.x@2.5\n");
+  const std::string joint = efgsim::test::scenepath("translational_joint.toml");
+  r = study({joint, "--vary", "solver.dt=1e-3", "--metric", "contact1", "--reference", "closed",
+             "--no-plots", "-o", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output, "efgsim: --reference closed: the scene's closed form does not apply: " + joint +
+                          " has no [reference]\n");
+  EXPECT_FALSE(fs::exists(out)) << r.output;
+}
+
 }  // namespace
