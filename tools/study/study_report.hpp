@@ -15,7 +15,8 @@ struct CollectOptions {
   std::string pivot, pivotCells;  // --pivot ROW,COLUMN, --pivot-cells (tools/study/study_pivot.hpp)
 };
 
-// Returns the exit status (0, or 2 when cases are missing); throws SceneError, OutputError.
+// Returns the exit status (0, or 2 when cases are missing); throws InputError (the
+// command line, study.json, the case results), SceneError (the scene), OutputError.
 int collectStudy(const CollectOptions& o);
 
 // Path of gnuplot on PATH, or empty.
