@@ -29,13 +29,14 @@ endfunction()
 add_library(efgsim_warnings INTERFACE)
 target_compile_options(efgsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                  -Wno-sign-conversion)
-# GCC 12 reports -Warray-bounds and -Wrestrict inside libstdc++'s inlined std::string copies
+# GCC 12 reports -Warray-bounds, -Wrestrict and -Wstringop-overflow/-overread inside libstdc++'s inlined std::string copies
 # (char_traits::copy) for code as plain as vec.push_back(std::string("a") + b), depending on what
 # else was inlined (precompiled headers change it): false positives in the standard library, not
 # in efgsim; the sanitizer build (clang, ASan) checks bounds at run time.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(efgsim_warnings INTERFACE -Wno-array-bounds -Wno-restrict)
+  target_compile_options(efgsim_warnings INTERFACE -Wno-array-bounds -Wno-restrict
+                                                   -Wno-stringop-overflow -Wno-stringop-overread)
 endif()
 if(EFGSIM_WERROR)
   target_compile_options(efgsim_warnings INTERFACE -Werror)

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -286,17 +288,32 @@ TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
 // Ctrl-C during a render finishes a playable movie with the frames drawn so far, says so and
 // exits 130; ffprobe counts those frames.
 TEST(Cli, InterruptedRenderLeavesAPlayableMovie) {
-  const fs::path movie = fs::temp_directory_path() / ("efgsim-int-" + std::to_string(::getpid()) + ".mp4");
-  const CommandResult r = runShell("timeout --preserve-status -s INT 2 " + std::string(EFGSIM_BINARY) +
-                                   " render " + efgsim::test::scenepath("flying_spaghetti.toml") +
-                                   " --fps 60 --speed 4 --size 640x360 -o " + movie.string());
-  ASSERT_EQ(r.status, 130) << r.output;
-  EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
+  const fs::path dir = tempDir("int"), movie = dir / "movie.mp4";
+  fs::create_directories(dir);
+  const efgsim::test::Child c = efgsim::test::start(
+      {EFGSIM_BINARY, "render", efgsim::test::scenepath("flying_spaghetti.toml"), "--fps", "60",
+       "--speed", "4", "--size", "640x360", "-o", movie.string()},
+      dir / "log");
+  // The signal comes once ffmpeg has written some of the movie (its hidden temporary beside the
+  // target has grown), not after a fixed time: on a loaded machine two seconds may not reach
+  // the first frame.
+  auto encoding = [&] {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename().string()[0] == '.' && fs::file_size(e.path(), ec) > 0) return true;
+    return false;
+  };
+  ASSERT_TRUE(efgsim::test::waitFor(c, encoding));
+  ::kill(c.pid, SIGINT);
+  const efgsim::test::Ended e = efgsim::test::wait(c);
+  ASSERT_TRUE(e.exited) << "signal " << e.signal;
+  ASSERT_EQ(e.status, 130) << e.output;
+  EXPECT_NE(e.output.find("interrupted"), std::string::npos) << e.output;
   const std::string info = probe(movie);
   const int frames = std::atoi(info.substr(info.rfind(',') + 1).c_str());
   EXPECT_GT(frames, 0) << info;
   EXPECT_LT(frames, 3601) << "the whole movie would be 3601 frames";
-  fs::remove(movie);
+  fs::remove_all(dir);
 }
 
 // --at writes one PNG per requested time, named by the time.
