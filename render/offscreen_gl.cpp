@@ -1,8 +1,8 @@
-#define GL_GLEXT_PROTOTYPES 1
 #include "render/offscreen_gl.hpp"
 
-#include <GL/osmesa.h>
 #include <string>
+
+#include "render/gl_api.hpp"
 
 namespace efgsim::render {
 namespace {
@@ -31,20 +31,10 @@ unsigned framebuffer(unsigned color, unsigned depth) {
 
 }  // namespace
 
-OffscreenGl::OffscreenGl(int width, int height) : w_(width), h_(height) {
+OffscreenGl::OffscreenGl(int width, int height, GlBackend backend) : w_(width), h_(height) {
   if (w_ < 16 || h_ < 16 || w_ > 8192 || h_ > 8192)
     throw RenderError("image size must be between 16x16 and 8192x8192");
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!ctx) throw RenderError("OSMesa could not create an OpenGL 3.3 context");
-  ctx_ = ctx;
-  buffer_.assign(static_cast<std::size_t>(w_) * h_ * 4, 0);
-  if (!OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, w_, h_)) {
-    OSMesaDestroyContext(ctx);
-    throw RenderError("OSMesa could not make the context current");
-  }
+  ctx_ = makeGlContext(backend, w_, h_);
   // 4x is llvmpipe's maximum (GL_MAX_SAMPLES); lines are anti-aliased by coverage.
   // One sample per pixel: lines carry their own analytic coverage (Painter), which costs a
   // fraction of llvmpipe's 4x multisampling; the stencil keeps every shape from blending a
@@ -59,7 +49,6 @@ OffscreenGl::~OffscreenGl() {
   glDeleteFramebuffers(1, &ms_);
   const GLuint rbs[] = {msColor_, rsColor_};
   glDeleteRenderbuffers(2, rbs);
-  OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
 }
 
 void OffscreenGl::begin(float r, float g, float b) {

@@ -1,11 +1,9 @@
-#define GL_GLEXT_PROTOTYPES 1
 #include "render/painter.hpp"
 
-#include <GL/gl.h>
-#include <GL/glext.h>
 #include <cmath>
 #include <string>
 
+#include "render/gl_api.hpp"
 #include "render/offscreen_gl.hpp"
 
 namespace efgsim::render {

@@ -15,6 +15,7 @@
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"
+#include "render/gl_api.hpp"
 #include "render/image_output.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
@@ -24,7 +25,6 @@
 using namespace efgsim;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-extern "C" void glFinish();
 
 namespace {
 

@@ -10,7 +10,10 @@ packages=(
   nlohmann-json3-dev     # summary.json
   libgtest-dev           # the test suite
   libbenchmark-dev       # efgsim_bench, efgsim_bench_render (Google Benchmark)
-  libosmesa6-dev         # render: headless OpenGL (Mesa llvmpipe)
+  libegl-dev             # render: EGL/egl.h, eglext.h, libEGL.so (glvnd; --gl egl)
+  libgl-dev              # render: GL/glcorearb.h (the GL 3.3 core types and constants)
+  libegl-mesa0           # render: Mesa's EGL vendor library, the surfaceless platform
+  libgl1-mesa-dri        # render: Mesa's drivers, llvmpipe (swrast) and the GPUs'
   libimgui-dev           # render: Dear ImGui overlay
   libpng-dev             # render: PNG frames
   fonts-dejavu-core      # render: the overlay's font
@@ -27,4 +30,12 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+# render --gl osmesa (and auto's fallback): opened at run time, not needed to build. Debian's
+# Mesa after 25.1 no longer ships it; EGL renders then.
+if apt-cache show libosmesa6 >/dev/null 2>&1; then
+  apt-get install -y -qq --no-install-recommends libosmesa6 >/dev/null
+  echo "install-deps: libosmesa6 present"
+else
+  echo "install-deps: libosmesa6 is not in this release; efgsim renders with EGL only"
+fi
 echo "install-deps: ${#packages[@]} packages present"
