@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <memory>
 
+#include "render/offscreen_gl.hpp"
 #include "tools/common/exit_status.hpp"
 #include "tools/efgsim/model_report.hpp"
 #include "tools/scene/run_setup.hpp"
@@ -19,6 +20,12 @@ int runCheck(const Scene& scene, const Model& model) {
     sim = buildSimulator(scene, dyn);
   }
   fmt::print("{}ok\n", modelReport(scene, model, dyn.get(), sim.get()));
+  return kExitDone;
+}
+
+int reportRenderer(render::GlBackend b) {
+  const render::OffscreenGl gl(64, 64, b);
+  fmt::print("render: gl {}: {}\n", gl.context().description(), gl.context().renderer());
   return kExitDone;
 }
 

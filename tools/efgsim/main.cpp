@@ -33,6 +33,8 @@ struct CommandLine {
   RenderOptions render;
   std::string sizeText = "1280x720";
   bool noOverlay = false, noNodes = false;
+  std::string gl = "auto";    // --gl of render and check
+  bool checkRender = false;   // check --render
   CompareOptions compare;
   InspectOptions inspect;
   StudyOptions study;
@@ -70,6 +72,8 @@ CLI::App* addRender(CLI::App& app, CommandLine& c) {
                      "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the first step at or after T)")
       ->delimiter(',');
   render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
+  render->add_option("--gl", c.gl, "OpenGL backend: auto (EGL, else OSMesa), egl (surfaceless) or osmesa")
+      ->capture_default_str();
   return render;
 }
 
@@ -127,6 +131,8 @@ CLI::App* addCheck(CLI::App& app, CommandLine& c) {
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
   check->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
+  check->add_flag("--render", c.checkRender, "Also open the OpenGL context render would use; print its backend and renderer");
+  check->add_option("--gl", c.gl, "With --render: auto, egl or osmesa")->capture_default_str();
   return check;
 }
 
@@ -134,19 +140,29 @@ struct Commands {
   CLI::App *run, *render, *compare, *inspect, *study, *check;
 };
 
+render::GlBackend glBackend(const std::string& text) {
+  if (const auto b = render::parseGlBackend(text)) return *b;
+  throw InputError("--gl " + text, "", "expected auto, egl or osmesa");
+}
+
 int dispatch(const Commands& cmd, CommandLine& c) {
   if (*cmd.inspect) return runInspect(c.inspect);
+  const render::GlBackend gl = glBackend(c.gl);  // refused before the scene is read
   if (*cmd.study) {
     c.study.plots = !c.noPlots;
     return runStudy(c.study);
   }
   const Scene scene = loadScene(c.run.scene, c.sets);
   const Model model = buildModel(scene);
-  if (*cmd.check) return runCheck(scene, model);
+  if (*cmd.check) {
+    const int status = runCheck(scene, model);
+    return c.checkRender ? reportRenderer(gl) : status;
+  }
   if (*cmd.render) {
     RenderOptions& ro = c.render;
     ro.overlay = !c.noOverlay;
     ro.nodes = !c.noNodes;
+    ro.gl = gl;
     if (std::sscanf(c.sizeText.c_str(), "%dx%d", &ro.width, &ro.height) != 2)
       throw InputError("--size " + c.sizeText, "", "expected WxH, e.g. 1280x720");
     return runRender(scene, model, ro);
@@ -187,6 +203,14 @@ int main(int argc, char** argv) {
   } catch (const OutputError& e) {
     fmt::print(stderr, "efgsim: {}\n", e.what());
     return kExitOutput;
+  } catch (const render::GlUnavailable& e) {
+    // A backend the user named that cannot work here is bad input; auto finding none is not.
+    const bool named = e.backend != render::GlBackend::Auto;
+    if (named)
+      fmt::print(stderr, "efgsim: --gl {}: {}\n", c.gl, e.reason);
+    else
+      fmt::print(stderr, "efgsim: render: {}\n", e.what());
+    return named ? kExitInput : kExitOutput;
   } catch (const render::RenderError& e) {
     fmt::print(stderr, "efgsim: render: {}\n", e.what());
     return kExitOutput;

@@ -161,10 +161,9 @@ struct Drawn {
 
 // Draws the frames (until a Ctrl-C) and encodes them: the MP4 through ffmpeg's pipe, or one
 // PNG each. Says so if interrupted.
-Drawn drawFrames(const RenderOptions& o, bool mp4, const std::vector<double>& times,
-                 const std::vector<Frame>& frames, const render::View& view, ProgressBar& bar,
-                 bool stoppedSimulating) {
-  render::OffscreenGl gl(o.width, o.height);
+Drawn drawFrames(render::OffscreenGl& gl, const RenderOptions& o, bool mp4,
+                 const std::vector<double>& times, const std::vector<Frame>& frames,
+                 const render::View& view, ProgressBar& bar, bool stoppedSimulating) {
   render::Painter painter;
   std::unique_ptr<render::Overlay> overlay;
   if (o.overlay) overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
@@ -208,6 +207,10 @@ Drawn drawFrames(const RenderOptions& o, bool mp4, const std::vector<double>& ti
 int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   const bool mp4 = checkOptions(scene, model, o);
   const std::vector<double> times = frameTimes(model, o);
+  // The GL context first: a --gl backend that cannot work here is said before anything is
+  // written or simulated.
+  render::OffscreenGl gl(o.width, o.height, o.gl);
+  fmt::print(stderr, "efgsim: gl {}: {}\n", gl.context().description(), gl.context().renderer());
   prepareOutputs(o, mp4);
   const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
@@ -218,7 +221,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   ProgressBar bar("efgsim render");
   const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, bar);
   const render::View view = viewOf(scene, o, c.frames);
-  const Drawn d = drawFrames(o, mp4, times, c.frames, view, bar, c.stopped);
+  const Drawn d = drawFrames(gl, o, mp4, times, c.frames, view, bar, c.stopped);
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
              scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
              static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);

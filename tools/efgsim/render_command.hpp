@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "render/gl_context.hpp"
 #include "tools/scene/scene_loader.hpp"
 
 namespace efgsim {
@@ -17,6 +18,7 @@ struct RenderOptions {
   bool overlay = true;
   bool nodes = true;       // node markers
   std::vector<double> at;  // render only these times, one PNG each (t_<T>.png)
+  render::GlBackend gl = render::GlBackend::Auto;  // --gl
 };
 
 // Returns the exit status (0, 1 output, 3 solver). Throws InputError for bad input.
