@@ -12,6 +12,7 @@ add_executable(efgsim_tests
   flying_spaghetti_test.cpp
   joint_extremes_test.cpp
   fem_shape_test.cpp
+  gl_backend_test.cpp
   inspect_session_test.cpp
   mls_shape_test.cpp
   number_text_test.cpp
@@ -54,7 +55,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
     StepLimit Extremes JointExtremes)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths)
-set(efgsim_render_suites Snapshot PngRead)
+set(efgsim_render_suites Snapshot PngRead GlBackend)
 set(efgsim_labelled_filters "")
 foreach(kind physics cli render)
   list(TRANSFORM efgsim_${kind}_suites APPEND ".*" OUTPUT_VARIABLE filters)
