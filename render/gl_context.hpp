@@ -50,7 +50,8 @@ private:
 // Each throws GlUnavailable naming the backend and the step that failed.
 std::unique_ptr<GlContext> makeEglContext();
 std::unique_ptr<GlContext> makeOsMesaContext(int width, int height);
-// Auto: EGL, else OSMesa (docs/rendering.md says why); the others exactly the one asked for.
+// Auto: EGL, else OSMesa (docs/image-regression.md, "OpenGL backends", says why); the others
+// exactly the one asked for.
 std::unique_ptr<GlContext> makeGlContext(GlBackend b, int width, int height);
 
 }  // namespace efgsim::render
