@@ -20,6 +20,7 @@ packages=(
   ffmpeg                 # render: MP4 movies (the ffmpeg command line)
   gnuplot-nox            # study: error/cost charts (the gnuplot command line)
   parallel               # study: GNU Parallel runs --plan commands (docs/studies.md, smoke)
+  clang-format-14        # tests: the C++ layout check (tools/scripts/check-format.sh)
   clang-14               # tests: the sanitizer and fuzzing build (tools/scripts/sanitize-and-fuzz.sh)
   libclang-rt-14-dev     # tests: ASan, UBSan and libFuzzer runtimes for clang 14
 )
