@@ -18,6 +18,7 @@ find_package(Threads REQUIRED)
 add_library(efgsim_render STATIC
   async_writer.cpp
   image_output.cpp
+  movie_format.cpp
   offscreen_gl.cpp
   overlay.cpp
   painter.cpp

@@ -95,14 +95,17 @@ std::string findOnPath(const std::string& name) {
   return {};
 }
 
-Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out), w_(w), h_(h) {
-  if (w % 2 != 0 || h % 2 != 0)
+MovieWriter::MovieWriter(const fs::path& out, int w, int h, double fps, MovieFormat format)
+    : out_(out), w_(w), h_(h) {
+  const MovieFormatInfo& info = movieFormatInfo(format);
+  if (info.evenSize && (w % 2 != 0 || h % 2 != 0))
     throw RenderError("an MP4 needs an even width and height (yuv420p), not " + std::to_string(w) +
                       "x" + std::to_string(h));
   const std::string ffmpeg = findOnPath("ffmpeg");
   if (ffmpeg.empty()) throw RenderError("ffmpeg is not on PATH (apt-get install ffmpeg)");
   target_ = guarded([&] { return io::outputTarget(out); });
-  const io::TempFile movie = guarded([&] { return io::createTemporary(target_, "partial.mp4"); });
+  const io::TempFile movie =
+      guarded([&] { return io::createTemporary(target_, std::string("partial") + info.extension); });
   tmp_ = movie.path;
   // ffmpeg's messages go to a file that has no name: nothing to leave behind.
   const io::TempFile log = [&] {
@@ -116,10 +119,10 @@ Mp4Writer::Mp4Writer(const fs::path& out, int w, int h, double fps) : out_(out),
   }();
   ::unlink(log.path.c_str());
   logFd_ = highFd(log.fd);
-  start(ffmpeg, highFd(movie.fd), fps);
+  start(ffmpeg, highFd(movie.fd), fps, format);
 }
 
-void Mp4Writer::start(const std::string& ffmpeg, int movieFd, double fps) {
+void MovieWriter::start(const std::string& ffmpeg, int movieFd, double fps, MovieFormat format) {
   int fds[2] = {-1, -1};
   if (movieFd < 0 || logFd_ < 0 || ::pipe2(fds, O_CLOEXEC) != 0) {
     const int err = errno;
@@ -132,15 +135,15 @@ void Mp4Writer::start(const std::string& ffmpeg, int movieFd, double fps) {
   size << w_ << "x" << h_;
   rate << fps;
   // -xerror: without it ffmpeg exits 0 when the trailer cannot be written (a full disk, a
-  // file-size limit) and leaves a movie without its index (docs/reliability.md). One encoding
-  // thread: the other core draws the next frames (measured: the pipeline's throughput is the
-  // same with two, see docs/results/performance.md). The movie is fd 3, reopened by ffmpeg
-  // through /proc (file: so that no name is read as a protocol; +faststart rewrites it).
+  // file-size limit) and leaves a movie without its index (docs/reliability.md). The movie is
+  // fd 3, reopened by ffmpeg through /proc (file: so that no name is read as a protocol): a
+  // regular file, seekable, so +faststart (MP4) and the cues and duration (WebM) are written
+  // as for a named file; the muxer is named (-f), never guessed from a name.
   std::vector<std::string> args{ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-xerror",
                                 "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size.str(),
-                                "-r", rate.str(), "-i", "-", "-c:v", "libx264", "-preset",
-                                "veryfast", "-crf", "20", "-threads", "1", "-pix_fmt", "yuv420p",
-                                "-movflags", "+faststart", "-f", "mp4", "file:/proc/self/fd/3"};
+                                "-r", rate.str(), "-i", "-"};
+  for (std::string& a : encodeArguments(format)) args.push_back(std::move(a));
+  args.emplace_back("file:/proc/self/fd/3");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -178,7 +181,7 @@ void Mp4Writer::start(const std::string& ffmpeg, int movieFd, double fps) {
   }
 }
 
-int Mp4Writer::reap() {
+int MovieWriter::reap() {
   int status = 0;
   while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
   }
@@ -186,7 +189,7 @@ int Mp4Writer::reap() {
   return status;
 }
 
-void Mp4Writer::fail(const std::string& what) {
+void MovieWriter::fail(const std::string& what) {
   std::string log;
   char buf[4096];
   off_t at = 0;
@@ -196,7 +199,7 @@ void Mp4Writer::fail(const std::string& what) {
   throw RenderError(what + (log.empty() ? "" : ": ffmpeg said:\n" + log));
 }
 
-void Mp4Writer::write(const std::vector<std::uint8_t>& rgba) {
+void MovieWriter::write(const std::vector<std::uint8_t>& rgba) {
   // Top row first for ffmpeg: the rows are written in reverse (no copy, no filter).
   const std::size_t row = static_cast<std::size_t>(w_) * 4;
   bool ok = rgba.size() == row * static_cast<std::size_t>(h_);
@@ -211,7 +214,7 @@ void Mp4Writer::write(const std::vector<std::uint8_t>& rgba) {
   ++frames_;
 }
 
-void Mp4Writer::finish() {
+void MovieWriter::finish() {
   const bool flushed = std::fclose(pipe_) == 0;
   pipe_ = nullptr;
   const int status = reap();
@@ -226,7 +229,7 @@ void Mp4Writer::finish() {
   guarded([&] { io::commitTemporary(tmp_, target_); });
 }
 
-Mp4Writer::~Mp4Writer() {
+MovieWriter::~MovieWriter() {
   if (pipe_) std::fclose(pipe_);
   if (pid_ > 0) {
     ::kill(pid_, SIGKILL);

@@ -1,6 +1,6 @@
 #pragma once
-// Frames to files: PNG (libpng) and MP4 through ffmpeg (raw RGBA frames on a pipe, libx264,
-// yuv420p, +faststart). ffmpeg is started with an argument vector, never through a shell, and
+// Frames to files: PNG (libpng) and movies through ffmpeg (raw RGBA frames on a pipe): MP4
+// (libx264, yuv420p, +faststart), WebM (VP9) or GIF (render/movie_format). ffmpeg is started with an argument vector, never through a shell, and
 // writes to a file descriptor, never to a name it could read as a protocol. Where a file goes
 // (a symlink's target; never over a FIFO, device or directory) is io/output_path: files are
 // written under an exclusive temporary name next to it and renamed when complete; a failed
@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "render/movie_format.hpp"
+
 namespace efgsim::render {
 
 // Writes an RGBA image (bottom row first, as OpenGL reads it) to path via a temporary file;
@@ -22,21 +24,22 @@ void writePng(const std::filesystem::path& path, int w, int h, const std::vector
 // The full path of an executable found on PATH, or empty.
 std::string findOnPath(const std::string& name);
 
-class Mp4Writer {
+class MovieWriter {
 public:
-  // Refuses an odd width or height (yuv420p halves both), a missing ffmpeg and an output that
-  // is not absent or a regular file; throws RenderError.
-  Mp4Writer(const std::filesystem::path& out, int w, int h, double fps);
-  ~Mp4Writer();  // without finish(): kills ffmpeg and removes the partial file
-  Mp4Writer(const Mp4Writer&) = delete;
-  Mp4Writer& operator=(const Mp4Writer&) = delete;
+  // Refuses an odd width or height for an MP4 (libx264's yuv420p halves both), a missing
+  // ffmpeg and an output that is not absent or a regular file; throws RenderError.
+  MovieWriter(const std::filesystem::path& out, int w, int h, double fps,
+              MovieFormat format = MovieFormat::Mp4);
+  ~MovieWriter();  // without finish(): kills ffmpeg and removes the partial file
+  MovieWriter(const MovieWriter&) = delete;
+  MovieWriter& operator=(const MovieWriter&) = delete;
   // One RGBA frame, bottom row first; throws RenderError (ffmpeg failed).
   void write(const std::vector<std::uint8_t>& rgba);
   void finish();                                       // waits, checks, renames
   long frames() const { return frames_; }
 
 private:
-  void start(const std::string& ffmpeg, int movieFd, double fps);
+  void start(const std::string& ffmpeg, int movieFd, double fps, MovieFormat format);
   int reap();  // waits for ffmpeg; its wait status
   [[noreturn]] void fail(const std::string& what);
   std::filesystem::path out_, target_, tmp_;  // as given, where it points, the partial movie

@@ -1,6 +1,7 @@
 // Benchmark of the rendering pipeline (not a test): at 1280x720, frames per second of
 //   draw      drawing a frame and reading it back (scene, overlay, 4x MSAA resolve),
 //   mp4       the whole pipeline into an MP4 (draw, then ffmpeg on a worker's pipe),
+//   webm, gif the same into a WebM (VP9) and a GIF (palettegen/paletteuse),
 //   png       the whole pipeline into PNG files (draw, libpng on a worker),
 //   ffmpeg    ffmpeg alone encoding the same raw frames from memory,
 // all in one run on the translational joint's frames.
@@ -127,7 +128,7 @@ double ffmpegAlone(Drawer& d, int count, const fs::path& dir) {
   for (int run = 0; run < 3; ++run) {
     const auto t0 = Clock::now();
     {  // the same writer thread as the pipeline, fed from memory instead of drawing
-      render::Mp4Writer movie(dir / "alone.mp4", W, H, 30.0);
+      render::MovieWriter movie(dir / "alone.mp4", W, H, 30.0);
       render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
       std::vector<std::uint8_t> frame;
       for (int k = 0; k < (run == 0 ? 10 : count); ++k) {
@@ -142,11 +143,12 @@ double ffmpegAlone(Drawer& d, int count, const fs::path& dir) {
   return ffmpegRate;
 }
 
-// The whole pipeline into an MP4: draw, then ffmpeg on a worker's pipe.
-double mp4Pipeline(Drawer& d, int count, const fs::path& dir) {
+// The whole pipeline into a movie: draw, then ffmpeg on a worker's pipe.
+double moviePipeline(Drawer& d, int count, const fs::path& dir, render::MovieFormat format) {
   const auto t0 = Clock::now();
   {
-    render::Mp4Writer movie(dir / "pipeline.mp4", W, H, 30.0);
+    const std::string name = std::string("pipeline") + render::movieFormatInfo(format).extension;
+    render::MovieWriter movie(dir / name, W, H, 30.0, format);
     render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
     for (int k = 0; k < count; ++k) {
       d.draw(k);
@@ -189,7 +191,9 @@ int main(int argc, char** argv) {
   const double drawRate = rate(t0, count);
   profileFrame(d, count);
   const double ffmpegRate = ffmpegAlone(d, count, dir);
-  const double mp4Rate = mp4Pipeline(d, count, dir);
+  const double mp4Rate = moviePipeline(d, count, dir, render::MovieFormat::Mp4);
+  const double webmRate = moviePipeline(d, count, dir, render::MovieFormat::WebM);
+  const double gifRate = moviePipeline(d, count, dir, render::MovieFormat::Gif);
   const double pngRate = pngPipeline(d, count, dir);
   fs::remove_all(dir);
   fmt::print("frames {} at {}x{}\n", count, W, H);
@@ -197,6 +201,8 @@ int main(int argc, char** argv) {
   fmt::print("ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, one thread, raw RGBA frames from memory)\n", ffmpegRate);
   fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n", mp4Rate,
              100.0 * mp4Rate / ffmpegRate);
+  fmt::print("WebM pipeline       {:7.1f} frames/s (libvpx-vp9 realtime, one thread)\n", webmRate);
+  fmt::print("GIF pipeline        {:7.1f} frames/s (palettegen/paletteuse)\n", gifRate);
   fmt::print("PNG pipeline        {:7.1f} frames/s (target 60)\n", pngRate);
   return efgsim::kExitDone;
 }
