@@ -231,13 +231,18 @@ void Simulator::trackContacts(const State& before, const State& after) {
 // Adaptive: standard controller h_new = h * clamp(0.9 err^(-1/5), 0.2, 5).
 bool Simulator::adaptiveStep(State& s) {
   while (true) {
-    const double h = std::min({memo_.h, spec_.tEnd - s.t, nextBreakpoint(s.t) - s.t});
+    const double next = nextBreakpoint(s.t);
+    const double h = std::min({memo_.h, spec_.tEnd - s.t, next - s.t});
     prev_.q = s.q;
     prev_.t = s.t;
     const double err = rk_.step(s, h, spec_.rtol, spec_.atol);
     const double factor = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
     if (err <= 1.0 && finite(s)) {
       if (std::abs(s.t - spec_.tEnd) <= 1e-12 * std::max(1.0, spec_.tEnd)) s.t = spec_.tEnd;
+      // A step cut at the next landing or jump ends on it: t0 + (T - t0) can miss T by a
+      // rounding when h > t0, and a landing time missed is never visited. Only with landing
+      // times set (render, study), so that `efgsim run`'s steps stay bit for bit as they were.
+      if (!landing_.empty() && h == next - prev_.t) s.t = next;
       memo_.h = h * factor;
       if (stops_) trackContacts(prev_, s);
       if (!landing_.empty()) visitLandings(s);

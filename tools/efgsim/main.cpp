@@ -57,17 +57,17 @@ CLI::App* addRun(CLI::App& app, CommandLine& c) {
 CLI::App* addRender(CLI::App& app, CommandLine& c) {
   RenderOptions& ro = c.render;
   auto* render = app.add_subcommand(
-      "render", "Simulate a dynamic scene and render it headlessly to an MP4 movie (ffmpeg) or PNG frames");
+      "render", "Simulate a dynamic scene and render it headlessly to a movie (MP4, WebM, GIF: ffmpeg) or PNG frames");
   render->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
-  render->add_option("-o,--output", ro.out, "OUT.mp4, or a directory for frame_000000.png ...")->required();
-  render->add_flag("--png", ro.png, "Write a PNG sequence into OUT even if it ends in .mp4");
+  render->add_option("-o,--output", ro.out, "OUT.mp4 (H.264), OUT.webm (VP9), OUT.gif, or a directory (no extension) for frame_000000.png ...")->required();
+  render->add_flag("--png", ro.png, "Write a PNG sequence into the directory OUT whatever its extension");
   render->add_option("--fps", ro.fps, "Frames per second of the movie")->capture_default_str();
   render->add_option("--speed", ro.speed, "Frames every 1/(fps*speed) of simulated time: one second of movie shows 1/speed seconds of motion")->capture_default_str();
   render->add_option("--size", c.sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
   render->add_flag("--no-overlay", c.noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
   render->add_option("--at", ro.at,
-                     "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the first step at or after T)")
+                     "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the steps land on T)")
       ->delimiter(',');
   render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
   return render;

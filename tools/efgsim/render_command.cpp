@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 
 #include "engine/simulator.hpp"
 #include "tools/scene/run_setup.hpp"
@@ -15,6 +16,7 @@
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
+#include "tools/common/frame_capture.hpp"
 #include "tools/common/input_error.hpp"
 #include "tools/common/interrupt.hpp"
 #include "tools/common/output_files.hpp"
@@ -27,25 +29,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Frame {
-  Snapshot snap;
-  render::OverlayData data;
-};
+using Movie = std::optional<render::MovieFormat>;
 
-// Refuses options that cannot render (status 2) and says whether the output is an MP4.
-bool checkOptions(const Scene& scene, const Model& model, const RenderOptions& o) {
+// The movie format of -o NAME by its extension, or none for a directory of PNG frames (no
+// extension, --png or --at). Any other extension is refused (status 2), listing what is written.
+Movie outputFormat(const RenderOptions& o) {
+  if (o.png || !o.at.empty()) return std::nullopt;
+  const std::string ext = fs::path(o.out).extension().string();
+  if (ext.empty()) return std::nullopt;
+  if (const Movie m = render::movieFormatOf(ext)) return m;
+  throw InputError("-o " + o.out, "",
+                   fmt::format("efgsim does not write {} files; it writes {}", ext,
+                               render::acceptedOutputs()));
+}
+
+// Refuses options that cannot render (status 2) and says which movie is written, if any.
+Movie checkOptions(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (model.solver.kind != SolverKind::Dynamic)
     throw SceneError(scene.file, "solver.kind", "render needs a dynamic scene");
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError("--fps", "", "must be in (0, 240]");
   if (!(o.speed > 0.0)) throw InputError("--speed", "", "must be positive");
-  const bool mp4 = !o.png && o.at.empty() && fs::path(o.out).extension() == ".mp4";
+  const Movie movie = outputFormat(o);
   // The size is input: refused here (status 2), not by the GL context or ffmpeg later.
   const std::string size = fmt::format("--size {}x{}", o.width, o.height);
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
     throw InputError(size, "", "width and height must be 16 to 8192 pixels");
-  if (mp4 && (o.width % 2 != 0 || o.height % 2 != 0))
+  if (movie && render::movieFormatInfo(*movie).evenSize && (o.width % 2 != 0 || o.height % 2 != 0))
     throw InputError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
-  return mp4;
+  return movie;
 }
 
 // Frame times: every 1/(fps * speed), or the requested --at times (one PNG each), sorted.
@@ -67,17 +78,32 @@ std::vector<double> frameTimes(const Model& model, const RenderOptions& o) {
                        fmt::format("--fps {:g} x --speed {:g} over t_end = {:g} asks "
                                    "for {:.3g} frames; at most {:g} are drawn",
                                    o.fps, o.speed, model.solver.tEnd, last + 1, kMaxFrames));
+    // The last may pass t_end by a rounding: the run ends there, so does its frame.
     for (long k = 0; k <= static_cast<long>(last); ++k)
-      times.push_back(static_cast<double>(k) * frameDt);
+      times.push_back(std::min(static_cast<double>(k) * frameDt, model.solver.tEnd));
   }
   return times;
 }
 
-// Checks the output (ffmpeg on PATH, the movie's or the frames' directory) before simulating.
-void prepareOutputs(const RenderOptions& o, bool mp4) {
-  if (mp4) {
-    if (render::findOnPath("ffmpeg").empty())
+// Checks the output (ffmpeg on PATH with the encoder, the movie's or the frames' directory)
+// before simulating.
+void prepareOutputs(const RenderOptions& o, const Movie& movie) {
+  if (movie) {
+    const std::string ffmpeg = render::findOnPath("ffmpeg");
+    if (ffmpeg.empty())
       throw OutputError("ffmpeg is not on PATH; install it (apt-get install ffmpeg) or use --png");
+    const render::MovieFormatInfo& info = render::movieFormatInfo(*movie);
+    bool has = false;
+    try {
+      has = render::ffmpegHasEncoder(ffmpeg, info.encoder);
+    } catch (const render::RenderError& e) {
+      throw OutputError(e.what());
+    }
+    if (!has)
+      throw InputError("-o " + o.out, "",
+                       fmt::format("{} has no {} encoder, which a {} needs; use another format "
+                                   "or --png",
+                                   ffmpeg, info.encoder, info.what));
     prepareOutputDir(fs::absolute(o.out).parent_path());
     io::outputTarget(o.out);  // not a directory, FIFO or device (a symlink's target is written)
   } else {
@@ -85,49 +111,17 @@ void prepareOutputs(const RenderOptions& o, bool mp4) {
   }
 }
 
-// What the simulation leaves for the drawing: a frame at each time reached; ok = no step
-// failed; stopped = a Ctrl-C stopped the simulation.
-struct Captured {
-  std::vector<Frame> frames;
-  bool ok = true;
-  bool stopped = false;
-};
-
-// Simulates first, keeping a snapshot at every frame time (the first step at or after it), so
-// that the view can frame the whole motion and stay fixed. Says so if a step fails or a Ctrl-C
-// stops it; the frames so far are drawn anyway.
+// Simulates first, keeping a frame at every frame time (the steps land on them), so that the
+// view can frame the whole motion and stay fixed. Says so if a step fails or a Ctrl-C stops
+// it; the frames so far are drawn anyway.
 Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
                   double tEnd, ProgressBar& bar) {
-  const long nFrames = static_cast<long>(times.size());
-  Captured c;
-  c.frames.reserve(static_cast<std::size_t>(nFrames));
-  // The energy plot samples about 1200 steps over the run, whatever the frames.
-  OverlayTrack track;
-  auto capture = [&] {
-    Frame f;
-    f.snap = makeSnapshot(dyn, s, 240);
-    track.sample(dyn, s, true);
-    f.data = overlayData(dyn, s, track);
-    c.frames.push_back(std::move(f));
-  };
-  auto due = [&] {
-    return static_cast<long>(c.frames.size()) < nFrames &&
-           s.t >= times[c.frames.size()] - 1e-9 * sim.dt();
-  };
-  while (due()) capture();
-  while (!sim.finished(s) && static_cast<long>(c.frames.size()) < nFrames && !interrupted()) {
-    if (!sim.advance(s)) {
-      c.ok = false;
-      break;
-    }
-    track.sample(dyn, s);
-    while (due()) capture();
-    bar.update(0.5 * s.t / tEnd, fmt::format("simulating t = {:.3f}", s.t));
-  }
+  Captured c = captureFrames(dyn, sim, s, times, [&](double t) {
+    bar.update(0.5 * t / tEnd, fmt::format("simulating t = {:.3f}", t));
+  });
   if (!c.ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
   // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
   // second Ctrl-C stops the drawing too), so that the movie is never empty.
-  c.stopped = interrupted();
   if (c.stopped) {
     fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, c.frames.size());
     clearInterrupt();
@@ -159,17 +153,17 @@ struct Drawn {
   double wall = 0.0;
 };
 
-// Draws the frames (until a Ctrl-C) and encodes them: the MP4 through ffmpeg's pipe, or one
+// Draws the frames (until a Ctrl-C) and encodes them: the movie through ffmpeg's pipe, or one
 // PNG each. Says so if interrupted.
-Drawn drawFrames(const RenderOptions& o, bool mp4, const std::vector<double>& times,
+Drawn drawFrames(const RenderOptions& o, const Movie& format, const std::vector<double>& times,
                  const std::vector<Frame>& frames, const render::View& view, ProgressBar& bar,
                  bool stoppedSimulating) {
   render::OffscreenGl gl(o.width, o.height);
   render::Painter painter;
   std::unique_ptr<render::Overlay> overlay;
   if (o.overlay) overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
-  std::unique_ptr<render::Mp4Writer> movie;
-  if (mp4) movie = std::make_unique<render::Mp4Writer>(o.out, o.width, o.height, o.fps);
+  std::unique_ptr<render::MovieWriter> movie;
+  if (format) movie = std::make_unique<render::MovieWriter>(o.out, o.width, o.height, o.fps, *format);
   // Encoding (ffmpeg's pipe, or libpng) runs on a worker while the next frame is drawn.
   render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
     if (movie)
@@ -206,9 +200,9 @@ Drawn drawFrames(const RenderOptions& o, bool mp4, const std::vector<double>& ti
 }  // namespace
 
 int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
-  const bool mp4 = checkOptions(scene, model, o);
+  const Movie movie = checkOptions(scene, model, o);
   const std::vector<double> times = frameTimes(model, o);
-  prepareOutputs(o, mp4);
+  prepareOutputs(o, movie);
   const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);
   reportStep(*simulator, model.solver);
@@ -218,7 +212,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   ProgressBar bar("efgsim render");
   const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, bar);
   const render::View view = viewOf(scene, o, c.frames);
-  const Drawn d = drawFrames(o, mp4, times, c.frames, view, bar, c.stopped);
+  const Drawn d = drawFrames(o, movie, times, c.frames, view, bar, c.stopped);
   fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
              scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
              static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);

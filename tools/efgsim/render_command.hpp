@@ -1,6 +1,6 @@
 #pragma once
 // `efgsim render`: simulate a dynamic scene and draw frames at fixed intervals of simulated
-// time into an MP4 (ffmpeg) or a PNG sequence.
+// time (the steps land on them) into a movie (MP4, WebM or GIF, by ffmpeg) or a PNG sequence.
 #include <string>
 #include <vector>
 
@@ -9,8 +9,8 @@
 namespace efgsim {
 
 struct RenderOptions {
-  std::string out;         // *.mp4, or a directory for PNG frames
-  bool png = false;        // force a PNG sequence
+  std::string out;         // *.mp4, *.webm, *.gif, or a directory for PNG frames
+  bool png = false;        // a PNG sequence whatever out's extension
   double fps = 30.0;
   double speed = 1.0;      // frames every 1/(fps * speed) of simulated time
   int width = 1280, height = 720;
@@ -19,7 +19,8 @@ struct RenderOptions {
   std::vector<double> at;  // render only these times, one PNG each (t_<T>.png)
 };
 
-// Returns the exit status (0, 1 output, 3 solver). Throws InputError for bad input.
+// Returns the exit status (0, 1 output, 3 solver). Throws InputError for bad input (also an
+// extension that is not written, or an ffmpeg without the encoder), before simulating.
 int runRender(const Scene& scene, const Model& model, const RenderOptions& o);
 
 }  // namespace efgsim

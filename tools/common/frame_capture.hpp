@@ -1,0 +1,35 @@
+#pragma once
+// The frames of `efgsim render`, taken while simulating: the snapshot and the overlay's data
+// at each frame time. The steps land on every frame time (Simulator::setLandingTimes, the
+// mechanism of a study's metric times), so that frame k shows the state at times[k] exactly,
+// not at the first step after it.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "engine/simulator.hpp"
+#include "engine/snapshot.hpp"
+#include "render/overlay.hpp"
+
+namespace efgsim {
+
+struct Frame {
+  Snapshot snap;
+  render::OverlayData data;  // data.t is the frame's time
+};
+
+// What the simulation leaves for the drawing: a frame at each time reached; ok = no step
+// failed (the failure is sim.failure()); stopped = interrupted() stopped it.
+struct Captured {
+  std::vector<Frame> frames;
+  bool ok = true;
+  bool stopped = false;
+};
+
+// Advances s from its time until the last of `times` (sorted, within [s.t, t_end]) is reached,
+// a step fails or interrupted(), keeping a frame at every time. `progress(t)` is called after
+// each step. The landing times are cleared again before it returns.
+Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
+                       const std::function<void(double)>& progress = {});
+
+}  // namespace efgsim
