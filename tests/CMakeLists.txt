@@ -23,6 +23,7 @@ add_executable(efgsim_tests
   png_read_test.cpp
   quadrature_test.cpp
   reissner_beam_test.cpp
+  render_formats_test.cpp
   scene_loader_test.cpp
   snapshot_test.cpp
   static_boundary_methods_test.cpp
@@ -53,7 +54,8 @@ add_dependencies(efgsim_tests efgsim)
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
     StepLimit Extremes JointExtremes)
-set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths)
+set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
+    Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes)
 set(efgsim_render_suites Snapshot PngRead)
 set(efgsim_labelled_filters "")
 foreach(kind physics cli render)
