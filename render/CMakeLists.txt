@@ -26,6 +26,7 @@ add_library(efgsim_render STATIC
   egl_context.cpp
   gl_context.cpp
   image_output.cpp
+  movie_format.cpp
   offscreen_gl.cpp
   osmesa_context.cpp
   overlay.cpp
