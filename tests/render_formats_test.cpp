@@ -80,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(Movies, RenderFormats,
                          testing::Values(Format{".mp4", "mov,mp4,m4a,3gp,3g2,mj2", "h264"},
                                          Format{".webm", "matroska,webm", "vp9"},
                                          Format{".gif", "gif", "gif"}),
-                         [](const auto& info) { return std::string(info.param.extension + 1); });
+                         [](const auto& p) { return std::string(p.param.extension + 1); });
 
 // An extension efgsim does not write is refused before anything is simulated or created:
 // exit 2, the option and its value named, what is written listed (before, each was a
