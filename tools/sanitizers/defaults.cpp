@@ -16,3 +16,10 @@ extern "C" const char* __ubsan_default_options() {
 extern "C" const char* __lsan_default_options() {
   return "suppressions=" EFGSIM_LSAN_SUPPRESSIONS ":print_suppressions=0";
 }
+
+// Shared objects stay loaded until the process ends. Mesa's EGL loads its driver (and glvnd its
+// vendor library) with dlopen and unloads it in eglTerminate/at exit; LeakSanitizer runs after
+// that, so the driver's own allocations would be reported from "<unknown module>", which no
+// suppression by library name can match. Kept loaded, they carry their library's name and
+// lsan.supp names them. Only in the sanitizer build (this file is linked nowhere else).
+extern "C" int dlclose(void*) { return 0; }
