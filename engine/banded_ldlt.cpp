@@ -10,7 +10,8 @@ bool BandedLdlt::factor(const Eigen::SparseMatrix<double>& A) {
   b_ = 0;
   for (int k = 0; k < A.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
-      if (it.value() != 0.0) b_ = std::max<int>(b_, static_cast<int>(std::abs(it.row() - it.col())));
+      if (it.value() != 0.0)
+        b_ = std::max<int>(b_, static_cast<int>(std::abs(it.row() - it.col())));
   // Dense lower band: a(i, j) for i - b <= j <= i, stored at band_(i, j - i + b). Stored
   // zeros are skipped as above: one farther from the diagonal than b would index outside the
   // band (found by the assert-enabled sanitizer build, docs/reliability.md).
@@ -19,7 +20,8 @@ bool BandedLdlt::factor(const Eigen::SparseMatrix<double>& A) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) {
       const int i = static_cast<int>(std::max(it.row(), it.col()));
       const int j = static_cast<int>(std::min(it.row(), it.col()));
-      if (it.row() >= it.col() && it.value() != 0.0) a(i, j - i + b_) = it.value();  // lower triangle
+      if (it.row() >= it.col() && it.value() != 0.0)
+        a(i, j - i + b_) = it.value();  // lower triangle
     }
   band_ = RowMatrix::Zero(n_, b_ + 1);
   d_ = Eigen::VectorXd::Zero(n_);
@@ -49,7 +51,9 @@ bool BandedLdlt::factor(const Eigen::SparseMatrix<double>& A) {
   return true;
 }
 
-void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const { solveInPlace(x, 0, n_); }
+void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
+  solveInPlace(x, 0, n_);
+}
 
 void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x, int lo, int hi) const {
   // L y = b

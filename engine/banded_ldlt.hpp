@@ -8,7 +8,7 @@
 namespace efgsim {
 
 class BandedLdlt {
-public:
+ public:
   BandedLdlt() = default;
   // Factors the symmetric matrix A from its lower triangle (the upper one is ignored).
   // Returns false if A is not positive definite (a zero or negative pivot).
@@ -26,12 +26,12 @@ public:
   // Index of the smallest pivot relative to the largest (a conditioning hint).
   double pivotRatio() const { return pivotRatio_; }
 
-private:
+ private:
   // L(i, j) for j in [i - b, i) at band_(i, b - (i - j)); D(i) in d_.
   int n_ = 0, b_ = 0;
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  RowMatrix band_;        // n x (b + 1): row i holds L(i, i-b .. i)
-  RowMatrix upper_;       // n x (b + 1): row i holds L(i .. i+b, i), for the L^T solve
+  RowMatrix band_;   // n x (b + 1): row i holds L(i, i-b .. i)
+  RowMatrix upper_;  // n x (b + 1): row i holds L(i .. i+b, i), for the L^T solve
   Eigen::VectorXd d_;
   double pivotRatio_ = 0.0;
 };

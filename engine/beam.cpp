@@ -20,8 +20,7 @@ std::string fmtNum(double v) {
 }
 
 // Nodes or cell boundaries must be increasing, start at 0 and end at L.
-void checkCover(const std::vector<double>& v, double L, const std::string& key,
-                const char* what) {
+void checkCover(const std::vector<double>& v, double L, const std::string& key, const char* what) {
   if (v.size() < 2) throw ModelError(key, std::string("needs at least 2 ") + what);
   for (double x : v)
     if (!std::isfinite(x)) throw ModelError(key, std::string(what) + " must be finite");
@@ -32,8 +31,7 @@ void checkCover(const std::vector<double>& v, double L, const std::string& key,
   const double tol = 1e-9 * L;
   if (std::abs(v.front()) > tol || std::abs(v.back() - L) > tol)
     throw ModelError(key, std::string(what) + " must cover the beam from 0 to L = " + fmtNum(L) +
-                              " (they span " + fmtNum(v.front()) + " .. " + fmtNum(v.back()) +
-                              ")");
+                              " (they span " + fmtNum(v.front()) + " .. " + fmtNum(v.back()) + ")");
 }
 
 void checkPositive(double v, const std::string& key, const char* what) {
@@ -76,14 +74,15 @@ int buildShape(Beam& b, const BeamSpec& spec, const std::vector<double>& nodes,
   if (d.method == ShapeMethod::Fem) {
     cells = nodes;  // FEM integrates element by element
     if (d.boundary != BoundaryMethod::Modified)
-      throw ModelError(kd + ".boundary", "FEM nodal values are physical: use boundary = \"modified\"");
+      throw ModelError(kd + ".boundary",
+                       "FEM nodal values are physical: use boundary = \"modified\"");
     for (double x : physicalPoints) {
       const bool onNode = std::any_of(nodes.begin(), nodes.end(), [&](double n) {
         return std::abs(n - x) <= 1e-12 * b.length;
       });
       if (!onNode)
-        throw ModelError(kd + ".nodes", "FEM needs a node at x = " + fmtNum(x) +
-                                            " where a support or joint acts");
+        throw ModelError(kd + ".nodes",
+                         "FEM needs a node at x = " + fmtNum(x) + " where a support or joint acts");
     }
     b.shape = std::make_shared<FemShape>(nodes);
     if (reduced == 0) reduced = 1;
@@ -92,17 +91,17 @@ int buildShape(Beam& b, const BeamSpec& spec, const std::vector<double>& nodes,
     if (auto x = MlsShape::singularPoint(nodes, d.support)) {
       double h = 0.0;
       for (std::size_t i = 1; i < nodes.size(); ++i) h = std::max(h, nodes[i] - nodes[i - 1]);
-      throw ModelError(kd + ".support",
-                       "beam '" + spec.name + "': support radius r = " + fmtNum(d.support) +
-                           " <= node spacing " + fmtNum(h) + "; A(x) is singular at x = " +
-                           fmtNum(*x) + " (fewer than 2 nodes inside the support)");
+      throw ModelError(kd + ".support", "beam '" + spec.name + "': support radius r = " +
+                                            fmtNum(d.support) + " <= node spacing " + fmtNum(h) +
+                                            "; A(x) is singular at x = " + fmtNum(*x) +
+                                            " (fewer than 2 nodes inside the support)");
     }
     // Beyond a few beam lengths the weights are flat to round-off and MLS degenerates to one
     // global linear fit: the beam could no longer bend.
     if (d.support > kMaxSupportRatio * b.length)
       throw ModelError(kd + ".support", "support radius r = " + fmtNum(d.support) + " exceeds " +
-                                            fmtNum(kMaxSupportRatio) + " L = " +
-                                            fmtNum(kMaxSupportRatio * b.length) +
+                                            fmtNum(kMaxSupportRatio) +
+                                            " L = " + fmtNum(kMaxSupportRatio * b.length) +
                                             "; the MLS weights become flat and the approximation "
                                             "degenerates to a single linear fit");
     auto mls = std::make_shared<MlsShape>(nodes, d.support);
@@ -130,7 +129,8 @@ void buildTables(Beam& b, const DiscretizationSpec& d, const std::vector<double>
   // Memory of the tabulated shape functions and of a tangent assembly, refused before it is
   // allocated: points x (nonzero functions per point)^2 x 9 entries.
   const double points = static_cast<double>(cells.size() - 1) * std::max(d.gauss, reduced);
-  const double perPoint = static_cast<double>(std::min<std::size_t>(b.shape->maxSupport(), nodes.size()));
+  const double perPoint =
+      static_cast<double>(std::min<std::size_t>(b.shape->maxSupport(), nodes.size()));
   if (points * perPoint * perPoint * 9.0 > kMaxTangentEntries)
     throw ModelError(kd + ".cells", "too large: " + fmtNum(points) + " Gauss points with up to " +
                                         fmtNum(perPoint) + " nodes each need " +
@@ -143,8 +143,8 @@ void buildTables(Beam& b, const DiscretizationSpec& d, const std::vector<double>
     for (int i : b.bending->index) seen[i] = 1;
     for (std::size_t i = 0; i < nodes.size(); ++i)
       if (!seen[i])
-        throw ModelError(kd + ".cells", "node " + std::to_string(i) + " at x = " +
-                                            roundTrip(nodes[i]) +
+        throw ModelError(kd + ".cells", "node " + std::to_string(i) +
+                                            " at x = " + roundTrip(nodes[i]) +
                                             " has no Gauss point inside its support; use more "
                                             "cells or a larger support radius");
   }
@@ -198,8 +198,7 @@ int Beam::physicalNode(double x) const {
   return -1;
 }
 
-Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full,
-                        double x) {
+Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full, double x) {
   ShapeEval e;
   e.reserve(beam.shape->maxSupport());
   beam.shape->evaluate(x, e);

@@ -22,14 +22,14 @@ struct Beam {
   double length = 0.0;    // undeformed length L [length]
   double phi0 = 0.0;      // initial angle of the axis to the X axis [rad]
   Section section;
-  double rhoA = 0.0;      // [mass/length]
-  double rhoI = 0.0;      // [mass length]
+  double rhoA = 0.0;  // [mass/length]
+  double rhoI = 0.0;  // [mass length]
   BoundaryMethod boundary = BoundaryMethod::Modified;
-  double penalty = 0.0;   // penalty factor alpha [force/length], penalty method only
+  double penalty = 0.0;  // penalty factor alpha [force/length], penalty method only
   std::shared_ptr<const ShapeProvider> shape;
   std::shared_ptr<const ShapeTable> membrane;  // axial and shear terms of Eq. 39
   std::shared_ptr<const ShapeTable> bending;   // bending term of Eq. 39, loads
-  int offset = 0;         // index of this beam's first parameter in the full vector
+  int offset = 0;  // index of this beam's first parameter in the full vector
 
   int nodes() const { return shape->nodeCount(); }
   int params() const { return 3 * nodes(); }

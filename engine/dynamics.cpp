@@ -88,8 +88,10 @@ void Dynamics::buildMass() {
     joints_.emplace_back(model, k, fullMass_);
     mass0_.coeffRef(joints_.back().xi(), joints_.back().xi()) += joints_.back().mu();
     const Joint& j = model.joints[k];
-    if (j.stop) stops_.emplace_back(EndStop(j, k, model.beams[j.rail].length));
-    else stops_.emplace_back(std::nullopt);
+    if (j.stop)
+      stops_.emplace_back(EndStop(j, k, model.beams[j.rail].length));
+    else
+      stops_.emplace_back(std::nullopt);
   }
   if (!massFactor_.factor(mass0_))
     throw ModelError("beam", "the mass matrix is not positive definite");
@@ -159,7 +161,8 @@ DynamicsWorkspace Dynamics::workspace() const {
 }
 
 // J2: d = P q + the joints' rows (Eq. 26 / 31-32: each slider point on its deformed rail).
-void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full, DynamicsWorkspace& ws) const {
+void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full,
+                      DynamicsWorkspace& ws) const {
   const Model& m = *model_;
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
@@ -184,7 +187,8 @@ void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full) const {
   expand(q, full, ws);
 }
 
-Eigen::VectorXd Dynamics::fullVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const {
+Eigen::VectorXd Dynamics::fullVelocity(const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& qdot) const {
   DynamicsWorkspace ws = workspace();
   expand(q, ws.full, ws);
   Eigen::VectorXd v(model_->fullSize);
@@ -243,7 +247,9 @@ bool Dynamics::loadsActive(double t) const {
   return false;
 }
 
-const EndStop* Dynamics::endStop(int k) const { return stops_[k] ? &*stops_[k] : nullptr; }
+const EndStop* Dynamics::endStop(int k) const {
+  return stops_[k] ? &*stops_[k] : nullptr;
+}
 
 int Dynamics::stopSide(int k, const Eigen::VectorXd& q) const {
   return stops_[k] ? stops_[k]->side(q) : 0;

@@ -43,7 +43,7 @@ struct DynamicsWorkspace {
 };
 
 class Dynamics {
-public:
+ public:
   // Throws ModelError if a beam has no mass (rhoA or rhoI not positive). The Dynamics owns its
   // Model (shared with whoever else holds it): a Dynamics never outlives what it refers to.
   static Dynamics build(std::shared_ptr<const Model> model);
@@ -120,7 +120,7 @@ public:
   int massHalfBandwidth() const { return massFactor_.halfBandwidth(); }
   bool exactJointMass() const { return exact_; }
 
-private:
+ private:
   void buildMass();
   void buildWoodburyColumns();
   void buildLoads();
@@ -142,7 +142,7 @@ private:
   std::vector<std::optional<EndStop>> stops_;  // per joint
   Eigen::MatrixXd constZ_;  // M0^-1 of the constant Woodbury columns (c_x, c_y, e_xi per joint)
   Eigen::MatrixXd constU_;
-  DynamicsWorkspace frozen_;  // the constant-M option: the Woodbury data at q0
+  DynamicsWorkspace frozen_;                  // the constant-M option: the Woodbury data at q0
   std::vector<Eigen::VectorXd> loadVectors_;  // unit-factor load on the full parameters
   std::vector<const LoadHistory*> histories_;
   std::vector<double> breakpoints_;

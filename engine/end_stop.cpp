@@ -28,7 +28,11 @@ void ContactLog::truncate(std::size_t n) {
 }
 
 EndStop::EndStop(const Joint& j, int index, double railLength)
-    : index_(index), xi_(j.xi), k_(j.stopStiffness), gap_(j.stopGap), x0_(j.railX0),
+    : index_(index),
+      xi_(j.xi),
+      k_(j.stopStiffness),
+      gap_(j.stopGap),
+      x0_(j.railX0),
       L_(railLength) {}
 
 int EndStop::side(const Eigen::VectorXd& q) const {
@@ -55,7 +59,9 @@ double EndStop::clearance(const Eigen::VectorXd& q) const {
   return std::min(s - gap_, (L_ - gap_) - s);
 }
 
-double EndStop::frequency(double compliance) const { return std::sqrt(k_ * compliance); }
+double EndStop::frequency(double compliance) const {
+  return std::sqrt(k_ * compliance);
+}
 
 // The stop spring alone on xi: xi'' = -omega^2 (xi - lo) below lo, -omega^2 (xi - hi) above
 // hi, free in between. Solved exactly piece by piece (harmonic inside the gap, straight lines
@@ -121,8 +127,8 @@ void EndStop::track(double t0, const Eigen::VectorXd& q0, double t1, const Eigen
   const double c0 = clearance(q0), c1 = clearance(q1);
   // Engaged already before the step (a slider that starts inside the gap): from then.
   const double crossing = sideBefore != 0 && sideAfter == sideBefore ? t0
-                          : c0 != c1                                 ? t0 + (t1 - t0) * c0 / (c0 - c1)
-                                                                     : t1;
+                          : c0 != c1 ? t0 + (t1 - t0) * c0 / (c0 - c1)
+                                     : t1;
   if (sideBefore != sideAfter && log.open[index_] >= 0) log.end(index_, crossing);
   if (sideAfter != 0) {
     Contact& c = log.begin(index_, sideAfter, crossing);

@@ -17,10 +17,10 @@ namespace efgsim {
 // One engagement of an end stop.
 struct Contact {
   int joint = 0;
-  int side = 0;           // +1 the rail's end, -1 its start
-  double tStart = 0.0;    // when the slider entered the gap (interpolated within the step)
-  double tEnd = -1.0;     // when it left; < 0 while still engaged
-  double peakForce = 0.0; // largest |stop force| [force]
+  int side = 0;            // +1 the rail's end, -1 its start
+  double tStart = 0.0;     // when the slider entered the gap (interpolated within the step)
+  double tEnd = -1.0;      // when it left; < 0 while still engaged
+  double peakForce = 0.0;  // largest |stop force| [force]
 };
 
 // The engagements of all joints so far, and per joint its open one.
@@ -36,7 +36,7 @@ struct ContactLog {
 };
 
 class EndStop {
-public:
+ public:
   EndStop(const Joint& joint, int index, double railLength);
 
   int xi() const { return xi_; }
@@ -63,13 +63,13 @@ public:
   void track(double t0, const Eigen::VectorXd& q0, double t1, const Eigen::VectorXd& q1,
              ContactLog& log) const;
 
-private:
-  int index_;        // the joint's index
-  int xi_;           // its coordinate
-  double k_;         // stiffness [force/length]
-  double gap_;       // g [length]
-  double x0_;        // x_B^N [length]
-  double L_;         // rail length L_N [length]
+ private:
+  int index_;   // the joint's index
+  int xi_;      // its coordinate
+  double k_;    // stiffness [force/length]
+  double gap_;  // g [length]
+  double x0_;   // x_B^N [length]
+  double L_;    // rail length L_N [length]
 };
 
 }  // namespace efgsim

@@ -8,7 +8,7 @@
 namespace efgsim {
 
 class FemShape final : public ShapeProvider {
-public:
+ public:
   // nodes: strictly increasing material coordinates [length], at least 2.
   explicit FemShape(std::vector<double> nodes);
 
@@ -25,7 +25,7 @@ public:
 
   const std::vector<double>& nodes() const { return nodes_; }
 
-private:
+ private:
   std::vector<double> nodes_;  // element vertices [length]
 };
 

@@ -6,7 +6,8 @@ namespace efgsim {
 
 double LoadHistory::factor(double time, int side) const {
   switch (kind) {
-    case Kind::Constant: return 1.0;
+    case Kind::Constant:
+      return 1.0;
     case Kind::Pulse:
       if (time == start) return side < 0 ? 0.0 : 1.0;
       if (time == end) return side > 0 ? 0.0 : 1.0;
@@ -26,9 +27,12 @@ double LoadHistory::factor(double time, int side) const {
 
 std::vector<double> LoadHistory::breakpoints() const {
   switch (kind) {
-    case Kind::Constant: return {};
-    case Kind::Pulse: return {start, end};
-    case Kind::Table: return t;
+    case Kind::Constant:
+      return {};
+    case Kind::Pulse:
+      return {start, end};
+    case Kind::Table:
+      return t;
   }
   return {};
 }

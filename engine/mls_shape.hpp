@@ -9,7 +9,7 @@
 namespace efgsim {
 
 class MlsShape final : public ShapeProvider {
-public:
+ public:
   // nodes: strictly increasing material coordinates [length]; r: support radius [length].
   // Throws std::invalid_argument if fewer than 2 nodes, nodes not increasing, r not positive,
   // or A(x) is singular somewhere on [nodes.front(), nodes.back()] (see singularPoint).
@@ -35,7 +35,7 @@ public:
   double radius() const { return r_; }
   const std::vector<double>& nodes() const { return nodes_; }
 
-private:
+ private:
   void compute(double x, ShapeEval& out, bool second) const;
   std::vector<double> nodes_;  // material coordinates x_i [length]
   double r_;                   // support radius r [length]

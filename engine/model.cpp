@@ -20,8 +20,8 @@ void buildJoint(Model& m, const JointSpec& js) {
   const Beam& N = m.beams[js.rail];
   for (const Joint& other : m.joints) {
     if (other.slider == js.slider)
-      throw ModelError(js.key + ".slider.beam", "beam '" + M.name + "' already slides in joint '" +
-                                                    other.name + "'");
+      throw ModelError(js.key + ".slider.beam",
+                       "beam '" + M.name + "' already slides in joint '" + other.name + "'");
     if (other.slider == js.rail || other.rail == js.slider)
       throw ModelError(js.key + ".rail", "a beam cannot be both a slider and a rail");
   }
@@ -34,7 +34,8 @@ void buildJoint(Model& m, const JointSpec& js) {
                      "the slider beam needs physical values at the slider point: "
                      "boundary = \"modified\" (or FEM)");
   const int node = M.physicalNode(j.sliderX);
-  if (node < 0) throw ModelError(js.key + ".slider.at", "no physical parameter at the slider point");
+  if (node < 0)
+    throw ModelError(js.key + ".slider.at", "no physical parameter at the slider point");
   j.sliderNode = node;
   // The point's position on the rail: project onto N's axis.
   const Eigen::Vector2d P = M.reference(j.sliderX);
@@ -43,12 +44,12 @@ void buildJoint(Model& m, const JointSpec& js) {
   const double off = std::abs((P - N.start).x() * e.y() - (P - N.start).y() * e.x());
   if (off > 1e-9 * std::max(N.length, M.length))
     throw ModelError(js.key + ".slider", "the slider point (" + std::to_string(P.x()) + ", " +
-                                             std::to_string(P.y()) + ") is " +
-                                             std::to_string(off) + " off the rail's axis");
+                                             std::to_string(P.y()) + ") is " + std::to_string(off) +
+                                             " off the rail's axis");
   if (j.railX0 < -1e-12 * N.length || j.railX0 > N.length * (1 + 1e-12))
-    throw ModelError(js.key + ".slider", "the slider point lies outside its rail (at x = " +
-                                             std::to_string(j.railX0) + " of [0, " +
-                                             std::to_string(N.length) + "])");
+    throw ModelError(js.key + ".slider",
+                     "the slider point lies outside its rail (at x = " + std::to_string(j.railX0) +
+                         " of [0, " + std::to_string(N.length) + "])");
   j.railX0 = std::clamp(j.railX0, 0.0, N.length);
   if (js.hasAlpha) {  // Eq. 29: alpha is implied by the geometry; a different value is a mistake
     const double implied = std::remainder(M.phi0 - N.phi0, 2.0 * std::acos(-1.0));
@@ -60,7 +61,8 @@ void buildJoint(Model& m, const JointSpec& js) {
   j.uFull = M.offset + 3 * node;
   j.vFull = j.uFull + 1;
   if (m.freeIndex[j.uFull] == -1 || m.freeIndex[j.vFull] == -1)
-    throw ModelError(js.key + ".slider", "a support fixes the slider point, which must move with the rail");
+    throw ModelError(js.key + ".slider",
+                     "a support fixes the slider point, which must move with the rail");
   if (m.freeIndex[j.uFull] == -2 || m.freeIndex[j.vFull] == -2)
     throw ModelError(js.key + ".slider", "the slider point is already used by a joint");
   m.freeIndex[j.uFull] = m.freeIndex[j.vFull] = -2;
@@ -149,8 +151,9 @@ Model Model::build(const ModelSpec& spec) {
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)
-    throw ModelError(spec.joints.front().key, "a joint needs solver.kind = \"dynamic\": scenes "
-                                              "with joints are solved as motion");
+    throw ModelError(spec.joints.front().key,
+                     "a joint needs solver.kind = \"dynamic\": scenes "
+                     "with joints are solved as motion");
   for (const JointSpec& js : spec.joints) buildJoint(m, js);
   for (int& f : m.freeIndex)
     if (f >= 0) f = m.freeSize++;
@@ -160,8 +163,7 @@ Model Model::build(const ModelSpec& spec) {
     const double L = m.beams[l.beam].length;
     if (l.kind == LoadSpec::Kind::Point && !(l.at >= 0.0 && l.at <= L))
       throw ModelError(l.key + ".at", "load lies outside its beam [0, L]");
-    if (!l.force.allFinite() || !std::isfinite(l.moment) || !l.q.allFinite() ||
-        !std::isfinite(l.m))
+    if (!l.force.allFinite() || !std::isfinite(l.moment) || !l.q.allFinite() || !std::isfinite(l.m))
       throw ModelError(l.key, "load values must be finite");
     m.loads.push_back(l);
   }

@@ -16,28 +16,28 @@ namespace efgsim {
 struct ConstraintRow {
   std::vector<std::pair<int, double>> coeffs;  // (full parameter index, coefficient)
   BoundaryMethod method = BoundaryMethod::Penalty;
-  double penalty = 0.0;                        // alpha [force/length], penalty method
-  std::string key;                             // the support it comes from
+  double penalty = 0.0;  // alpha [force/length], penalty method
+  std::string key;       // the support it comes from
 };
 
 // A translational joint after elimination: the slider point's u, v parameters on beam M are
 // dependent (Eq. 31-32) and the sliding coordinate xi is a generalized coordinate.
 struct Joint {
   std::string name;
-  int slider = 0, rail = 0;  // beam indices (M, N)
-  int sliderNode = 0;        // node of M whose parameters are the physical values at the point
-  double sliderX = 0.0;      // its material coordinate x_B^M on M [length]
-  double railX0 = 0.0;       // x_B^N, the point's material coordinate on N at t = 0 [length]
-  int uFull = 0, vFull = 0;  // full indices of the dependent parameters
-  int xi = 0;                // index of xi among the generalized coordinates
-  bool stop = false;         // end stops at both rail ends
+  int slider = 0, rail = 0;    // beam indices (M, N)
+  int sliderNode = 0;          // node of M whose parameters are the physical values at the point
+  double sliderX = 0.0;        // its material coordinate x_B^M on M [length]
+  double railX0 = 0.0;         // x_B^N, the point's material coordinate on N at t = 0 [length]
+  int uFull = 0, vFull = 0;    // full indices of the dependent parameters
+  int xi = 0;                  // index of xi among the generalized coordinates
+  bool stop = false;           // end stops at both rail ends
   double stopStiffness = 0.0;  // k [force/length]
   double stopGap = 0.0;        // [length]
   std::string key;
 };
 
 class Model {
-public:
+ public:
   // Throws ModelError naming the scene key at fault.
   static Model build(const ModelSpec& spec);
 
@@ -45,13 +45,13 @@ public:
   std::vector<LoadSpec> loads;
   std::vector<ConstraintRow> constraints;  // penalty and Lagrange rows
   SolverSpec solver;
-  int fullSize = 0;             // number of parameters of all beams (3 per node)
+  int fullSize = 0;  // number of parameters of all beams (3 per node)
   std::vector<Joint> joints;
-  std::vector<SupportSpec> supports;       // as given (the snapshot draws them)
+  std::vector<SupportSpec> supports;  // as given (the snapshot draws them)
   // full parameter -> generalized coordinate; -1 fixed by elimination, -2 dependent (a slider
   // point, given by its joint)
   std::vector<int> freeIndex;
-  int freeSize = 0;             // generalized coordinates: free parameters, then one xi per joint
+  int freeSize = 0;  // generalized coordinates: free parameters, then one xi per joint
 
   int lagrangeCount() const;
   int beamIndex(const std::string& name) const;  // -1 if absent

@@ -23,14 +23,14 @@ enum class BoundaryMethod {
 
 struct DiscretizationSpec {
   ShapeMethod method = ShapeMethod::Efg;
-  std::vector<double> nodes;   // material coordinates of the nodes, 0 .. L [length]
-  std::vector<double> cells;   // background cell boundaries, 0 .. L [length] (FEM: the nodes)
-  double support = 0.0;        // EFG support radius r [length]
-  int gauss = 3;               // Gauss points per cell for bending and mass
-  int reducedGauss = 0;        // Gauss points per cell for axial and shear terms; 0: default
-                               // (1 for FEM as Simo and Vu-Quoc, `gauss` for EFG)
+  std::vector<double> nodes;  // material coordinates of the nodes, 0 .. L [length]
+  std::vector<double> cells;  // background cell boundaries, 0 .. L [length] (FEM: the nodes)
+  double support = 0.0;       // EFG support radius r [length]
+  int gauss = 3;              // Gauss points per cell for bending and mass
+  int reducedGauss = 0;       // Gauss points per cell for axial and shear terms; 0: default
+                              // (1 for FEM as Simo and Vu-Quoc, `gauss` for EFG)
   BoundaryMethod boundary = BoundaryMethod::Modified;
-  double penalty = 0.0;        // penalty factor alpha [force/length]; 0: scale-aware default
+  double penalty = 0.0;  // penalty factor alpha [force/length]; 0: scale-aware default
 };
 
 struct BeamSpec {
@@ -46,21 +46,21 @@ struct BeamSpec {
 // A support fixes some of u, v, psi of a beam at a material coordinate (usually an end).
 struct SupportSpec {
   int beam = 0;
-  double at = 0.0;                         // material coordinate [length]
+  double at = 0.0;                               // material coordinate [length]
   std::array<bool, 3> fix{false, false, false};  // u, v, psi
-  std::string key;                         // scene key path, for error messages
+  std::string key;                               // scene key path, for error messages
 };
 
 // External dead loads in the global frame.
 struct LoadSpec {
   enum class Kind { Point, Distributed } kind = Kind::Point;
   int beam = 0;
-  double at = 0.0;                                   // point loads: material coordinate [length]
-  Eigen::Vector2d force = Eigen::Vector2d::Zero();   // point force [force]
-  double moment = 0.0;                               // point moment, counter-clockwise [force length]
-  Eigen::Vector2d q = Eigen::Vector2d::Zero();       // distributed force [force/length]
-  double m = 0.0;                                    // distributed moment [force]
-  LoadHistory history;                               // time factor (dynamics)
+  double at = 0.0;                                  // point loads: material coordinate [length]
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();  // point force [force]
+  double moment = 0.0;                          // point moment, counter-clockwise [force length]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();  // distributed force [force/length]
+  double m = 0.0;                               // distributed moment [force]
+  LoadHistory history;                          // time factor (dynamics)
   std::string key;
 };
 
@@ -75,11 +75,11 @@ struct EndStopSpec {
 // along the deformed axis of beam `rail` (N); the rotation of M there is free.
 struct JointSpec {
   std::string name;
-  int slider = 0;            // beam M
-  double sliderAt = 0.0;     // material coordinate of the slider point on M [length]
-  int rail = 0;              // beam N
+  int slider = 0;         // beam M
+  double sliderAt = 0.0;  // material coordinate of the slider point on M [length]
+  int rail = 0;           // beam N
   bool hasAlpha = false;
-  double alpha = 0.0;        // initial angle from N's axis to M's axis (Eq. 29) [rad]
+  double alpha = 0.0;  // initial angle from N's axis to M's axis (Eq. 29) [rad]
   EndStopSpec stop;
   std::string key;
 };
@@ -95,9 +95,9 @@ struct SolverSpec {
                             // stability limit at t = 0 (engine/step_limit.hpp)
   double tEnd = 1.0;        // dynamic: end time [time]
   enum class Integrator { Rk4, DormandPrince54 } integrator = Integrator::Rk4;
-  double rtol = 1e-6;       // adaptive: relative tolerance
-  double atol = 1e-9;       // adaptive: absolute tolerance [length, rad and per time]
-  double outputDt = 0.0;    // history interval [time]; 0: every step up to 2000 rows
+  double rtol = 1e-6;     // adaptive: relative tolerance
+  double atol = 1e-9;     // adaptive: absolute tolerance [length, rad and per time]
+  double outputDt = 0.0;  // history interval [time]; 0: every step up to 2000 rows
   // Mass matrix of a scene with joints: the exact M(q) = J^T M_full J with its
   // velocity-quadratic terms, or the paper's constant M (M(q0), no quadratic terms).
   enum class JointMass { Exact, Constant } jointMass = JointMass::Exact;
@@ -118,7 +118,8 @@ struct ModelSpec {
 // A description that cannot be modelled; `key` is the scene key path at fault
 // (e.g. "beam.cantilever.discretization.support") so that a loader can say where it is.
 struct ModelError : std::runtime_error {
-  ModelError(std::string k, const std::string& what) : std::runtime_error(what), key(std::move(k)) {}
+  ModelError(std::string k, const std::string& what)
+      : std::runtime_error(what), key(std::move(k)) {}
   std::string key;
 };
 

@@ -15,7 +15,7 @@ struct PhysicalPoint {
 };
 
 class ModifiedShape final : public ShapeProvider {
-public:
+ public:
   // base: the plain shape functions N (usually MlsShape). points: distinct nodes and points.
   // Throws std::invalid_argument if the matrix [N_s(y_p)] of Eq. 14 is singular.
   ModifiedShape(std::shared_ptr<const ShapeProvider> base, std::vector<PhysicalPoint> points);
@@ -38,12 +38,12 @@ public:
   const ShapeProvider& base() const { return *base_; }
   const std::vector<PhysicalPoint>& points() const { return points_; }
 
-private:
+ private:
   void compute(double x, ShapeEval& out, bool second) const;
   std::shared_ptr<const ShapeProvider> base_;
   std::vector<PhysicalPoint> points_;
-  std::vector<int> slotOfNode_;   // node -> index p into points_, or -1
-  std::vector<double> ainv_;      // (A_SS)^-1, m x m row-major, A_SS[p][q] = N_{s_q}(y_p)
+  std::vector<int> slotOfNode_;  // node -> index p into points_, or -1
+  std::vector<double> ainv_;     // (A_SS)^-1, m x m row-major, A_SS[p][q] = N_{s_q}(y_p)
   // C = (A_SS)^-1 A_SR in sparse rows: row q holds (column j, C[q][j]) for free nodes j.
   std::vector<std::vector<std::pair<int, double>>> c_;
   std::size_t maxSupport_ = 0;

@@ -35,7 +35,7 @@ GaussRule gaussLegendre(int n) {
       x -= dx;
       if (std::abs(dx) < 1e-16) break;
     }
-    legendre(x, dp);  // the derivative at the converged root, for w = 2 / ((1 - x^2) P_n'^2)
+    legendre(x, dp);         // the derivative at the converged root, for w = 2 / ((1 - x^2) P_n'^2)
     rule.xi[n - 1 - i] = x;  // ascending order
     rule.weight[n - 1 - i] = 2.0 / ((1.0 - x * x) * dp * dp);
   }

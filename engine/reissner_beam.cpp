@@ -75,8 +75,8 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
 }
 
 double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
-                       const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
-                       double* f, const MatrixSink* K) {
+                       const Eigen::Ref<const Eigen::VectorXd>& d, bool linear, double* f,
+                       const MatrixSink* K) {
   double energy = 0.0;
   const double c0 = std::cos(phi0), s0 = std::sin(phi0);
   const bool fast = !linear && !K;

@@ -49,7 +49,7 @@ using MatrixSink = std::function<void(int row, int col, double value)>;
 // (u_0, v_0, psi_0, u_1, ...). Energy is returned; f (size of d, may be null) and K (may be null)
 // are added to.
 double integrateStrain(const Section& s, double phi0, const ShapeTable& table,
-                       const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
-                       double* f, const MatrixSink* K);
+                       const Eigen::Ref<const Eigen::VectorXd>& d, bool linear, double* f,
+                       const MatrixSink* K);
 
 }  // namespace efgsim

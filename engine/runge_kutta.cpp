@@ -15,7 +15,9 @@ const Dynamics& shared(const std::shared_ptr<const Dynamics>& d) {
 }  // namespace
 
 const ButcherTable& classicalRk4() {
-  static const ButcherTable t{"rk4", 4, 4,
+  static const ButcherTable t{"rk4",
+                              4,
+                              4,
                               {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1, 0},
                               {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6},
                               {0, 0.5, 0.5, 1},
@@ -42,8 +44,8 @@ const ButcherTable& dormandPrince54() {
     for (int i = 0; i < 7; ++i)
       for (int j = 0; j < 7; ++j) d.a[i * 7 + j] = a[i][j];
     d.b = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
-    const double bh[7] = {5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640,
-                          -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
+    const double bh[7] = {5179.0 / 57600, 0,       7571.0 / 16695, 393.0 / 640, -92097.0 / 339200,
+                          187.0 / 2100,   1.0 / 40};
     d.c = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
     for (int i = 0; i < 7; ++i) d.e.push_back(d.b[i] - bh[i]);
     return d;

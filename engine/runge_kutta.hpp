@@ -14,19 +14,19 @@ namespace efgsim {
 struct ButcherTable {
   std::string name;
   int stages = 0;
-  int order = 0;              // order of the propagated solution
-  std::vector<double> a;      // stages x stages, row-major, strictly lower
-  std::vector<double> b;      // weights of the propagated solution
-  std::vector<double> c;      // nodes
-  std::vector<double> e;      // b - b_hat of the embedded estimate (empty: none)
+  int order = 0;          // order of the propagated solution
+  std::vector<double> a;  // stages x stages, row-major, strictly lower
+  std::vector<double> b;  // weights of the propagated solution
+  std::vector<double> c;  // nodes
+  std::vector<double> e;  // b - b_hat of the embedded estimate (empty: none)
   double aij(int i, int j) const { return a[i * stages + j]; }
 };
 
-const ButcherTable& classicalRk4();      // the paper's integrator
-const ButcherTable& dormandPrince54();   // 5th order with an embedded 4th-order estimate
+const ButcherTable& classicalRk4();     // the paper's integrator
+const ButcherTable& dormandPrince54();  // 5th order with an embedded 4th-order estimate
 
 class RungeKutta {
-public:
+ public:
   // Shares the Dynamics: it can never outlive it. `table` is one of the static tables above.
   // std::invalid_argument if `dynamics` is null.
   RungeKutta(const ButcherTable& table, std::shared_ptr<const Dynamics> dynamics);
@@ -45,11 +45,11 @@ public:
   // the stops does not show a stage that went into one).
   int stopStages() const { return stopStages_; }
 
-private:
+ private:
   const ButcherTable& table_;
   std::shared_ptr<const Dynamics> owner_;  // keeps dyn_ alive
   const Dynamics& dyn_;                    // *owner_: the step reads it through one load
-  std::vector<Eigen::VectorXd> kq_, kv_;  // stage derivatives
+  std::vector<Eigen::VectorXd> kq_, kv_;   // stage derivatives
   std::vector<double> kw_;
   Eigen::VectorXd q0_, v0_, qi_, vi_;
   double t0_ = 0.0, w0_ = 0.0;

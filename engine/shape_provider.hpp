@@ -41,7 +41,7 @@ struct ShapeEval {
 };
 
 class ShapeProvider {
-public:
+ public:
   virtual ~ShapeProvider() = default;
   // Number of nodal parameters (the length of the vector N(x)).
   virtual int nodeCount() const = 0;

@@ -18,8 +18,7 @@ struct ShapeTable {
   int points() const { return static_cast<int>(x.size()); }
 
   // cells: increasing cell boundaries covering [0, L]; gauss: points per cell (1..7).
-  static ShapeTable build(const ShapeProvider& shape, const std::vector<double>& cells,
-                          int gauss);
+  static ShapeTable build(const ShapeProvider& shape, const std::vector<double>& cells, int gauss);
 };
 
 }  // namespace efgsim

@@ -54,8 +54,9 @@ Simulator::Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec&
   if (spec_.autoDt) {
     const double dt = initialLimit().autoStep();
     if (!(dt > 0.0 && std::isfinite(dt)))
-      throw ModelError("solver.dt", "dt = \"auto\": the model has no finite stability limit to "
-                                    "take the step from; give solver.dt");
+      throw ModelError("solver.dt",
+                       "dt = \"auto\": the model has no finite stability limit to "
+                       "take the step from; give solver.dt");
     if (spec_.tEnd / dt > 1e10) {
       std::ostringstream m;
       m << "dt = \"auto\" is " << dt << " (highest frequency " << initialLimit().omegaMax
@@ -75,7 +76,9 @@ const StepLimit& Simulator::initialLimit() const {
   return limit0_;
 }
 
-double Simulator::stableStep(const State& s) const { return stepLimit(dyn_, s.q, spec_).limit(); }
+double Simulator::stableStep(const State& s) const {
+  return stepLimit(dyn_, s.q, spec_).limit();
+}
 
 // The step, as a list of stages: the reference for the energy check (first step only), the
 // integration (constant RK4 with its end-stop handling, or the adaptive pair), the checks.
@@ -225,7 +228,8 @@ void Simulator::impulseStep(State& s, double target, int k) {
 
 void Simulator::trackContacts(const State& before, const State& after) {
   for (int k = 0; k < static_cast<int>(dyn_.model().joints.size()); ++k)
-    if (const EndStop* stop = dyn_.endStop(k)) stop->track(before.t, before.q, after.t, after.q, memo_);
+    if (const EndStop* stop = dyn_.endStop(k))
+      stop->track(before.t, before.q, after.t, after.q, memo_);
 }
 
 // Adaptive: standard controller h_new = h * clamp(0.9 err^(-1/5), 0.2, 5).
@@ -266,7 +270,8 @@ bool Simulator::adaptiveStep(State& s) {
 // the run was given is a blow-up.
 bool Simulator::checkStep(State& s) {
   if (!finite(s))
-    return fail(s, s.q.allFinite() && s.qdot.allFinite() ? "the state blew up" : "NaN in the state");
+    return fail(s,
+                s.q.allFinite() && s.qdot.allFinite() ? "the state blew up" : "NaN in the state");
   if (const std::string m = offRail(s); !m.empty()) return fail(s, m, Hint::None);
   if (s.step % kEnergyCheckSteps == 0 || finished(s)) {
     const double work = s.work - memo_.startWork;
@@ -337,8 +342,9 @@ bool Simulator::fail(State& s, const std::string& why, Hint hint) {
 // stability of the highest frequency; no fixed step to suggest.
 std::string Simulator::toleranceAdvice() const {
   std::ostringstream m;
-  m << "; the " << table().name << " error estimate could not be met at solver.rtol = "
-    << spec_.rtol << ", solver.atol = " << spec_.atol << ": loosen them";
+  m << "; the " << table().name
+    << " error estimate could not be met at solver.rtol = " << spec_.rtol
+    << ", solver.atol = " << spec_.atol << ": loosen them";
   const double omega = initialLimit().omegaMax;
   if (std::isfinite(omega) && omega > 0.0)
     m << ", or the system is too stiff for an explicit pair (highest frequency " << omega
@@ -350,9 +356,10 @@ std::string Simulator::stepAdvice() const {
   const StepLimit& l = initialLimit();
   std::ostringstream m;
   if (std::isfinite(l.limit()))
-    m << "; the " << (l.verlet ? "impulse split's" : "RK4") << " stability limit at t = "
-      << start_.t << " is dt = " << l.limit() << " (highest frequency " << l.omegaMax
-      << " rad/time), the step was " << spec_.dt << (spec_.autoDt ? " (auto)" : "");
+    m << "; the " << (l.verlet ? "impulse split's" : "RK4")
+      << " stability limit at t = " << start_.t << " is dt = " << l.limit()
+      << " (highest frequency " << l.omegaMax << " rad/time), the step was " << spec_.dt
+      << (spec_.autoDt ? " (auto)" : "");
   if (std::isfinite(failure_.suggestedDt)) m << "; try solver.dt = " << failure_.suggestedDt;
   return m.str();
 }
@@ -362,7 +369,8 @@ double Simulator::nextBreakpoint(double t) const {
   const auto it = std::upper_bound(bp.begin(), bp.end(), t);
   double next = it == bp.end() ? INFINITY : *it;
   if (nextLanding_ < landing_.size()) {
-    const auto jt = std::upper_bound(landing_.begin() + static_cast<long>(nextLanding_), landing_.end(), t);
+    const auto jt =
+        std::upper_bound(landing_.begin() + static_cast<long>(nextLanding_), landing_.end(), t);
     if (jt != landing_.end()) next = std::min(next, *jt);
   }
   return next;

@@ -25,8 +25,8 @@ struct StepFailure {
 // Everything of a Simulator that is not derived from the model: with a State, it continues a
 // run bit for bit (checkpoints, stepping back). The Simulator keeps its own as one member.
 struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's open one
-  double h = 0.0;          // adaptive: the next step proposal [time]
-  double tBase = 0.0;      // constant steps count from here: step n ends at tBase + (n - stepBase) dt
+  double h = 0.0;                    // adaptive: the next step proposal [time]
+  double tBase = 0.0;  // constant steps count from here: step n ends at tBase + (n - stepBase) dt
   long stepBase = 0;
   long rejected = 0, substeps = 0, rhsEvaluations = 0;
   bool started = false;    // the energy check's reference: set at the first step
@@ -36,7 +36,7 @@ struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's ope
 };
 
 class Simulator {
-public:
+ public:
   // With solver.autoDt the base step is kAutoStepSafety times the stability limit at the
   // dynamics' initial state (engine/step_limit.hpp); ModelError("solver.dt") if it has none.
   // The Simulator shares its Dynamics (which shares its Model): it can never outlive them.
@@ -76,7 +76,8 @@ public:
   // Times the steps land on exactly (split there, as at load jumps), where `visit(k, s)`
   // sees the state at times[k] (a study's output times: no interpolation). A redone step
   // visits again; the last visit counts. Times outside (t, t_end] are never visited.
-  void setLandingTimes(std::vector<double> times, std::function<void(std::size_t, const State&)> visit);
+  void setLandingTimes(std::vector<double> times,
+                       std::function<void(std::size_t, const State&)> visit);
   // Constant steps continue from s with the current dt (after a change of solver.dt).
   void rebase(const State& s) { memo_.tBase = s.t, memo_.stepBase = s.step; }
   long substeps() const { return memo_.substeps; }
@@ -90,12 +91,12 @@ public:
   // softest stop tested to hold, k = 1e6 in the paper's joint, reaches 8e-5.
   static constexpr double kStopOvershoot = 1e-3;
 
-private:
+ private:
   // The stages of advance(), in order.
-  void begin(const State& s);         // the energy check's reference, at the first step
-  void constantStep(State& s);        // RK4 to the next multiple of dt
-  bool adaptiveStep(State& s);        // one accepted Dormand-Prince step
-  bool checkStep(State& s);           // after the step: finite, on the rails, no energy created
+  void begin(const State& s);   // the energy check's reference, at the first step
+  void constantStep(State& s);  // RK4 to the next multiple of dt
+  bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
+  bool checkStep(State& s);     // after the step: finite, on the rails, no energy created
   // Parts of the constant step.
   double stepTarget(const State& s) const;
   // Number of joints whose slider is at or can reach its stop within h, and the last of them.
@@ -123,17 +124,17 @@ private:
 
   std::shared_ptr<const Dynamics> owner_;  // keeps dyn_ alive
   const Dynamics& dyn_;                    // *owner_: the step reads it through one load
-  SolverSpec spec_;       // dt resolved
+  SolverSpec spec_;                        // dt resolved
   RungeKutta rk_;
   SimulatorMemo memo_;
-  double blowUp_;         // displacement bound beyond which the run has blown up [length]
-  bool stops_ = false;    // some joint has an end stop: only then is any stop evaluated
-  State start_;           // the first state advanced (preallocated)
+  double blowUp_;       // displacement bound beyond which the run has blown up [length]
+  bool stops_ = false;  // some joint has an end stop: only then is any stop evaluated
+  State start_;         // the first state advanced (preallocated)
   mutable StepLimit limit0_;
   mutable bool haveLimit0_ = false;
-  State last_;            // last good state (preallocated)
-  State prev_;            // state before the latest sub-step (preallocated)
-  DynamicsWorkspace ws_;  // for stop-frequency queries during a step
+  State last_;                   // last good state (preallocated)
+  State prev_;                   // state before the latest sub-step (preallocated)
+  DynamicsWorkspace ws_;         // for stop-frequency queries during a step
   std::vector<double> landing_;  // sorted landing times
   std::size_t nextLanding_ = 0;
   std::function<void(std::size_t, const State&)> visit_;

@@ -47,11 +47,13 @@ Snapshot makeSnapshot(const Model& model, const Eigen::VectorXd& d, double t, in
     c.name = b.name;
     for (int k = 0; k < samples; ++k)
       c.centerline.push_back(positionAt(b, d, b.length * k / (samples - 1)));
-    for (int i = 0; i < b.nodes(); ++i) c.nodes.push_back(positionAt(b, d, b.shape->nodePosition(i)));
+    for (int i = 0; i < b.nodes(); ++i)
+      c.nodes.push_back(positionAt(b, d, b.shape->nodePosition(i)));
     s.beams.push_back(std::move(c));
   }
   for (const SupportSpec& sp : model.supports)
-    s.supports.push_back({positionAt(model.beams[sp.beam], d, sp.at), sp.fix[0], sp.fix[1], sp.fix[2]});
+    s.supports.push_back(
+        {positionAt(model.beams[sp.beam], d, sp.at), sp.fix[0], sp.fix[1], sp.fix[2]});
   for (const LoadSpec& l : model.loads) {
     const double factor = l.history.factor(t);
     const Beam& b = model.beams[l.beam];
@@ -70,10 +72,11 @@ Snapshot makeSnapshot(const Dynamics& dyn, const State& st, int samples) {
     const Joint& j = m.joints[k];
     const Beam& N = m.beams[j.rail];
     const double x = j.railX0 + st.q[j.xi];
-    s.sleeves.push_back({j.name, positionAt(m.beams[j.slider], d, j.sliderX),
-                         tangentAngle(N, d, x), dyn.stopSide(static_cast<int>(k), st.q) != 0});
+    s.sleeves.push_back({j.name, positionAt(m.beams[j.slider], d, j.sliderX), tangentAngle(N, d, x),
+                         dyn.stopSide(static_cast<int>(k), st.q) != 0});
     if (j.stop)
-      for (double end : {0.0, N.length}) s.stops.push_back({positionAt(N, d, end), tangentAngle(N, d, end)});
+      for (double end : {0.0, N.length})
+        s.stops.push_back({positionAt(N, d, end), tangentAngle(N, d, end)});
   }
   return s;
 }

@@ -21,7 +21,7 @@ struct Snapshot {
     std::vector<Eigen::Vector2d> nodes;       // deformed positions at the nodes' coordinates
   };
   struct Support {
-    Eigen::Vector2d position;     // current position of the supported point
+    Eigen::Vector2d position;                // current position of the supported point
     bool u = false, v = false, phi = false;  // fixed components (u, v: pin; v: roller; all: clamp)
   };
   struct Sleeve {

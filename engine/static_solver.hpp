@@ -13,8 +13,8 @@ struct StaticResult {
   Eigen::VectorXd d;            // full parameter vector at equilibrium
   Eigen::VectorXd multipliers;  // Lagrange multipliers (reactions), if any
   bool converged = false;
-  int loadStepsDone = 0;        // completed load steps
-  int iterations = 0;           // Newton iterations in all
+  int loadStepsDone = 0;  // completed load steps
+  int iterations = 0;     // Newton iterations in all
   // Last relative residual |r| / scale. Nonlinear: scale = max(|f_int|, lambda |f_ext|), the
   // physical forces (Newton's convergence measure). Linear: the largest force term summed,
   // penalty terms alpha |g| included (the measure of the round-off the solve leaves).
@@ -30,7 +30,7 @@ struct StaticResult {
   // it is the number of negative eigenvalues: 0 stable, > 0 unstable (a buckled branch may
   // exist), -1 undetermined (a zero pivot: the tangent is singular, a critical point).
   int negativePivots = -1;
-  std::string message;          // why it stopped, when it did not converge
+  std::string message;  // why it stopped, when it did not converge
 };
 
 // Linear (model.solver.linear): one solve of K0 d = f. Nonlinear: Newton's method with

@@ -20,16 +20,16 @@
 namespace efgsim {
 
 inline constexpr double kRk4Bound = 2.8284271247461903;  // 2 sqrt 2, RK4 on the imaginary axis
-inline constexpr double kVerletBound = 2.0;               // Stormer-Verlet
+inline constexpr double kVerletBound = 2.0;              // Stormer-Verlet
 // solver.dt = "auto" takes this fraction of the limit at t = 0. It covers the rise of
 // omega_max along a run (measured up to 14 % in the translational joint) and the impulse
 // split's measured limit (0.77 of the Verlet bound there); docs/stability.md.
 inline constexpr double kAutoStepSafety = 0.7;
 
 struct StepLimit {
-  double omegaMax = 0.0;      // highest angular frequency of the base step's system [rad/time]
-  double bound = kRk4Bound;   // the integrator's bound on omega dt
-  bool verlet = false;        // the bound is the impulse split's (Stormer-Verlet kicks)
+  double omegaMax = 0.0;     // highest angular frequency of the base step's system [rad/time]
+  double bound = kRk4Bound;  // the integrator's bound on omega dt
+  bool verlet = false;       // the bound is the impulse split's (Stormer-Verlet kicks)
   // Largest stable base step bound / omega_max [time]; infinite without stiffness, NaN if the
   // state gave no finite estimate.
   double limit() const { return omegaMax > 0.0 ? bound / omegaMax : INFINITY; }

@@ -4,15 +4,16 @@
 
 namespace efgsim {
 
-double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear,
-                    Eigen::VectorXd* f, std::vector<Eigen::Triplet<double>>* K) {
+double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::VectorXd* f,
+                    std::vector<Eigen::Triplet<double>>* K) {
   double energy = 0.0;
   for (const Beam& b : model.beams) {
     const auto db = d.segment(b.offset, b.params());
     double* fb = f ? f->data() + b.offset : nullptr;
     // The sink exists only when a tangent is wanted: the force path allocates nothing.
     std::optional<MatrixSink> sink;
-    if (K) sink = [&K, off = b.offset](int r, int c, double v) { K->emplace_back(off + r, off + c, v); };
+    if (K)
+      sink = [&K, off = b.offset](int r, int c, double v) { K->emplace_back(off + r, off + c, v); };
     const MatrixSink* ks = sink ? &*sink : nullptr;
     // Eq. 39, split by term where axial and shear use reduced integration.
     if (b.membrane == b.bending) {

@@ -11,7 +11,7 @@ namespace efgsim {
 
 // Returns Pi_s(d). Adds the internal force dPi/dd to *f and the tangent d2Pi/dd2 (as triplets
 // in full numbering) to *K when given. `linear` uses the linearised beam.
-double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear,
-                    Eigen::VectorXd* f, std::vector<Eigen::Triplet<double>>* K);
+double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::VectorXd* f,
+                    std::vector<Eigen::Triplet<double>>* K);
 
 }  // namespace efgsim

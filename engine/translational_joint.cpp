@@ -149,8 +149,8 @@ void TranslationalJoint::addInverseS(Eigen::Ref<Eigen::MatrixXd> C) const {
 }
 
 // S = [[0 0 1 0 0] [0 0 0 1 0] [1 0 m_xx m_xy 0] [0 1 m_yx m_yy 0] [0 0 0 0 -mu]].
-Eigen::Matrix<double, TranslationalJoint::kRank, TranslationalJoint::kRank>
-TranslationalJoint::S() const {
+Eigen::Matrix<double, TranslationalJoint::kRank, TranslationalJoint::kRank> TranslationalJoint::S()
+    const {
   Eigen::Matrix<double, kRank, kRank> S = Eigen::Matrix<double, kRank, kRank>::Zero();
   S.block<2, 2>(0, 2).setIdentity();
   S.block<2, 2>(2, 0).setIdentity();
@@ -170,7 +170,8 @@ double TranslationalJoint::residual(const Eigen::VectorXd& q, const Eigen::Vecto
   e.reserve(N.shape->maxSupport());
   railShape(N, s, e);
   Eigen::Vector2d rN = N.reference(s);
-  for (std::size_t i = 0; i < e.size(); ++i) rN += e.N[i] * full.segment<2>(N.offset + 3 * e.index[i]);
+  for (std::size_t i = 0; i < e.size(); ++i)
+    rN += e.N[i] * full.segment<2>(N.offset + 3 * e.index[i]);
   return (rM - rN).norm();
 }
 

@@ -27,7 +27,7 @@ struct JointKinematics {
 };
 
 class TranslationalJoint {
-public:
+ public:
   // Woodbury columns of the mass update (J6): c_x, c_y, g_x, g_y, e_xi.
   static constexpr int kRank = 5;
 
@@ -64,7 +64,7 @@ public:
   // |r_M(x_B^M) - r_N(x_B^N + xi)|, the residual of Eq. 26 [length]; `full` = d(q).
   double residual(const Eigen::VectorXd& q, const Eigen::VectorXd& full) const;
 
-private:
+ private:
   const Model* model_;
   int index_;
   std::vector<std::pair<int, double>> colU_, colV_;  // M_full(:, u_k), M_full(:, v_k)

@@ -5,8 +5,8 @@
 namespace efgsim {
 
 struct WeightValue {
-  double w = 0.0;     // w(d) [-]
-  double dwdx = 0.0;  // dw/dx at the evaluation point x [1/length]
+  double w = 0.0;       // w(d) [-]
+  double dwdx = 0.0;    // dw/dx at the evaluation point x [1/length]
   double d2wdx2 = 0.0;  // d2w/dx2 [1/length^2]
 };
 

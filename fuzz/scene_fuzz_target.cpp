@@ -55,8 +55,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::string kSeparator = "\n%%set\n";
   const std::size_t cut = input.find(kSeparator);
   const std::string text = input.substr(0, cut);
-  const std::vector<std::string> sets =
-      cut == std::string::npos ? std::vector<std::string>{} : lines(input.substr(cut + kSeparator.size()));
+  const std::vector<std::string> sets = cut == std::string::npos
+                                            ? std::vector<std::string>{}
+                                            : lines(input.substr(cut + kSeparator.size()));
   try {
     const efgsim::Scene scene = efgsim::parseScene(text, "fuzz.toml", sets);
     if (!small(scene)) return 0;

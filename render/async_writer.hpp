@@ -14,7 +14,7 @@
 namespace efgsim::render {
 
 class AsyncWriter {
-public:
+ public:
   using Frame = std::vector<std::uint8_t>;
   AsyncWriter(std::function<void(const Frame&, long index)> write, std::size_t depth = 3);
   ~AsyncWriter();  // stops the worker; frames still queued are dropped
@@ -26,7 +26,7 @@ public:
   // Waits until every queued frame is written; rethrows a writer error.
   void finish();
 
-private:
+ private:
   void run();
   std::function<void(const Frame&, long)> write_;
   std::size_t depth_;

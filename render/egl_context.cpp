@@ -15,18 +15,30 @@ namespace {
 
 const char* errorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-    default: return "EGL error";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
+    default:
+      return "EGL error";
   }
 }
 
@@ -44,7 +56,9 @@ bool hasExtension(const char* list, const char* name) {
   return false;
 }
 
-gl_fn::Proc eglProc(const char* name) { return eglGetProcAddress(name); }
+gl_fn::Proc eglProc(const char* name) {
+  return eglGetProcAddress(name);
+}
 
 // The surfaceless display, initialized; EGL_NO_DISPLAY never escapes.
 EGLDisplay surfacelessDisplay() {
@@ -63,7 +77,7 @@ EGLDisplay surfacelessDisplay() {
 }
 
 class EglContext final : public GlContext {
-public:
+ public:
   EglContext() : display_(surfacelessDisplay()) {
     try {
       create();
@@ -75,7 +89,7 @@ public:
   ~EglContext() override { release(); }
   GlBackend backend() const override { return GlBackend::Egl; }
 
-private:
+ private:
   void create() {
     const char* ext = eglQueryString(display_, EGL_EXTENSIONS);
     if (!hasExtension(ext, "EGL_KHR_surfaceless_context"))
@@ -88,9 +102,13 @@ private:
       EGLint n = 0;
       if (!eglChooseConfig(display_, want, &config, 1, &n) || n < 1) fail("eglChooseConfig");
     }
-    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                              3,
+                              EGL_CONTEXT_MINOR_VERSION,
+                              3,
                               EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                              EGL_NONE};
     context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, attribs);
     if (context_ == EGL_NO_CONTEXT) fail("eglCreateContext(OpenGL 3.3 core)");
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
@@ -111,6 +129,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<GlContext> makeEglContext() { return std::make_unique<EglContext>(); }
+std::unique_ptr<GlContext> makeEglContext() {
+  return std::make_unique<EglContext>();
+}
 
 }  // namespace efgsim::render

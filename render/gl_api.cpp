@@ -9,8 +9,8 @@ EFGSIM_GL_OPTIONAL(EFGSIM_GL_DEFINE)
 
 std::string load(ProcLoader loader) {
   std::string missing;
-#define EFGSIM_GL_LOAD(type, name)                                   \
-  name = reinterpret_cast<type>(loader(#name));                      \
+#define EFGSIM_GL_LOAD(type, name)              \
+  name = reinterpret_cast<type>(loader(#name)); \
   if (!name && missing.empty()) missing = #name;
   EFGSIM_GL_FUNCTIONS(EFGSIM_GL_LOAD)
 #undef EFGSIM_GL_LOAD

@@ -13,9 +13,12 @@ std::optional<GlBackend> parseGlBackend(std::string_view text) {
 
 const char* glBackendName(GlBackend b) {
   switch (b) {
-    case GlBackend::Egl: return "egl";
-    case GlBackend::OsMesa: return "osmesa";
-    case GlBackend::Auto: break;
+    case GlBackend::Egl:
+      return "egl";
+    case GlBackend::OsMesa:
+      return "osmesa";
+    case GlBackend::Auto:
+      break;
   }
   return "auto";
 }
@@ -46,8 +49,8 @@ std::unique_ptr<GlContext> makeGlContext(GlBackend b, int width, int height) {
       try {
         ctx = makeOsMesaContext(width, height);
       } catch (const GlUnavailable& osmesa) {
-        throw GlUnavailable(GlBackend::Auto, std::string("no OpenGL context: ") + egl.what() +
-                                                 "; " + osmesa.what());
+        throw GlUnavailable(GlBackend::Auto,
+                            std::string("no OpenGL context: ") + egl.what() + "; " + osmesa.what());
       }
       ctx->setDescription(std::string("osmesa (auto; ") + egl.what() + ")");
     }

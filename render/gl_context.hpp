@@ -33,7 +33,7 @@ struct GlUnavailable : RenderError {
 
 // A current OpenGL 3.3 core context with the gl_fn pointers loaded; destroying it releases it.
 class GlContext {
-public:
+ public:
   virtual ~GlContext() = default;
   virtual GlBackend backend() const = 0;
   // "egl" or "osmesa", and for auto why EGL was passed over.
@@ -43,7 +43,7 @@ public:
   std::string renderer() const;
   void setDescription(std::string d) { description_ = std::move(d); }
 
-private:
+ private:
   std::string description_;
 };
 

@@ -42,7 +42,8 @@ int highFd(int fd) {
 
 }  // namespace
 
-void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgba, int level) {
+void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgba,
+              int level) {
   const fs::path target = guarded([&] { return io::outputTarget(path); });
   const io::TempFile tmp = guarded([&] { return io::createTemporary(target, "tmp"); });
   std::FILE* f = ::fdopen(tmp.fd, "wb");
@@ -59,7 +60,8 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
     ::unlink(tmp.path.c_str());
-    throw RenderError("cannot write " + path.string() + (err ? std::string(": ") + std::strerror(err) : ""));
+    throw RenderError("cannot write " + path.string() +
+                      (err ? std::string(": ") + std::strerror(err) : ""));
   }
   png_init_io(png, f);
   // Level 2 with the UP filter: measured 8 ms per 1280x720 frame, a third of the default's cost.
@@ -104,8 +106,8 @@ MovieWriter::MovieWriter(const fs::path& out, int w, int h, double fps, MovieFor
   const std::string ffmpeg = findOnPath("ffmpeg");
   if (ffmpeg.empty()) throw RenderError("ffmpeg is not on PATH (apt-get install ffmpeg)");
   target_ = guarded([&] { return io::outputTarget(out); });
-  const io::TempFile movie =
-      guarded([&] { return io::createTemporary(target_, std::string("partial") + info.extension); });
+  const io::TempFile movie = guarded(
+      [&] { return io::createTemporary(target_, std::string("partial") + info.extension); });
   tmp_ = movie.path;
   // ffmpeg's messages go to a file that has no name: nothing to leave behind.
   const io::TempFile log = [&] {
@@ -139,9 +141,10 @@ void MovieWriter::start(const std::string& ffmpeg, int movieFd, double fps, Movi
   // fd 3, reopened by ffmpeg through /proc (file: so that no name is read as a protocol): a
   // regular file, seekable, so +faststart (MP4) and the cues and duration (WebM) are written
   // as for a named file; the muxer is named (-f), never guessed from a name.
-  std::vector<std::string> args{ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-xerror",
-                                "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size.str(),
-                                "-r", rate.str(), "-i", "-"};
+  std::vector<std::string> args{ffmpeg,    "-nostdin", "-hide_banner", "-loglevel", "error",
+                                "-xerror", "-y",       "-f",           "rawvideo",  "-pix_fmt",
+                                "rgba",    "-s",       size.str(),     "-r",        rate.str(),
+                                "-i",      "-"};
   for (std::string& a : encodeArguments(format)) args.push_back(std::move(a));
   args.emplace_back("file:/proc/self/fd/3");
   std::vector<char*> argv;
@@ -219,8 +222,9 @@ void MovieWriter::finish() {
   pipe_ = nullptr;
   const int status = reap();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    fail(WIFEXITED(status) ? "ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")"
-                           : "ffmpeg was killed (signal " + std::to_string(WTERMSIG(status)) + ")");
+    fail(WIFEXITED(status)
+             ? "ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")"
+             : "ffmpeg was killed (signal " + std::to_string(WTERMSIG(status)) + ")");
   if (!flushed) fail("ffmpeg stopped reading frames");
   // At -loglevel error anything ffmpeg says is an error; a movie it complained about is not
   // kept even if it exited 0.

@@ -1,10 +1,10 @@
 #pragma once
 // Frames to files: PNG (libpng) and movies through ffmpeg (raw RGBA frames on a pipe): MP4
-// (libx264, yuv420p, +faststart), WebM (VP9) or GIF (render/movie_format). ffmpeg is started with an argument vector, never through a shell, and
-// writes to a file descriptor, never to a name it could read as a protocol. Where a file goes
-// (a symlink's target; never over a FIFO, device or directory) is io/output_path: files are
-// written under an exclusive temporary name next to it and renamed when complete; a failed
-// movie is removed and ffmpeg's own error output is shown.
+// (libx264, yuv420p, +faststart), WebM (VP9) or GIF (render/movie_format). ffmpeg is started with
+// an argument vector, never through a shell, and writes to a file descriptor, never to a name it
+// could read as a protocol. Where a file goes (a symlink's target; never over a FIFO, device or
+// directory) is io/output_path: files are written under an exclusive temporary name next to it and
+// renamed when complete; a failed movie is removed and ffmpeg's own error output is shown.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -18,14 +18,14 @@ namespace efgsim::render {
 
 // Writes an RGBA image (bottom row first, as OpenGL reads it) to path via a temporary file;
 // throws RenderError.
-void writePng(const std::filesystem::path& path, int w, int h, const std::vector<std::uint8_t>& rgba,
-              int level = 2);
+void writePng(const std::filesystem::path& path, int w, int h,
+              const std::vector<std::uint8_t>& rgba, int level = 2);
 
 // The full path of an executable found on PATH, or empty.
 std::string findOnPath(const std::string& name);
 
 class MovieWriter {
-public:
+ public:
   // Refuses an odd width or height for an MP4 (libx264's yuv420p halves both), a missing
   // ffmpeg and an output that is not absent or a regular file; throws RenderError.
   MovieWriter(const std::filesystem::path& out, int w, int h, double fps,
@@ -35,10 +35,10 @@ public:
   MovieWriter& operator=(const MovieWriter&) = delete;
   // One RGBA frame, bottom row first; throws RenderError (ffmpeg failed).
   void write(const std::vector<std::uint8_t>& rgba);
-  void finish();                                       // waits, checks, renames
+  void finish();  // waits, checks, renames
   long frames() const { return frames_; }
 
-private:
+ private:
   void start(const std::string& ffmpeg, int movieFd, double fps, MovieFormat format);
   int reap();  // waits for ffmpeg; its wait status
   [[noreturn]] void fail(const std::string& what);

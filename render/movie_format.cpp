@@ -84,13 +84,14 @@ std::vector<std::string> encodeArguments(MovieFormat f) {
   switch (f) {
     case MovieFormat::Mp4:
       // One encoding thread: the other core draws the next frames (docs/results/performance.md).
-      return {"-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-threads", "1",
-              "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"};
+      return {"-c:v", "libx264",  "-preset", "veryfast",  "-crf",       "20", "-threads",
+              "1",    "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"};
     case MovieFormat::WebM:
       // VP9 at constant quality (-b:v 0 -crf 32), the realtime deadline: the slower ones cost
       // several times the drawing for little gain on flat line drawings.
-      return {"-c:v", "libvpx-vp9", "-deadline", "realtime", "-cpu-used", "8", "-crf", "32",
-              "-b:v", "0", "-threads", "1", "-pix_fmt", "yuv420p", "-f", "webm"};
+      return {"-c:v",     "libvpx-vp9", "-deadline", "realtime", "-cpu-used", "8",
+              "-crf",     "32",         "-b:v",      "0",        "-threads",  "1",
+              "-pix_fmt", "yuv420p",    "-f",        "webm"};
     case MovieFormat::Gif:
       // The palette from all the frames in one filter graph: palettegen sees every frame
       // before paletteuse maps the first (ffmpeg holds the frames until the input ends).

@@ -13,7 +13,7 @@
 namespace efgsim::render {
 
 class OffscreenGl {
-public:
+ public:
   // Throws RenderError (a bad size, an incomplete framebuffer) or GlUnavailable (the backend).
   OffscreenGl(int width, int height, GlBackend backend = GlBackend::Auto);
   ~OffscreenGl();
@@ -29,7 +29,7 @@ public:
   // Reads the frame as RGBA, bottom row first (w * h * 4 bytes).
   void read(std::vector<std::uint8_t>& rgba);
 
-private:
+ private:
   int w_, h_;
   std::unique_ptr<GlContext> ctx_;
   unsigned ms_ = 0, msColor_ = 0, rsColor_ = 0;  // framebuffer, colour, depth-stencil

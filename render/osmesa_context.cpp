@@ -35,8 +35,8 @@ const OsMesaLibrary& library() {
     void* h = dlopen(kLibrary, RTLD_NOW | RTLD_LOCAL);
     if (!h) {
       const char* e = dlerror();
-      throw GlUnavailable(GlBackend::OsMesa, std::string(e ? e : kLibrary) +
-                                                 " (Debian: apt-get install libosmesa6)");
+      throw GlUnavailable(GlBackend::OsMesa,
+                          std::string(e ? e : kLibrary) + " (Debian: apt-get install libosmesa6)");
     }
     l.create = reinterpret_cast<CreateFn>(dlsym(h, "OSMesaCreateContextAttribs"));
     l.makeCurrent = reinterpret_cast<MakeCurrentFn>(dlsym(h, "OSMesaMakeCurrent"));
@@ -51,11 +51,12 @@ const OsMesaLibrary& library() {
 }
 
 class OsMesaContext final : public GlContext {
-public:
+ public:
   OsMesaContext(int w, int h) {
     const OsMesaLibrary& lib = library();
-    const int attribs[] = {kFormat,  kRgba, kDepthBits, 24, kStencilBits, 8, kProfile,
-                           kCoreProfile, kMajor, 3, kMinor, 3, 0};
+    const int attribs[] = {kFormat,  kRgba,        kDepthBits, 24, kStencilBits, 8,
+                           kProfile, kCoreProfile, kMajor,     3,  kMinor,       3,
+                           0};
     ctx_ = lib.create(attribs, nullptr);
     if (!ctx_) throw GlUnavailable(GlBackend::OsMesa, "no OpenGL 3.3 core context");
     // OSMesa needs a colour buffer to be current; drawing goes to OffscreenGl's framebuffer.
@@ -73,7 +74,7 @@ public:
   ~OsMesaContext() override { library().destroy(ctx_); }
   GlBackend backend() const override { return GlBackend::OsMesa; }
 
-private:
+ private:
   void* ctx_ = nullptr;
   std::vector<unsigned char> buffer_;
 };

@@ -13,7 +13,9 @@ namespace {
 const char* kFonts[] = {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
                         "/usr/share/fonts/TTF/DejaVuSans.ttf"};
 
-ImVec4 toIm(Color c) { return {c.r, c.g, c.b, c.a}; }
+ImVec4 toIm(Color c) {
+  return {c.r, c.g, c.b, c.a};
+}
 
 }  // namespace
 
@@ -58,7 +60,8 @@ void Overlay::draw(const OverlayData& d, bool panel) {
   for (const auto& [name, c] : d.legend) {
     const float side = ImGui::GetTextLineHeight();
     ImGui::ColorButton(("##" + name).c_str(), toIm(c),
-                       ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoBorder, ImVec2(side, side));
+                       ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoBorder,
+                       ImVec2(side, side));
     ImGui::SameLine();
     ImGui::Text("beam %s", name.c_str());
   }
@@ -66,10 +69,12 @@ void Overlay::draw(const OverlayData& d, bool panel) {
   if (panel) {
     const float rows = 4.0f + 3.0f * static_cast<float>(d.joints.size());
     const float captionLines =
-        d.caption.empty() ? 0.0f
-                          : 1.0f + static_cast<float>(std::count(d.caption.begin(), d.caption.end(), '\n'));
+        d.caption.empty()
+            ? 0.0f
+            : 1.0f + static_cast<float>(std::count(d.caption.begin(), d.caption.end(), '\n'));
     ImGui::SetNextWindowPos(ImVec2(10.0f * s, 10.0f * s));
-    ImGui::SetNextWindowSize(ImVec2(440.0f * s, (120.0f + 22.0f * rows + 20.0f * captionLines) * s));
+    ImGui::SetNextWindowSize(
+        ImVec2(440.0f * s, (120.0f + 22.0f * rows + 20.0f * captionLines) * s));
     ImGui::SetNextWindowBgAlpha(0.8f);
     ImGui::Begin("state", nullptr, fixed);
     // The state table: two quantities per row, each a name and a value.
@@ -111,8 +116,9 @@ void Overlay::draw(const OverlayData& d, bool panel) {
       ImGui::EndTable();
     }
     if (!d.energyHistory.empty())
-      ImGui::PlotLines("##energy", d.energyHistory.data(), static_cast<int>(d.energyHistory.size()), 0,
-                       "E_kin + E_strain + E_stop", FLT_MAX, FLT_MAX, ImVec2(420.0f * s, 80.0f * s));
+      ImGui::PlotLines("##energy", d.energyHistory.data(), static_cast<int>(d.energyHistory.size()),
+                       0, "E_kin + E_strain + E_stop", FLT_MAX, FLT_MAX,
+                       ImVec2(420.0f * s, 80.0f * s));
     if (!d.caption.empty()) ImGui::TextWrapped("%s", d.caption.c_str());
     ImGui::End();
   }

@@ -13,27 +13,27 @@ struct OverlayData {
   double t = 0.0;
   long step = 0;
   double kinetic = 0, strain = 0, stop = 0, work = 0, total = 0;
-  double drift = 0;                     // E_total relative to the largest energy so far
+  double drift = 0;  // E_total relative to the largest energy so far
   struct JointRow {
     std::string name;
     double xi = 0, xiDot = 0, residual = 0, stopForce = 0;
-    std::string contact;                // "free", "engaged at the rail's end", ...
+    std::string contact;  // "free", "engaged at the rail's end", ...
   };
   std::vector<JointRow> joints;
-  std::vector<float> energyHistory;     // E_kin + E_strain + E_stop per frame so far
+  std::vector<float> energyHistory;  // E_kin + E_strain + E_stop per frame so far
   std::vector<std::pair<std::string, Color>> legend;
-  std::string caption;                  // e.g. the command that made the frame
+  std::string caption;  // e.g. the command that made the frame
 };
 
 class Overlay {
-public:
+ public:
   Overlay(int width, int height, float fps);  // needs a current GL 3.3 context; throws RenderError
   ~Overlay();
   Overlay(const Overlay&) = delete;
   Overlay& operator=(const Overlay&) = delete;
   void draw(const OverlayData& d, bool panel);
 
-private:
+ private:
   int w_, h_;
   float dt_;
 };

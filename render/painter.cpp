@@ -95,7 +95,9 @@ void Painter::tri(Point a, Point b, Point c, Color col) {
   for (const Point& p : {a, b, c}) vertex(p, col, 0.0f, kSolid);
 }
 
-void Painter::beginShape() { shapeStart_ = static_cast<int>(v_.size() / 8); }
+void Painter::beginShape() {
+  shapeStart_ = static_cast<int>(v_.size() / 8);
+}
 void Painter::endShape() {
   const int end = static_cast<int>(v_.size() / 8);
   if (end > shapeStart_) shapes_.emplace_back(shapeStart_, end);
@@ -105,7 +107,9 @@ void Painter::endShape() {
 static void discInto(std::vector<float>& v, Point c, float r, Color col) {
   const float R = r + 1.0f;
   const int n = std::max(12, static_cast<int>(R * 1.2f));
-  auto put = [&](Point p, float d) { v.insert(v.end(), {p.x, p.y, col.r, col.g, col.b, col.a, d, r}); };
+  auto put = [&](Point p, float d) {
+    v.insert(v.end(), {p.x, p.y, col.r, col.g, col.b, col.a, d, r});
+  };
   for (int i = 0; i < n; ++i) {
     const float a0 = 2 * kPi * static_cast<float>(i) / static_cast<float>(n),
                 a1 = 2 * kPi * static_cast<float>(i + 1) / static_cast<float>(n);
@@ -175,8 +179,10 @@ void Painter::arrow(Point from, Point to, float width, Color c) {
   const float ux = dx / len, uy = dy / len, head = std::min(4.0f * width, 0.5f * len);
   const Point base{to.x - ux * head, to.y - uy * head};
   polyline({from, base}, width, c);
-  polygon({to, {base.x - uy * head * 0.6f, base.y + ux * head * 0.6f},
-           {base.x + uy * head * 0.6f, base.y - ux * head * 0.6f}}, c);
+  polygon({to,
+           {base.x - uy * head * 0.6f, base.y + ux * head * 0.6f},
+           {base.x + uy * head * 0.6f, base.y - ux * head * 0.6f}},
+          c);
 }
 
 void Painter::arcArrow(Point c, float r, float a0, float a1, float width, Color col) {
@@ -193,7 +199,8 @@ void Painter::arcArrow(Point c, float r, float a0, float a1, float width, Color 
   const float head = 4.0f * width;
   polygon({{tip.x + tx * head, tip.y + ty * head},
            {tip.x - ty * head * 0.6f, tip.y + tx * head * 0.6f},
-           {tip.x + ty * head * 0.6f, tip.y - tx * head * 0.6f}}, col);
+           {tip.x + ty * head * 0.6f, tip.y - tx * head * 0.6f}},
+          col);
 }
 
 void Painter::flush(int w, int h) {
@@ -202,7 +209,8 @@ void Painter::flush(int w, int h) {
   glUniform2f(scaleLoc_, 2.0f / static_cast<float>(w), 2.0f / static_cast<float>(h));
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v_.size() * sizeof(float)), v_.data(), GL_STREAM_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v_.size() * sizeof(float)), v_.data(),
+               GL_STREAM_DRAW);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   glEnable(GL_BLEND);

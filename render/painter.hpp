@@ -18,7 +18,7 @@ struct Point {
 };
 
 class Painter {
-public:
+ public:
   Painter();  // needs a current GL 3.3 context
   ~Painter();
   Painter(const Painter&) = delete;
@@ -35,14 +35,14 @@ public:
   // Draws everything queued into the bound framebuffer of size w x h, then clears the queue.
   void flush(int w, int h);
 
-private:
+ private:
   // A vertex: position, colour, distance d and half extent e (solid: d = 0, e large).
   void vertex(Point p, Color c, float d, float e);
   void tri(Point a, Point b, Point c, Color col);  // solid
   void segments(const std::vector<Point>& p, float halfWidth, Color c);
   void beginShape();
   void endShape();
-  std::vector<float> v_;                // x, y, r, g, b, a, d, e per vertex
+  std::vector<float> v_;                     // x, y, r, g, b, a, d, e per vertex
   std::vector<std::pair<int, int>> shapes_;  // vertex ranges drawn with one stencil value
   int shapeStart_ = 0;
   unsigned program_ = 0, vao_ = 0, vbo_ = 0;

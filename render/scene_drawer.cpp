@@ -9,13 +9,16 @@ const Color kInk{0.15f, 0.15f, 0.18f};
 const Color kLoad{0.80f, 0.10f, 0.10f};
 const Color kStop{0.10f, 0.10f, 0.10f};
 
-Point offset(Point p, float dx, float dy) { return {p.x + dx, p.y + dy}; }
+Point offset(Point p, float dx, float dy) {
+  return {p.x + dx, p.y + dy};
+}
 
 }  // namespace
 
 Color beamColor(std::size_t i) {
-  static const Color palette[] = {{0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f},
-                                  {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}};
+  static const Color palette[] = {{0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f},
+                                  {0.17f, 0.63f, 0.17f}, {0.58f, 0.40f, 0.74f},
+                                  {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}};
   return palette[i % 6];
 }
 
@@ -26,7 +29,9 @@ void drawSnapshot(Painter& p, const Snapshot& s, const View& v, const DrawOption
     const Point c = v.toPixel(sp.position);
     const float a = 3.0f * w;
     if (sp.u && sp.v && sp.phi) {  // clamp: a wall
-      p.polygon({offset(c, -a, -2 * a), offset(c, 0, -2 * a), offset(c, 0, 2 * a), offset(c, -a, 2 * a)}, kInk);
+      p.polygon(
+          {offset(c, -a, -2 * a), offset(c, 0, -2 * a), offset(c, 0, 2 * a), offset(c, -a, 2 * a)},
+          kInk);
     } else if (sp.u && sp.v) {  // pin
       p.polygon({c, offset(c, -a, 1.8f * a), offset(c, a, 1.8f * a)}, kInk);
       p.polyline({offset(c, -1.6f * a, 1.8f * a), offset(c, 1.6f * a, 1.8f * a)}, 0.6f * w, kInk);
@@ -50,23 +55,30 @@ void drawSnapshot(Painter& p, const Snapshot& s, const View& v, const DrawOption
   }
   for (const auto& st : s.stops) {  // a bar across the rail at each stopped end
     const Point c = v.toPixel(st.position);
-    const float nx = -std::sin(static_cast<float>(st.angle)), ny = -std::cos(static_cast<float>(st.angle));
-    p.polyline({offset(c, 3 * w * nx, 3 * w * ny), offset(c, -3 * w * nx, -3 * w * ny)}, 0.8f * w, kStop);
+    const float nx = -std::sin(static_cast<float>(st.angle)),
+                ny = -std::cos(static_cast<float>(st.angle));
+    p.polyline({offset(c, 3 * w * nx, 3 * w * ny), offset(c, -3 * w * nx, -3 * w * ny)}, 0.8f * w,
+               kStop);
   }
   for (const auto& sl : s.sleeves) {  // an oriented box around the rail at the slider point
     const Point c = v.toPixel(sl.position);
-    const float ca = std::cos(static_cast<float>(sl.angle)), sa = -std::sin(static_cast<float>(sl.angle));
+    const float ca = std::cos(static_cast<float>(sl.angle)),
+                sa = -std::sin(static_cast<float>(sl.angle));
     const float L = 4.0f * w, H = 2.0f * w;
-    auto corner = [&](float x, float y) { return Point{c.x + ca * x - sa * y, c.y + sa * x + ca * y}; };
+    auto corner = [&](float x, float y) {
+      return Point{c.x + ca * x - sa * y, c.y + sa * x + ca * y};
+    };
     const Color col = sl.engaged ? Color{0.85f, 0.1f, 0.1f} : kInk;
-    p.polyline({corner(-L, -H), corner(L, -H), corner(L, H), corner(-L, H), corner(-L, -H)}, 0.5f * w, col);
+    p.polyline({corner(-L, -H), corner(L, -H), corner(L, H), corner(-L, H), corner(-L, -H)},
+               0.5f * w, col);
   }
   for (const auto& l : s.loads) {
     const Point c = v.toPixel(l.position);
     const double f = l.force.norm();
     if (f > 0.0) {
       const float len = 14.0f * w;
-      const Point tip{c.x + static_cast<float>(l.force.x() / f) * len, c.y - static_cast<float>(l.force.y() / f) * len};
+      const Point tip{c.x + static_cast<float>(l.force.x() / f) * len,
+                      c.y - static_cast<float>(l.force.y() / f) * len};
       p.arrow(c, tip, 0.6f * w, kLoad);
     }
     if (l.moment != 0.0) {

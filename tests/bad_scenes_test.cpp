@@ -37,8 +37,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -127,14 +131,16 @@ TEST_P(BadScenes, LoaderRefusesWithTheNamedError) {
     ADD_FAILURE() << b.file << " (" << b.what << ") was accepted";
   } catch (const SceneError& e) {
     gWatching = false;
-    EXPECT_TRUE(locationMatches(e.location, b)) << "expected at " << expectedLocation(b) << ": " << e.what();
+    EXPECT_TRUE(locationMatches(e.location, b))
+        << "expected at " << expectedLocation(b) << ": " << e.what();
     EXPECT_EQ(e.key, b.key) << e.what();
     EXPECT_NE(e.message.find(b.message), std::string::npos)
         << "expected '" << b.message << "' in: " << e.what();
   }
   gWatching = false;
-  EXPECT_LT(gLargest.load(), kMaxAllocation) << "a single allocation of " << gLargest.load()
-                                             << " bytes before " << b.file.filename() << " was refused";
+  EXPECT_LT(gLargest.load(), kMaxAllocation)
+      << "a single allocation of " << gLargest.load() << " bytes before " << b.file.filename()
+      << " was refused";
 }
 
 TEST_P(BadScenes, CommandExitsTwoWritesNothingAndSaysWhere) {
@@ -161,7 +167,9 @@ TEST_P(BadScenes, CommandExitsTwoWritesNothingAndSaysWhere) {
   const std::string keyPart = b.key.empty() ? "" : ": " + b.key + ": ";
   const std::size_t keyAt = b.key.empty() ? rest.find(": ") : rest.find(keyPart);
   ASSERT_NE(keyAt, std::string::npos) << output;
-  EXPECT_TRUE(locationMatches(rest.substr(0, keyAt), b)) << "expected at " << expectedLocation(b) << ":\n" << output;
+  EXPECT_TRUE(locationMatches(rest.substr(0, keyAt), b))
+      << "expected at " << expectedLocation(b) << ":\n"
+      << output;
   EXPECT_NE(rest.find(b.message), std::string::npos) << output;
   EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << "one line:\n" << output;
   // Nothing written: the directory may exist (its check comes first only for good scenes).

@@ -45,7 +45,9 @@ bool alive(const Child& c) {
          info.si_pid == 0;
 }
 
-void pause10ms() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
+void pause10ms() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
 
 Ended wait(const Child& c) {
   Ended e;

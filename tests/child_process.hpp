@@ -21,7 +21,8 @@ struct Ended {
 };
 
 // argv[0] is the program; `limitKiB` > 0 sets RLIMIT_FSIZE (ulimit -f) in the child.
-Child start(const std::vector<std::string>& argv, const std::filesystem::path& log, long limitKiB = 0);
+Child start(const std::vector<std::string>& argv, const std::filesystem::path& log,
+            long limitKiB = 0);
 Ended wait(const Child& c);
 // Polls (every 10 ms) until `ready()` or the child has ended; true if ready.
 template <class F>

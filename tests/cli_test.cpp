@@ -41,14 +41,16 @@ CommandResult runEfgsim(const std::string& args) {
 
 // ffprobe's "width,height,frames" of a movie's video stream.
 std::string probe(const fs::path& movie) {
-  return runShell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                  "stream=width,height,nb_read_frames -of csv=p=0 '" + movie.string() + "'")
+  return runShell(
+             "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+             "stream=width,height,nb_read_frames -of csv=p=0 '" +
+             movie.string() + "'")
       .output;
 }
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("efgsim-cli-" + name + "-" +
-                                                  std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("efgsim-cli-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -57,8 +59,8 @@ fs::path tempDir(const std::string& name) {
 
 TEST(Cli, RunStaticSceneWritesSummaryWithEndProbes) {
   const fs::path out = tempDir("run");
-  const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("cantilever.toml") + " --out " +
-                       out.string());
+  const CommandResult r =
+      runEfgsim("run " + efgsim::test::scenepath("cantilever.toml") + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out / "summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -75,8 +77,9 @@ TEST(Cli, RunStaticSceneWritesSummaryWithEndProbes) {
 
 TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const fs::path out = tempDir("bad");
-  const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("cantilever.toml") +
-                       " --set beam.cantilever.discretization.support=100 --out " + out.string());
+  const CommandResult r =
+      runEfgsim("run " + efgsim::test::scenepath("cantilever.toml") +
+                " --set beam.cantilever.discretization.support=100 --out " + out.string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("singular"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
@@ -88,7 +91,8 @@ TEST(Cli, CheckPrintsTheModel) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("30 free parameters"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("30 of its 33 parameters (u, v, phi per node), 3 fixed by supports"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
 }
 
 // check prints the model each scene builds: its unknowns by beam and joint, what a run
@@ -104,21 +108,28 @@ TEST(Cli, CheckReportsWhatEachSceneModels) {
   };
   CommandResult r = check("cantilever.toml");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(has(r, "not built: mass matrix (static), sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_TRUE(has(
+      r, "not built: mass matrix (static), sliding coordinates (no joints), end stops (no joints)"))
+      << r.output;
   EXPECT_FALSE(has(r, "stability:")) << r.output;
 
   r = check("flying_spaghetti.toml");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 33 of its 33 parameters")) << r.output;
   EXPECT_TRUE(has(r, "consistent mass matrix 33 x 33, banded LDL^T")) << r.output;
-  EXPECT_TRUE(has(r, "not built: sliding coordinates (no joints), end stops (no joints)")) << r.output;
+  EXPECT_TRUE(has(r, "not built: sliding coordinates (no joints), end stops (no joints)"))
+      << r.output;
   EXPECT_TRUE(has(r, "RK4 limit dt = 0.00694475; dt = 0.001 is 0.144 of it")) << r.output;
 
   r = check("translational_joint.toml");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(has(r, "unknowns: 11 of its 15 parameters (u, v, phi per node), 2 fixed by supports, "
-                     "2 dependent (the slider point of joint 'B')")) << r.output;
-  EXPECT_TRUE(has(r, "unknowns: 26 of its 27 parameters (u, v, phi per node), 1 fixed by supports\n")) << r.output;
+  EXPECT_TRUE(has(r,
+                  "unknowns: 11 of its 15 parameters (u, v, phi per node), 2 fixed by supports, "
+                  "2 dependent (the slider point of joint 'B')"))
+      << r.output;
+  EXPECT_TRUE(
+      has(r, "unknowns: 26 of its 27 parameters (u, v, phi per node), 1 fixed by supports\n"))
+      << r.output;
   EXPECT_TRUE(has(r, "unknowns: 1 sliding coordinate xi")) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 38 = 37 free parameters + 1 sliding coordinate\n")) << r.output;
   EXPECT_TRUE(has(r, "M(q) by a rank-5 Woodbury update")) << r.output;
@@ -181,9 +192,9 @@ TEST(Cli, DynamicRunWritesHistoryAndSummary) {
   ASSERT_EQ(r.status, 0) << r.output;
   std::vector<std::string> header;
   const auto rows = readCsv(out / "history.csv", header);
-  const std::vector<std::string> first{"t", "E_kin", "E_strain", "E_stop", "W_ext", "E_total",
-                                       "P_x", "P_y", "H_z", "spaghetti.cm_x", "spaghetti.cm_y",
-                                       "spaghetti.start.x"};
+  const std::vector<std::string> first{
+      "t",   "E_kin", "E_strain", "E_stop",         "W_ext",          "E_total",
+      "P_x", "P_y",   "H_z",      "spaghetti.cm_x", "spaghetti.cm_y", "spaghetti.start.x"};
   for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(header.at(i), first[i]);
   EXPECT_EQ(header.back(), "spaghetti.end.phi");
   ASSERT_EQ(rows.size(), 1501u);  // t = 0 and every 2nd step of 3000 (thinned to <= 2000)
@@ -223,15 +234,18 @@ TEST(Cli, DynamicBlowUpExitsThreeAndKeepsAValidHistory) {
 // The same scene and binary give a bit-identical history: the joint with RK4 and end stops,
 // and the adaptive Dormand-Prince pair, whose step sizes depend on every bit of the state.
 TEST(Cli, HistoryIsBitIdenticalRunToRun) {
-  for (const std::string args : {"translational_joint.toml --set solver.t_end=1.5",
-                                 "flying_spaghetti.toml --set solver.t_end=3 --set solver.integrator=dopri5"}) {
+  for (const std::string args :
+       {"translational_joint.toml --set solver.t_end=1.5",
+        "flying_spaghetti.toml --set solver.t_end=3 --set solver.integrator=dopri5"}) {
     std::string first;
     for (int run = 0; run < 2; ++run) {
       const fs::path out = tempDir("det" + std::to_string(run));
-      const CommandResult r = runEfgsim("run " + efgsim::test::scenepath(args) + " --out " + out.string());
+      const CommandResult r =
+          runEfgsim("run " + efgsim::test::scenepath(args) + " --out " + out.string());
       ASSERT_EQ(r.status, 0) << r.output;
       std::ifstream in(out / "history.csv", std::ios::binary);
-      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::string bytes((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
       ASSERT_GT(bytes.size(), 1000u);
       if (run == 0)
         first = bytes;
@@ -246,9 +260,9 @@ TEST(Cli, HistoryIsBitIdenticalRunToRun) {
 // counts only: the suite never asserts on pixels).
 TEST(Cli, RenderWritesOneFramePerInterval) {
   const fs::path out = tempDir("render");
-  const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
-                                    " --set solver.t_end=0.5 --fps 10 --size 320x180 --png -o " +
-                                    out.string());
+  const CommandResult r =
+      runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
+                " --set solver.t_end=0.5 --fps 10 --size 320x180 --png -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   int frames = 0;
   for (const auto& e : fs::directory_iterator(out)) {
@@ -258,9 +272,11 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
   EXPECT_EQ(frames, 6);  // t = 0, 0.1, ..., 0.5
   fs::remove_all(out);
   // The MP4 holds the same frames, at the requested size and duration (ffprobe's count).
-  const fs::path movie = fs::temp_directory_path() / ("efgsim-cli-" + std::to_string(::getpid()) + ".mp4");
-  const CommandResult m = runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
-                                    " --set solver.t_end=1 --fps 20 --size 320x180 -o " + movie.string());
+  const fs::path movie =
+      fs::temp_directory_path() / ("efgsim-cli-" + std::to_string(::getpid()) + ".mp4");
+  const CommandResult m =
+      runEfgsim("render " + efgsim::test::scenepath("flying_spaghetti.toml") +
+                " --set solver.t_end=1 --fps 20 --size 320x180 -o " + movie.string());
   ASSERT_EQ(m.status, 0) << m.output;
   const std::string info = probe(movie);
   EXPECT_EQ(info.substr(0, 10), "320,180,21") << info;  // t = 0 .. 1 at 20 fps
@@ -273,9 +289,11 @@ TEST(Cli, RenderWritesOneFramePerInterval) {
 // Missing tools and unwritable outputs are found before simulating, said clearly, and leave
 // no file behind.
 TEST(Cli, RenderChecksFfmpegAndTheOutputFirst) {
-  const fs::path movie = fs::temp_directory_path() / ("efgsim-noff-" + std::to_string(::getpid()) + ".mp4");
-  const CommandResult none = runShell("env PATH=/nonexistent " + std::string(EFGSIM_BINARY) + " render " +
-                                      efgsim::test::scenepath("flying_spaghetti.toml") + " -o " + movie.string());
+  const fs::path movie =
+      fs::temp_directory_path() / ("efgsim-noff-" + std::to_string(::getpid()) + ".mp4");
+  const CommandResult none =
+      runShell("env PATH=/nonexistent " + std::string(EFGSIM_BINARY) + " render " +
+               efgsim::test::scenepath("flying_spaghetti.toml") + " -o " + movie.string());
   EXPECT_EQ(none.status, 1) << none.output;
   EXPECT_NE(none.output.find("ffmpeg is not on PATH"), std::string::npos) << none.output;
   EXPECT_FALSE(fs::exists(movie));
@@ -319,9 +337,9 @@ TEST(Cli, InterruptedRenderLeavesAPlayableMovie) {
 // --at writes one PNG per requested time, named by the time.
 TEST(Cli, RenderAtRequestedTimes) {
   const fs::path out = tempDir("at");
-  const CommandResult r = runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
-                                    " --at 1.35,0.5,2.5 --set solver.t_end=2.5 --size 320x180 -o " +
-                                    out.string());
+  const CommandResult r =
+      runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
+                " --at 1.35,0.5,2.5 --set solver.t_end=2.5 --size 320x180 -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* name : {"t_0.5.png", "t_1.35.png", "t_2.5.png"})
     EXPECT_TRUE(fs::exists(out / name)) << name << "\n" << r.output;
@@ -330,22 +348,31 @@ TEST(Cli, RenderAtRequestedTimes) {
   EXPECT_EQ(files, 3);
   fs::remove_all(out);
   EXPECT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") +
-                      " --at 9 -o " + out.string()).status, 2);
+                      " --at 9 -o " + out.string())
+                .status,
+            2);
 }
 
 // efgsim compare: 0 when the images match, 1 when they differ (a 1 % change of EI, seen at
 // t = 1.35 with a fixed view), 2 on error (a missing file).
 TEST(Cli, CompareExitCodes) {
   const fs::path a = tempDir("cmpa"), b = tempDir("cmpb");
-  const std::string common = " --at 1.35 --size 320x180 --no-overlay --set view.centre=[8,2] --set view.width=24 -o ";
-  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common + a.string()).status, 0);
-  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common + b.string() +
-                      " --set beam.M.EI=50.5").status, 0);
+  const std::string common =
+      " --at 1.35 --size 320x180 --no-overlay --set view.centre=[8,2] --set view.width=24 -o ";
+  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common +
+                      a.string())
+                .status,
+            0);
+  ASSERT_EQ(runEfgsim("render " + efgsim::test::scenepath("translational_joint.toml") + common +
+                      b.string() + " --set beam.M.EI=50.5")
+                .status,
+            0);
   EXPECT_EQ(runEfgsim("compare " + a.string() + " " + a.string()).status, 0);
   const CommandResult d = runEfgsim("compare " + a.string() + " " + b.string() + " --json");
   EXPECT_EQ(d.status, 1) << d.output;
   EXPECT_NE(d.output.find("\"match\":false"), std::string::npos) << d.output;
-  EXPECT_EQ(runEfgsim("compare " + a.string() + "/t_1.35.png " + b.string() + "/none.png").status, 2);
+  EXPECT_EQ(runEfgsim("compare " + a.string() + "/t_1.35.png " + b.string() + "/none.png").status,
+            2);
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -372,8 +399,8 @@ std::string dtSet(double dt) {
 TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
   const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml");
   const fs::path out = tempDir("auto");
-  CommandResult r = runEfgsim("run " + scene + " --set solver.dt=auto --set solver.t_end=0.1 --out " +
-                              out.string());
+  CommandResult r = runEfgsim("run " + scene +
+                              " --set solver.dt=auto --set solver.t_end=0.1 --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("solver.dt = \"auto\": dt = "), std::string::npos) << r.output;
   const auto j = readSummary(out);
@@ -404,7 +431,8 @@ TEST(Cli, StepAboveTheStabilityLimitIsWarnedBeforeRunning) {
 
   // render says the same before it simulates
   const fs::path frames = tempDir("autor");
-  r = runEfgsim("render " + scene + dtSet(1.01 * limit) + " --at 0 --size 160x90 -o " + frames.string());
+  r = runEfgsim("render " + scene + dtSet(1.01 * limit) + " --at 0 --size 160x90 -o " +
+                frames.string());
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
   fs::remove_all(frames);

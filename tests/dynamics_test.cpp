@@ -27,8 +27,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -52,8 +56,8 @@ struct SimplySupported {
   double timoshenko(int n) const {
     const double k = n * std::numbers::pi / L;
     const double B = rhoA * (EI * k * k + GA) + rhoI * GA * k * k;
-    const double X = (B - std::sqrt(B * B - 4.0 * rhoA * rhoI * GA * EI * std::pow(k, 4))) /
-                     (2.0 * rhoA * rhoI);
+    const double X =
+        (B - std::sqrt(B * B - 4.0 * rhoA * rhoI * GA * EI * std::pow(k, 4))) / (2.0 * rhoA * rhoI);
     return std::sqrt(X);
   }
   double eulerBernoulli(int n) const {
@@ -118,8 +122,8 @@ TEST(FreeVibration, SimplySupportedBendingFrequencyMatchesTimoshenko) {
   ASSERT_GT(1.0 - wT / wEB, 0.02);
   for (auto [method, nodes] : {std::pair{ShapeMethod::Efg, 41}, std::pair{ShapeMethod::Fem, 81}}) {
     const double w = measuredFrequency(method, nodes, 5e-4, 6);
-    EXPECT_NEAR(w / wT, 1.0, 3e-3) << "method " << int(method) << " w = " << w
-                                   << " Timoshenko " << wT << " Euler-Bernoulli " << wEB;
+    EXPECT_NEAR(w / wT, 1.0, 3e-3) << "method " << int(method) << " w = " << w << " Timoshenko "
+                                   << wT << " Euler-Bernoulli " << wEB;
   }
 }
 
@@ -177,7 +181,8 @@ TEST(RigidRotation, StoresNoStrainEnergyAtAnyAngle) {
   for (double theta : {0.5, 2.0 * std::numbers::pi, 7.5, 4.0 * std::numbers::pi + 1.0, 20.0}) {
     State s = dyn.initialState();
     const Eigen::Matrix2d R = Eigen::Rotation2Dd(theta).toRotationMatrix();
-    const Eigen::Matrix2d Rd = omega * Eigen::Rotation2Dd(theta + std::numbers::pi / 2).toRotationMatrix();
+    const Eigen::Matrix2d Rd =
+        omega * Eigen::Rotation2Dd(theta + std::numbers::pi / 2).toRotationMatrix();
     const Beam& beam = m.beams[0];
     for (int i = 0; i < beam.nodes(); ++i) {
       const Eigen::Vector2d X = beam.reference(beam.shape->parameterPoint(i));
@@ -285,8 +290,12 @@ TEST(Simulator, AdaptivePairAgreesWithRk4) {
   // Reference: RK4 at a step 4 times below the test's (its error is ~256 times smaller).
   const Eigen::VectorXd ref = run(SolverSpec::Integrator::Rk4, 0.0, 1.25e-4);
   const double scale = ref.cwiseAbs().maxCoeff();
-  const double eLoose = (run(SolverSpec::Integrator::DormandPrince54, 1e-5, 1e-3) - ref).cwiseAbs().maxCoeff() / scale;
-  const double eTight = (run(SolverSpec::Integrator::DormandPrince54, 1e-8, 1e-3) - ref).cwiseAbs().maxCoeff() / scale;
+  const double eLoose =
+      (run(SolverSpec::Integrator::DormandPrince54, 1e-5, 1e-3) - ref).cwiseAbs().maxCoeff() /
+      scale;
+  const double eTight =
+      (run(SolverSpec::Integrator::DormandPrince54, 1e-8, 1e-3) - ref).cwiseAbs().maxCoeff() /
+      scale;
   EXPECT_LT(eTight, 1e-6);
   EXPECT_LT(eTight, 0.1 * eLoose) << "the error follows the tolerance";
   EXPECT_LT(eLoose, 1e-3);

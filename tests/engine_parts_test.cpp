@@ -1,6 +1,7 @@
 // The engine's parts on their own: the end stop's spring and exact flow, the contact log, who
-// owns the model and the dynamics, the one source of the step in use; and two failures the simulator must
-// report (a slider that a too-soft stop lets off its rail, an adaptive step that underflows).
+// owns the model and the dynamics, the one source of the step in use; and two failures the
+// simulator must report (a slider that a too-soft stop lets off its rail, an adaptive step that
+// underflows).
 #include <gtest/gtest.h>
 
 #include <cmath>

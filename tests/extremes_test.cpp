@@ -110,7 +110,8 @@ TEST(Extremes, SupportRadiusBarelyAboveTheSpacingWorksAndAtItIsRefused) {
 TEST(Extremes, SupportCoveringTheWholeBeamWorks) {
   const double wTim = 625.0 + 1000.0 * 1000.0 / (2.0 * 1.2e7);
   for (double ratio : {1.5, 2.0, 4.0}) {
-    const Scene scene = loadScene(test::scenepath("cantilever.toml"), {kDisc + "support=" + num(ratio * 1000.0)});
+    const Scene scene =
+        loadScene(test::scenepath("cantilever.toml"), {kDisc + "support=" + num(ratio * 1000.0)});
     const Model m = buildModel(scene);
     EXPECT_EQ(m.beams[0].shape->maxSupport(), 11u);
     const double w = -cantileverTip({kDisc + "support=" + num(ratio * 1000.0)})[1];
@@ -173,7 +174,8 @@ struct SlenderSpan {
   ModelSpec spec(int nodes, int reducedGauss) const {
     ModelSpec s;
     s.solver.kind = SolverKind::Dynamic;
-    BeamSpec b = test::straightBeam("b", L, 0.0, nodes, ShapeMethod::Efg, 2.5, {E * A, G * A, E * I});
+    BeamSpec b =
+        test::straightBeam("b", L, 0.0, nodes, ShapeMethod::Efg, 2.5, {E * A, G * A, E * I});
     b.rhoA = A;
     b.rhoI = I;
     b.disc.reducedGauss = reducedGauss;
@@ -185,14 +187,16 @@ struct SlenderSpan {
   double timoshenko() const {
     const double k = std::numbers::pi / L, GA = G * A, EI = E * I, rA = A, rI = I;
     const double B = rA * (EI * k * k + GA) + rI * GA * k * k;
-    return std::sqrt((B - std::sqrt(B * B - 4.0 * rA * rI * GA * EI * std::pow(k, 4))) / (2.0 * rA * rI));
+    return std::sqrt((B - std::sqrt(B * B - 4.0 * rA * rI * GA * EI * std::pow(k, 4))) /
+                     (2.0 * rA * rI));
   }
 };
 
 // Lowest nonzero frequency of K0 x = w^2 M x on the free unknowns (the model's own matrices).
 double firstFrequency(const Model& m, const Dynamics& dyn) {
   const Eigen::MatrixXd K = test::freeStiffness(m);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize)));
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      K, dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize)));
   for (int k = 0; k < eig.eigenvalues().size(); ++k)
     if (eig.eigenvalues()[k] > 1e-12) return std::sqrt(eig.eigenvalues()[k]);
   return NAN;
@@ -210,7 +214,8 @@ double firstFrequency(const Model& m, const Dynamics& dyn) {
 TEST(Extremes, SlenderBeamInDynamics) {
   const SlenderSpan p;
   const double wT = p.timoshenko();
-  for (auto [reduced, expected, tol] : {std::tuple{0, 5.070, 0.005}, std::tuple{1, 1.0022, 0.0005}}) {
+  for (auto [reduced, expected, tol] :
+       {std::tuple{0, 5.070, 0.005}, std::tuple{1, 1.0022, 0.0005}}) {
     const Model m = Model::build(p.spec(11, reduced));
     const Dynamics dyn = Dynamics::build(m);
     EXPECT_NEAR(firstFrequency(m, dyn) / wT, expected, tol) << "reduced_gauss = " << reduced;
@@ -277,8 +282,10 @@ std::unique_ptr<Spin> spin(double omega, double theta0, double turns) {
       break;
     }
     const Observables o = observe(*r->dyn, s);
-    r->energyDrift = std::max(r->energyDrift, std::abs(o.kinetic + o.strain - o0.kinetic) / o0.kinetic);
-    r->momentumDrift = std::max(r->momentumDrift, std::abs(o.angularMomentum / o0.angularMomentum - 1.0));
+    r->energyDrift =
+        std::max(r->energyDrift, std::abs(o.kinetic + o.strain - o0.kinetic) / o0.kinetic);
+    r->momentumDrift =
+        std::max(r->momentumDrift, std::abs(o.angularMomentum / o0.angularMomentum - 1.0));
     r->maxJump = std::max(r->maxJump, std::abs(s.q[2] - psi));
     psi = s.q[2];
   }

@@ -54,18 +54,19 @@ TEST(FlyingSpaghetti, CentreOfMassFollowsImpulse) {
   for (const char* method : {"efg", "fem"}) {
     const double m = 10.0, F = 8.0, tau = 2.5;
     double maxErr = 0.0, maxPErr = 0.0;
-    runSpaghetti({std::string("beam.spaghetti.discretization.method=") + method}, 4.0,
-                 [&](const State& s, const Dynamics& dyn) {
-                   if (s.step % 50 != 0) return;
-                   const Observables o = observe(dyn, s);
-                   const double t = s.t;
-                   const double x = t <= tau ? 3.0 + F * t * t / (2 * m)
-                                             : 3.0 + F * tau * tau / (2 * m) + F * tau / m * (t - tau);
-                   maxErr = std::max({maxErr, std::abs(o.beams[0].centreOfMass.x() - x),
-                                      std::abs(o.beams[0].centreOfMass.y() - 4.0)});
-                   const double P = F * std::min(t, tau);
-                   maxPErr = std::max({maxPErr, std::abs(o.momentum.x() - P), std::abs(o.momentum.y())});
-                 });
+    runSpaghetti(
+        {std::string("beam.spaghetti.discretization.method=") + method}, 4.0,
+        [&](const State& s, const Dynamics& dyn) {
+          if (s.step % 50 != 0) return;
+          const Observables o = observe(dyn, s);
+          const double t = s.t;
+          const double x = t <= tau ? 3.0 + F * t * t / (2 * m)
+                                    : 3.0 + F * tau * tau / (2 * m) + F * tau / m * (t - tau);
+          maxErr = std::max({maxErr, std::abs(o.beams[0].centreOfMass.x() - x),
+                             std::abs(o.beams[0].centreOfMass.y() - 4.0)});
+          const double P = F * std::min(t, tau);
+          maxPErr = std::max({maxPErr, std::abs(o.momentum.x() - P), std::abs(o.momentum.y())});
+        });
     EXPECT_LT(maxErr, 1e-11) << method;   // positions ~10: round-off over 4000 steps
     EXPECT_LT(maxPErr, 1e-11) << method;  // momentum ~20
   }
@@ -79,16 +80,17 @@ TEST(FlyingSpaghetti, MomentaAreConstantAfterTheLoadStops) {
   for (double dt : {1e-3, 5e-4}) {
     Eigen::Vector2d P0;
     double H0 = 0.0, pDrift = 0.0, hMax = 0.0;
-    runSpaghetti({"solver.dt=" + std::to_string(dt)}, 5.0, [&](const State& s, const Dynamics& dyn) {
-      if (s.t < 2.5 || s.step % 20 != 0) return;
-      const Observables o = observe(dyn, s);
-      if (s.t == 2.5 || H0 == 0.0) {
-        P0 = o.momentum;
-        H0 = o.angularMomentum;
-      }
-      pDrift = std::max(pDrift, (o.momentum - P0).cwiseAbs().maxCoeff());
-      hMax = std::max(hMax, std::abs(o.angularMomentum - H0) / std::abs(H0));
-    });
+    runSpaghetti({"solver.dt=" + std::to_string(dt)}, 5.0,
+                 [&](const State& s, const Dynamics& dyn) {
+                   if (s.t < 2.5 || s.step % 20 != 0) return;
+                   const Observables o = observe(dyn, s);
+                   if (s.t == 2.5 || H0 == 0.0) {
+                     P0 = o.momentum;
+                     H0 = o.angularMomentum;
+                   }
+                   pDrift = std::max(pDrift, (o.momentum - P0).cwiseAbs().maxCoeff());
+                   hMax = std::max(hMax, std::abs(o.angularMomentum - H0) / std::abs(H0));
+                 });
     EXPECT_LT(pDrift, 1e-12 * 20.0) << "dt = " << dt;
     EXPECT_LT(hMax, 1e-8) << "dt = " << dt;
     hDrift.push_back(hMax);
@@ -103,8 +105,8 @@ TEST(FlyingSpaghetti, EfgAndFemAgreeOnTheTip) {
   for (double t : {2.5, 5.0}) {
     const Eigen::Vector2d efg = tipAt(resolution("efg", 41, 2.5e-4), t);
     const Eigen::Vector2d fem = tipAt(resolution("fem", 81, 2.5e-4), t);
-    EXPECT_LT((efg - fem).norm(), 0.01) << "t = " << t << " efg " << efg.transpose() << " fem "
-                                        << fem.transpose();
+    EXPECT_LT((efg - fem).norm(), 0.01)
+        << "t = " << t << " efg " << efg.transpose() << " fem " << fem.transpose();
   }
 }
 

@@ -51,7 +51,8 @@ struct NoEglVendor {
 // threshold, and each run says it used the backend it was given.
 TEST(GlBackend, EglAndOsMesaFramesAgreeWithinCompareDefaults) {
   const fs::path d = scratch("agree");
-  const std::vector<std::string> common{"render", kScene, "--at", "0.6,1.35,2.07", "--size", "640x360"};
+  const std::vector<std::string> common{"render",        kScene,   "--at",
+                                        "0.6,1.35,2.07", "--size", "640x360"};
   for (const std::string b : {"egl", "osmesa"}) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--gl", b, "-o", (d / b).string()});
@@ -73,7 +74,8 @@ TEST(GlBackend, EglAndOsMesaFramesAgreeWithinCompareDefaults) {
 // no output directory created; check --render refuses it the same way.
 TEST(GlBackend, UnknownBackendIsRefusedBeforeAnythingIsWritten) {
   const fs::path d = scratch("bogus");
-  const Ended r = runEfgsim({"render", kScene, "--at", "1", "--gl", "bogus", "-o", (d / "out").string()}, d);
+  const Ended r =
+      runEfgsim({"render", kScene, "--at", "1", "--gl", "bogus", "-o", (d / "out").string()}, d);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_TRUE(has(r.output, "efgsim: --gl bogus: expected auto, egl or osmesa")) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));
@@ -107,7 +109,8 @@ TEST(GlBackend, CheckRenderNamesTheBackendAndTheRenderer) {
 TEST(GlBackend, NamedBackendThatCannotStartIsRefusedAndAutoFallsBack) {
   const fs::path d = scratch("noegl");
   const NoEglVendor noEgl;
-  const Ended r = runEfgsim({"render", kScene, "--at", "1", "--gl", "egl", "-o", (d / "out").string()}, d);
+  const Ended r =
+      runEfgsim({"render", kScene, "--at", "1", "--gl", "egl", "-o", (d / "out").string()}, d);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_TRUE(has(r.output, "efgsim: --gl egl: no EGL_MESA_platform_surfaceless")) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));

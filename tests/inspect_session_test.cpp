@@ -22,7 +22,9 @@ bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 void expectSameState(const State& a, const State& b) {
   EXPECT_TRUE(sameBits(a.t, b.t)) << a.t << " vs " << b.t;
@@ -48,7 +50,8 @@ std::string tempFile(const std::string& name) {
 
 // Steps until the joint's stop is engaged at the end of a step (a contact is open).
 void stepUntilEngaged(InspectSession& s) {
-  for (int k = 0; k < 5000 && s.dynamics().stopSide(0, s.state().q) == 0; ++k) ASSERT_EQ(s.step(1).steps, 1);
+  for (int k = 0; k < 5000 && s.dynamics().stopSide(0, s.state().q) == 0; ++k)
+    ASSERT_EQ(s.step(1).steps, 1);
   ASSERT_NE(s.dynamics().stopSide(0, s.state().q), 0) << "no engagement within 5000 steps";
 }
 
@@ -60,7 +63,8 @@ TEST(InspectSession, CheckpointRestoresAnEngagedJointBitForBit) {
   const State saved = s.state();
   const std::size_t open = s.simulator().contacts().size();
   ASSERT_GT(open, 0u);
-  ASSERT_LT(s.simulator().contacts().back().tEnd, 0.0) << "the checkpoint should hold an open contact";
+  ASSERT_LT(s.simulator().contacts().back().tEnd, 0.0)
+      << "the checkpoint should hold an open contact";
   s.step(400);  // through the rest of the engagement and beyond
   const State later = s.state();
   const std::vector<Contact> contacts = s.simulator().contacts();

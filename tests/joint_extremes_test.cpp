@@ -46,7 +46,8 @@ struct Balance {
 // work before.
 TEST(JointExtremes, AStageIntoAStopIsRedoneWithTheStopResolved) {
   for (double dt : {1.78e-3, 2.82e-3}) {
-    const auto b = build({"solver.end_stop_integration=impulse", "solver.dt=" + std::to_string(dt)});
+    const auto b =
+        build({"solver.end_stop_integration=impulse", "solver.dt=" + std::to_string(dt)});
     Simulator sim(b->dyn, b->model.solver);
     State s = b->dyn->initialState();
     Balance bal;
@@ -203,6 +204,7 @@ TEST(JointExtremes, EndStopStiffnessFrom1e6To1e12) {
     // within 3 % of the stiffest for all, 0.2 % from 1e8 on (the softest stops' contacts
     // last as long as a base step and feel the beams)
     for (std::size_t i = 0; i < ratio.size(); ++i)
-      EXPECT_NEAR(ratio[i], ratio.back(), (i < 2 ? 0.03 : 0.002) * ratio.back()) << mode << " " << i;
+      EXPECT_NEAR(ratio[i], ratio.back(), (i < 2 ? 0.03 : 0.002) * ratio.back())
+          << mode << " " << i;
   }
 }

@@ -93,7 +93,8 @@ TEST(MlsShape, DerivativesMatchFiniteDifferences) {
         return 0.0;
       };
       const double fd = (value(ep) - value(em)) / (2 * h);
-      EXPECT_NEAR(e.dN[j], fd, 1e-6 * (1.0 + std::abs(fd))) << "x = " << x << " node " << e.index[j];
+      EXPECT_NEAR(e.dN[j], fd, 1e-6 * (1.0 + std::abs(fd)))
+          << "x = " << x << " node " << e.index[j];
     }
   }
 }

@@ -16,9 +16,10 @@ TEST(ModelContents, UnknownsAddUpByBeamAndJoint) {
     int xis;
     bool stops;
   };
-  for (const Case& c : {Case{"cantilever.toml", {}, 0, false}, Case{"flying_spaghetti.toml", {}, 0, false},
-                        Case{"translational_joint.toml", {}, 1, true},
-                        Case{"translational_joint.toml", {"joint.B.end_stop.enabled=false"}, 1, false}}) {
+  for (const Case& c :
+       {Case{"cantilever.toml", {}, 0, false}, Case{"flying_spaghetti.toml", {}, 0, false},
+        Case{"translational_joint.toml", {}, 1, true},
+        Case{"translational_joint.toml", {"joint.B.end_stop.enabled=false"}, 1, false}}) {
     const Model m = buildModel(loadScene(test::scenepath(c.scene), c.sets));
     int free = 0, dependent = 0;
     for (int b = 0; b < static_cast<int>(m.beams.size()); ++b) {

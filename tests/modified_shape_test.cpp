@@ -69,7 +69,8 @@ TEST(ModifiedShape, EqualsEq17WithTwoEnds) {
     EXPECT_NEAR(Ns[n - 1], (at1[0] * N[n - 1] - at1[n - 1] * N[0]) / W, 1e-14);
     for (int j = 1; j < n - 1; ++j) {
       const double Mj = (N[0] * (at1[n - 1] * atn[j] - atn[n - 1] * at1[j]) +
-                         N[n - 1] * (atn[0] * at1[j] - at1[0] * atn[j])) / W;  // Eq. 18
+                         N[n - 1] * (atn[0] * at1[j] - at1[0] * atn[j])) /
+                        W;  // Eq. 18
       EXPECT_NEAR(Ns[j], N[j] + Mj, 1e-14) << "x = " << x << " j = " << j;
     }
   }
@@ -96,7 +97,8 @@ TEST(ModifiedShape, SecondDerivativesMatchFiniteDifferences) {
     const auto p = dense(*s, x + h, true), m = dense(*s, x - h, true);
     for (std::size_t j = 0; j < e.size(); ++j) {
       const int i = e.index[j];
-      EXPECT_NEAR(e.d2N[j], (p[i] - m[i]) / (2 * h), 1e-6 * (1 + std::abs(e.d2N[j]))) << x << " " << i;
+      EXPECT_NEAR(e.d2N[j], (p[i] - m[i]) / (2 * h), 1e-6 * (1 + std::abs(e.d2N[j])))
+          << x << " " << i;
     }
   }
 }
@@ -112,7 +114,8 @@ TEST(ModifiedShape, KroneckerAtAnInteriorPoint) {
   for (double x : {0.0, xk, 10.0}) {
     const auto v = dense(s, x);
     const int expected = x == 0.0 ? 0 : x == 10.0 ? 10 : k;
-    for (int i = 0; i < 11; ++i) EXPECT_NEAR(v[i], i == expected ? 1.0 : 0.0, 1e-13) << x << " " << i;
+    for (int i = 0; i < 11; ++i)
+      EXPECT_NEAR(v[i], i == expected ? 1.0 : 0.0, 1e-13) << x << " " << i;
   }
   ASSERT_TRUE(s.physicalPoint(k).has_value());
   EXPECT_EQ(*s.physicalPoint(k), xk);

@@ -25,12 +25,15 @@ namespace {
 const std::string kBinary = EFGSIM_BINARY;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("efgsim-fault-" + name + "-" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("efgsim-fault-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
 
-std::string scene(const std::string& name) { return efgsim::test::scenepath(name); }
+std::string scene(const std::string& name) {
+  return efgsim::test::scenepath(name);
+}
 
 Ended run(const std::vector<std::string>& args, const fs::path& log, long limitKiB = 0) {
   std::vector<std::string> argv{kBinary};
@@ -83,10 +86,12 @@ History readHistory(const fs::path& p) {
     for (std::string c; std::getline(cells, c, ','); ++n) {
       char* end = nullptr;
       const double v = std::strtod(c.c_str(), &end);
-      if (c.empty() || *end != '\0') h.problem = "row " + std::to_string(h.t.size()) + ": '" + c + "'";
+      if (c.empty() || *end != '\0')
+        h.problem = "row " + std::to_string(h.t.size()) + ": '" + c + "'";
       if (n == 0) t = v;
     }
-    if (n != h.columns) h.problem = "row " + std::to_string(h.t.size()) + " has " + std::to_string(n) + " fields";
+    if (n != h.columns)
+      h.problem = "row " + std::to_string(h.t.size()) + " has " + std::to_string(n) + " fields";
     h.t.push_back(t);
   }
   return h;
@@ -97,7 +102,9 @@ nlohmann::json readJson(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -112,10 +119,13 @@ TEST(OutputFaults, UnwritableOutputIsRefusedBeforeSimulating) {
     std::string says;
   };
   const std::vector<Case> cases{
-      {{"run", scene("cantilever.toml"), "--out", "/proc/self/efgsim-out"}, "cannot create output directory"},
+      {{"run", scene("cantilever.toml"), "--out", "/proc/self/efgsim-out"},
+       "cannot create output directory"},
       {{"run", scene("flying_spaghetti.toml"), "--out", "/proc/self"}, "is not writable"},
-      {{"run", scene("flying_spaghetti.toml"), "--out", (file / "sub").string()}, "cannot create output directory"},
-      {{"render", scene("flying_spaghetti.toml"), "--png", "-o", (file / "frames").string()}, "cannot create output directory"},
+      {{"run", scene("flying_spaghetti.toml"), "--out", (file / "sub").string()},
+       "cannot create output directory"},
+      {{"render", scene("flying_spaghetti.toml"), "--png", "-o", (file / "frames").string()},
+       "cannot create output directory"},
       {{"render", scene("flying_spaghetti.toml"), "-o", "/proc/self/movie.mp4"}, "is not writable"},
   };
   for (const auto& c : cases) {
@@ -133,7 +143,8 @@ TEST(OutputFaults, UnwritableOutputIsRefusedBeforeSimulating) {
 TEST(OutputFaults, FileSizeLimitKeepsTheCompleteHistoryRows) {
   const fs::path dir = freshDir("ulimit"), out = dir / "out";
   fs::create_directories(dir);
-  const Ended e = run({"run", scene("flying_spaghetti.toml"), "--out", out.string()}, dir / "log", 100);
+  const Ended e =
+      run({"run", scene("flying_spaghetti.toml"), "--out", out.string()}, dir / "log", 100);
   EXPECT_TRUE(e.exited && e.status == 1) << e.output << " signal " << e.signal;
   EXPECT_TRUE(has(e.output, "File too large")) << e.output;
   EXPECT_TRUE(has(e.output, "complete rows up to t =")) << e.output;

@@ -457,7 +457,8 @@ TEST(OutputPaths, StudyChartsReadNoNameAsGnuplotCommands) {
   ASSERT_TRUE(e.exited && e.status == 0) << e.output;
   int charts = 0;
   for (const auto& f : fs::directory_iterator(d))
-    charts += f.path().extension() == ".png" && f.path().filename().string().rfind("pareto_", 0) == 0;
+    charts +=
+        f.path().extension() == ".png" && f.path().filename().string().rfind("pareto_", 0) == 0;
   EXPECT_EQ(charts, 1) << "the Pareto chart, written through the quoted directory name";
   std::string plan = read(d / "study.json");
   const std::string path = "beam.cantilever.discretization.nodes";

@@ -103,7 +103,8 @@ TEST(ReissnerBeam, TangentStiffnessMatchesFiniteDifferences) {
       dp[j] += h;
       dm[j] -= h;
       const double fdEnergy = (strainEnergy(m, dp, false, nullptr, nullptr) -
-                               strainEnergy(m, dm, false, nullptr, nullptr)) / (2 * h);
+                               strainEnergy(m, dm, false, nullptr, nullptr)) /
+                              (2 * h);
       EXPECT_NEAR(f[j], fdEnergy, 1e-5 * (1.0 + std::abs(f[j]))) << "param " << j;
       const Eigen::VectorXd fdForce = (force(m, dp) - force(m, dm)) / (2 * h);
       for (int i = 0; i < m.fullSize; ++i)

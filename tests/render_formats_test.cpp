@@ -19,7 +19,8 @@ using efgsim::test::Ended;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("efgsim-formats-" + name + "-" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("efgsim-formats-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -33,9 +34,10 @@ Ended run(const std::vector<std::string>& argv, const fs::path& dir) {
 // efgsim render of the translational joint over 0.2 s at 20 fps (frames at t = 0, 0.05, ..,
 // 0.2) at 160x96, into `out`; `before` goes in front of efgsim (/usr/bin/env PATH=...).
 Ended render(const fs::path& out, const fs::path& dir, std::vector<std::string> before = {}) {
-  before.insert(before.end(), {EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"),
-                               "--set", "solver.t_end=0.2", "--fps", "20", "--size", "160x96", "-o",
-                               out.string()});
+  before.insert(
+      before.end(),
+      {EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+       "solver.t_end=0.2", "--fps", "20", "--size", "160x96", "-o", out.string()});
   return run(before, dir);
 }
 
@@ -63,15 +65,18 @@ TEST_P(RenderFormats, ExtensionDecidesContainerCodecFramesAndSize) {
   const fs::path dir = freshDir(f.extension + 1), movie = dir / (std::string("m") + f.extension);
   const Ended e = render(movie, dir);
   ASSERT_TRUE(e.exited && e.status == 0) << e.output;
-  const Ended p = run({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames",
-                       "-show_entries", "format=format_name:stream=codec_name,width,height,nb_read_frames",
-                       "-of", "default=noprint_wrappers=1", movie.string()},
-                      dir);
+  const Ended p =
+      run({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames",
+           "-show_entries", "format=format_name:stream=codec_name,width,height,nb_read_frames",
+           "-of", "default=noprint_wrappers=1", movie.string()},
+          dir);
   ASSERT_TRUE(p.exited && p.status == 0) << p.output;
-  EXPECT_NE(p.output.find(std::string("codec_name=") + f.codec + "\n"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find(std::string("codec_name=") + f.codec + "\n"), std::string::npos)
+      << p.output;
   EXPECT_NE(p.output.find("width=160\nheight=96\n"), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("nb_read_frames=5\n"), std::string::npos) << p.output;
-  EXPECT_NE(p.output.find(std::string("format_name=") + f.formatName + "\n"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find(std::string("format_name=") + f.formatName + "\n"), std::string::npos)
+      << p.output;
   EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"log", movie.filename().string()}));
   fs::remove_all(dir);
 }
@@ -88,11 +93,13 @@ INSTANTIATE_TEST_SUITE_P(Movies, RenderFormats,
 TEST(RenderFormatsRefusal, ExtensionNotWrittenIsRefusedBeforeSimulating) {
   const fs::path dir = freshDir("refused");
   for (const std::string name : {"m.avi", "m.mkv", "m.png", "sub/m.MOV"}) {
-    const Ended e = run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"),
-                         "--set", "solver.t_end=20", "--fps", "1", "-o", (dir / name).string()},
-                        dir);
+    const Ended e =
+        run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+             "solver.t_end=20", "--fps", "1", "-o", (dir / name).string()},
+            dir);
     EXPECT_TRUE(e.exited && e.status == 2) << name << ": " << e.output;
-    EXPECT_NE(e.output.find("-o " + (dir / name).string() + ": efgsim does not write"), std::string::npos)
+    EXPECT_NE(e.output.find("-o " + (dir / name).string() + ": efgsim does not write"),
+              std::string::npos)
         << e.output;
     EXPECT_NE(e.output.find(".mp4 (H.264), .webm (VP9), .gif, or a directory of PNG frames"),
               std::string::npos)
@@ -116,10 +123,12 @@ TEST(RenderFormatsRefusal, FfmpegWithoutTheEncoderIsRefusedNamingIt) {
   }
   fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
   const std::vector<std::string> env{"/usr/bin/env", "PATH=" + bin.string() + ":/usr/bin:/bin"};
-  for (const auto& [name, encoder] : {std::pair{"m.webm", "libvpx-vp9"}, std::pair{"m.gif", "gif"}}) {
+  for (const auto& [name, encoder] :
+       {std::pair{"m.webm", "libvpx-vp9"}, std::pair{"m.gif", "gif"}}) {
     const Ended e = render(dir / name, dir, env);
     EXPECT_TRUE(e.exited && e.status == 2) << e.output;
-    EXPECT_NE(e.output.find(std::string("has no ") + encoder + " encoder"), std::string::npos) << e.output;
+    EXPECT_NE(e.output.find(std::string("has no ") + encoder + " encoder"), std::string::npos)
+        << e.output;
     EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"bin", "log"}));
   }
   const Ended ok = render(dir / "m.mp4", dir, env);
@@ -132,9 +141,9 @@ namespace {
 
 // Frame k of a render at fps and speed: the frames captured at t = k / (fps * speed).
 void expectFramesAtTheirTimes(const std::string& integrator) {
-  const efgsim::Scene scene = efgsim::loadScene(
-      efgsim::test::scenepath("translational_joint.toml"),
-      {"solver.t_end=0.25", "solver.integrator=" + integrator});
+  const efgsim::Scene scene =
+      efgsim::loadScene(efgsim::test::scenepath("translational_joint.toml"),
+                        {"solver.t_end=0.25", "solver.integrator=" + integrator});
   const efgsim::Model model = efgsim::buildModel(scene);
   const auto dyn = std::make_shared<const efgsim::Dynamics>(efgsim::Dynamics::build(model));
   efgsim::Simulator sim(dyn, model.solver);

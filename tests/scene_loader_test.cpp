@@ -162,7 +162,9 @@ TEST(SceneLoader, MissingFileIsAnError) {
 // string is whitespace (found by the fuzzer): such characters are refused first, located;
 // inside strings and comments they stay allowed.
 TEST(SceneLoader, NonAsciiOutsideStringsIsALocatedSyntaxError) {
-  SceneError e = errorOf(edit("EA = 1e4", "EA = \xc3\xa9" "4"));
+  SceneError e = errorOf(edit("EA = 1e4",
+                              "EA = \xc3\xa9"
+                              "4"));
   EXPECT_EQ(e.location, "scene.toml:9:6") << e.what();
   EXPECT_NE(e.message.find("non-ASCII"), std::string::npos) << e.what();
   e = errorOf(edit("EI = 100", "EI = 100 # ok: \xc3\xa9\n\xc3\x89I2 = 1"));
@@ -174,11 +176,12 @@ TEST(SceneLoader, NonAsciiOutsideStringsIsALocatedSyntaxError) {
 }
 
 TEST(SceneLoader, NonAsciiInStringsAndCommentsIsAllowed) {
-  const std::string text = edit("title = \"t\"",
-                                "# caf\xc3\xa9 \xe2\x80\x94 comment\n"
-                                "title = \"caf\xc3\xa9 \\\" \xc3\xa9\"\n"
-                                "description = '''\n\xc3\xa9t\xc3\xa9 '' \xc3\xa9'''''  # \xc3\xa9\n"
-                                "[view]\ncentre = [0, 0] # \xc3\xa9\nwidth = 1");
+  const std::string text =
+      edit("title = \"t\"",
+           "# caf\xc3\xa9 \xe2\x80\x94 comment\n"
+           "title = \"caf\xc3\xa9 \\\" \xc3\xa9\"\n"
+           "description = '''\n\xc3\xa9t\xc3\xa9 '' \xc3\xa9'''''  # \xc3\xa9\n"
+           "[view]\ncentre = [0, 0] # \xc3\xa9\nwidth = 1");
   const Scene s = parseScene(text, "scene.toml");
   EXPECT_EQ(s.title, "caf\xc3\xa9 \" \xc3\xa9");
   EXPECT_TRUE(s.view.given);  // the text after the multi-line string was read as TOML

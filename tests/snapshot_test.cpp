@@ -37,8 +37,8 @@ TEST(Snapshot, DescribesTheStateOfTheJointMechanism) {
   EXPECT_FALSE(snap.sleeves[0].engaged);
   EXPECT_EQ(snap.stops.size(), 2u);
   ASSERT_EQ(snap.supports.size(), 2u);
-  EXPECT_LT(snap.supports[0].position.norm(), 1e-12);           // the pin at A stays at A
-  EXPECT_NEAR(snap.supports[1].position.y(), 0.0, 1e-12);       // the roller at D stays on y = 0
+  EXPECT_LT(snap.supports[0].position.norm(), 1e-12);      // the pin at A stays at A
+  EXPECT_NEAR(snap.supports[1].position.y(), 0.0, 1e-12);  // the roller at D stays on y = 0
   EXPECT_TRUE(snap.supports[1].v && !snap.supports[1].u);
   ASSERT_EQ(snap.loads.size(), 1u);
   EXPECT_DOUBLE_EQ(snap.loads[0].moment, model.loads[0].moment);

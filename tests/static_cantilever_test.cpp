@@ -14,9 +14,9 @@ namespace {
 
 // Paper Sec. 6.1: EI = 2e8, G A_s = 1.2e7, L = 1000, p = 1.
 constexpr double kL = 1000.0, kEI = 2e8, kGA = 1.2e7;
-constexpr double kWex = 625.0;                                  // p L^4 / (8 EI)
-constexpr double kWtim = kWex + kL * kL / (2.0 * kGA);          // + p L^2 / (2 G A_s)
-constexpr double kPhiTip = kL * kL * kL / (6.0 * kEI);          // p L^3 / (6 EI)
+constexpr double kWex = 625.0;                          // p L^4 / (8 EI)
+constexpr double kWtim = kWex + kL * kL / (2.0 * kGA);  // + p L^2 / (2 G A_s)
+constexpr double kPhiTip = kL * kL * kL / (6.0 * kEI);  // p L^3 / (6 EI)
 
 Eigen::Vector3d tip(const std::vector<std::string>& sets) {
   const Scene scene = loadScene(test::scenepath("cantilever.toml"), sets);
@@ -131,8 +131,9 @@ double patchError(ShapeMethod method, BoundaryMethod bm, bool linear, double jit
 }  // namespace
 
 // Constant-strain patch test, passed to round-off where the quadrature integrates the shape
-// function derivatives exactly (to round-off, cond(K) eps ~ 1e-12): FEM on irregular nodes (piecewise constant N'), and EFG on
-// regular nodes with r = 1.5 h and cells on the nodes. Linear and geometrically nonlinear.
+// function derivatives exactly (to round-off, cond(K) eps ~ 1e-12): FEM on irregular nodes
+// (piecewise constant N'), and EFG on regular nodes with r = 1.5 h and cells on the nodes. Linear
+// and geometrically nonlinear.
 TEST(PatchTest, ConstantAxialStrainIsExactWhereQuadratureIsExact) {
   for (bool linear : {true, false}) {
     EXPECT_LT(patchError(ShapeMethod::Fem, BoundaryMethod::Modified, linear, 0.3, 0, 1), 1e-11);

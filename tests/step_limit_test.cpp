@@ -139,7 +139,8 @@ TEST(StepLimit, EngagedStopsStayOutOfTheBaseStepLimit) {
   auto build = [&](bool stop) {
     std::vector<std::string> sets = atEnd;
     sets.push_back(std::string("joint.B.end_stop.enabled=") + (stop ? "true" : "false"));
-    return std::make_unique<Model>(buildModel(loadScene(test::scenepath("translational_joint.toml"), sets)));
+    return std::make_unique<Model>(
+        buildModel(loadScene(test::scenepath("translational_joint.toml"), sets)));
   };
   const auto withStop = build(true), without = build(false);
   const Dynamics dyn = Dynamics::build(*withStop), dyn0 = Dynamics::build(*without);

@@ -160,14 +160,15 @@ TEST(StudyCli, CommandLineErrorsPrintWhereAndWhatAndExitTwo) {
   r = study({cantilever(), "--vary", "beam.cantilever.discretization.nodes=11", "--metric", "x@",
              "--no-plots", "-o", out.string()});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_EQ(r.output,
-            "efgsim: --metric x@: expected COLUMN@T with a time T >= 0, e.g. spaghetti.end.x@2.5\n");
+  EXPECT_EQ(
+      r.output,
+      "efgsim: --metric x@: expected COLUMN@T with a time T >= 0, e.g. spaghetti.end.x@2.5\n");
   const std::string joint = efgsim::test::scenepath("translational_joint.toml");
   r = study({joint, "--vary", "solver.dt=1e-3", "--metric", "contact1", "--reference", "closed",
              "--no-plots", "-o", out.string()});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_EQ(r.output, "efgsim: --reference closed: the scene's closed form does not apply: " + joint +
-                          " has no [reference]\n");
+  EXPECT_EQ(r.output, "efgsim: --reference closed: the scene's closed form does not apply: " +
+                          joint + " has no [reference]\n");
   EXPECT_FALSE(fs::exists(out)) << r.output;
 }
 

@@ -36,7 +36,8 @@ bool throwsInputErrorNotSceneError(const std::function<void()>& f) {
 
 TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
   // dt = 3e-3 puts none of the times on a step; 2.5 is also the end of the load pulse.
-  const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=3e-3", "solver.t_end=4.5"});
+  const Scene scene =
+      loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=3e-3", "solver.t_end=4.5"});
   const Model model = buildModel(scene);
   const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
   const Dynamics& dyn = *dynamics;
@@ -58,7 +59,8 @@ TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
   EXPECT_EQ(a.step, b.step);  // the step count is the run's, splits are inside steps
   // A split step is as accurate as a whole one: the landings change the run by less than the
   // run's own RK4 error (against dt = 2.5e-4).
-  const Scene fine = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=2.5e-4", "solver.t_end=4.5"});
+  const Scene fine =
+      loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=2.5e-4", "solver.t_end=4.5"});
   const Model fineModel = buildModel(fine);
   const auto fineDynamics = std::make_shared<const Dynamics>(Dynamics::build(fineModel));
   const Dynamics& fineDyn = *fineDynamics;
@@ -71,7 +73,8 @@ TEST(Study, StepsLandExactlyOnOutputTimesAndBarelyChangeTheRun) {
 }
 
 double valueAt(const std::string& dt, const std::string& metric) {
-  const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=" + dt, "solver.t_end=3"});
+  const Scene scene =
+      loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=" + dt, "solver.t_end=3"});
   const CaseResult r = runCase(scene, {Metric::parse(metric)});
   EXPECT_TRUE(r.ok) << r.message;
   return r.values.at(0).at(0);
@@ -91,17 +94,20 @@ TEST(Study, Rk4ConvergesAtFourthOrderInAStudyMetric) {
 TEST(Study, TheCantileverClosedFormIsMetByFemAtTheNodes) {
   // FEM with reduced integration is nodally exact for the Timoshenko cantilever; the scene's
   // [reference] value must be that closed form.
-  const Scene scene = loadScene(test::scenepath("cantilever.toml"), {"beam.cantilever.discretization.method=fem"});
+  const Scene scene =
+      loadScene(test::scenepath("cantilever.toml"), {"beam.cantilever.discretization.method=fem"});
   const ClosedForm closed = closedFormOf(scene, loadScene(test::scenepath("cantilever.toml")));
   ASSERT_TRUE(closed.applies()) << closed.why;
-  const CaseResult r = runCase(scene, {Metric::parse("cantilever.end.v"), Metric::parse("cantilever.end.phi")});
+  const CaseResult r =
+      runCase(scene, {Metric::parse("cantilever.end.v"), Metric::parse("cantilever.end.phi")});
   ASSERT_TRUE(r.ok);
   EXPECT_NEAR(r.values[0][0], closed.values.at("cantilever.end.v"), 1e-9);
   // The rotation is not nodally exact: it converges to the scene's closed form at second
   // order (the error falls 4x from 11 to 21 nodes), from below 1 % at 11 nodes.
   const double phi = closed.values.at("cantilever.end.phi");
-  const Scene finer = loadScene(test::scenepath("cantilever.toml"),
-                                {"beam.cantilever.discretization.method=fem", "beam.cantilever.discretization.nodes=21"});
+  const Scene finer = loadScene(
+      test::scenepath("cantilever.toml"),
+      {"beam.cantilever.discretization.method=fem", "beam.cantilever.discretization.nodes=21"});
   const CaseResult f = runCase(finer, {Metric::parse("cantilever.end.phi")});
   ASSERT_TRUE(f.ok);
   const double e11 = std::abs(r.values[1][0] - phi), e21 = std::abs(f.values[0][0] - phi);
@@ -139,10 +145,10 @@ TEST(Study, ThePlanIsTheCrossProductWithTheLastVaryFastest) {
   EXPECT_EQ(q.caseSets(3), p.caseSets(3));
 }
 
-
 TEST(Study, AVaryThatIsNotAListOfDistinctValuesIsAnInputErrorNamingIt) {
-  for (const char* bad : {"", "=", "=1,2", "a", "a=", "a=,", "a=1,", "a=,1", "a=1,,2", "a b=1", "a..b=1", ".a=1",
-                          "a.=1", "a=11,11", "a=11,11.0", "a=1e-3,0.001", "a=x,y,x"}) {
+  for (const char* bad :
+       {"", "=", "=1,2", "a", "a=", "a=,", "a=1,", "a=,1", "a=1,,2", "a b=1", "a..b=1", ".a=1",
+        "a.=1", "a=11,11", "a=11,11.0", "a=1e-3,0.001", "a=x,y,x"}) {
     try {
       StudyPlan::parseVary(bad);
       ADD_FAILURE() << "accepted --vary " << bad;
@@ -151,7 +157,8 @@ TEST(Study, AVaryThatIsNotAListOfDistinctValuesIsAnInputErrorNamingIt) {
       EXPECT_EQ(dynamic_cast<const SceneError*>(&e), nullptr) << "a --vary is not a scene file";
     }
   }
-  EXPECT_EQ(StudyPlan::parseVary("a.b=1,x,2.5h").values, (std::vector<std::string>{"1", "x", "2.5h"}));
+  EXPECT_EQ(StudyPlan::parseVary("a.b=1,x,2.5h").values,
+            (std::vector<std::string>{"1", "x", "2.5h"}));
 }
 
 TEST(Study, APlanVariesEachSettingOnceAndMeasuresEachMetricOnce) {
@@ -183,15 +190,22 @@ TEST(Study, APlanVariesEachSettingOnceAndMeasuresEachMetricOnce) {
 TEST(Study, ARefusedClosedReferenceIsAnInputError) {
   ClosedReference c;
   c.why = "no [reference] in the scene";
-  EXPECT_EQ(std::string(closedRefused(c).what()),
-            "--reference closed: the scene's closed form does not apply: no [reference] in the scene");
+  EXPECT_EQ(
+      std::string(closedRefused(c).what()),
+      "--reference closed: the scene's closed form does not apply: no [reference] in the scene");
   EXPECT_TRUE(throwsInputErrorNotSceneError([&] { throw closedRefused(c); }));
 }
 
 TEST(Study, DistinctChartsNeverShareAFileName) {
   // Texts that look alike once reduced to file-name characters, and a very long one.
-  const std::vector<std::string> metrics{"x@1e-1", "x@1e+1", "x@1e_1", "x_1e_1", "x@1e:1", "x@1e/1",
-                                         std::string(1000, 'm') + "@1", std::string(1000, 'm') + "@2"};
+  const std::vector<std::string> metrics{"x@1e-1",
+                                         "x@1e+1",
+                                         "x@1e_1",
+                                         "x_1e_1",
+                                         "x@1e:1",
+                                         "x@1e/1",
+                                         std::string(1000, 'm') + "@1",
+                                         std::string(1000, 'm') + "@2"};
   const std::vector<std::string> paths{"solver.dt", "solver_dt", "solver/dt", "a"};
   std::set<std::string> names;
   std::size_t charts = 0;
@@ -205,7 +219,7 @@ TEST(Study, DistinctChartsNeverShareAFileName) {
   }
   EXPECT_EQ(names.size(), charts);
   for (const auto& n : names) {
-    EXPECT_LT(n.size(), 255u) << n;                         // a file name, not a path
+    EXPECT_LT(n.size(), 255u) << n;  // a file name, not a path
     EXPECT_EQ(n.find('/'), std::string::npos) << n;
     EXPECT_EQ(n.substr(n.size() - 4), ".png") << n;
   }
@@ -222,7 +236,8 @@ TEST(Study, AStopEnteredBetweenStagesOfAPlainStepIsResolved) {
   // step's end state was not engaged, so the plain RK4 step through the 1e9 spring was kept
   // and the run blew up (NaN at t = 1.492). The simulator now redoes any step in whose stages
   // a stop pushed.
-  const Scene scene = loadScene(test::scenepath("translational_joint.toml"), {"solver.dt=2e-3", "solver.t_end=1.5"});
+  const Scene scene = loadScene(test::scenepath("translational_joint.toml"),
+                                {"solver.dt=2e-3", "solver.t_end=1.5"});
   const CaseResult r = runCase(scene, {Metric::parse("rms:B.xi")});
   ASSERT_TRUE(r.ok) << r.message;
   // xi stays on the rail: s = x_B^N + xi within [-gap, L_N + gap] (x_B^N = 4, L_N = 20).

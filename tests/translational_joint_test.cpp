@@ -111,7 +111,8 @@ TEST(TranslationalJoint, AccelerationsSatisfyLagrangesEquations) {
       c[k] -= h;
       Mdot += qd[k] * (d.generalizedMass(a) - d.generalizedMass(c)) / (2 * h);
       dT[k] = (d.kineticEnergy(a, qd) - d.kineticEnergy(c, qd)) / (2 * h);
-      dV[k] = (d.potentialEnergy(a) + d.stopEnergy(a) - d.potentialEnergy(c) - d.stopEnergy(c)) / (2 * h);
+      dV[k] = (d.potentialEnergy(a) + d.stopEnergy(a) - d.potentialEnergy(c) - d.stopEnergy(c)) /
+              (2 * h);
     }
     Eigen::VectorXd fe(b->model.fullSize);
     d.externalForce(0.5, 0, fe);
@@ -127,9 +128,12 @@ TEST(TranslationalJoint, ConstraintHoldsToRoundoff) {
   const auto b = build({});
   double worst = 0.0;
   std::unique_ptr<Simulator> sim;
-  run(*b, 1.6, [&](const State& s) {
-    if (s.step % 5 == 0) worst = std::max(worst, b->dyn->jointResidual(0, s.q));
-  }, &sim);
+  run(
+      *b, 1.6,
+      [&](const State& s) {
+        if (s.step % 5 == 0) worst = std::max(worst, b->dyn->jointResidual(0, s.q));
+      },
+      &sim);
   ASSERT_GE(sim->contacts().size(), 2u) << "the run must include contacts";
   EXPECT_LT(worst, 1e-13);
 }
@@ -162,12 +166,15 @@ TEST(TranslationalJoint, EndStopStiffnessRangeIsStableAtBaseStep) {
     const auto b = build({"joint.B.end_stop.stiffness=" + std::to_string(k)});
     std::unique_ptr<Simulator> sim;
     double worst = 0.0, work = 0.0;
-    run(*b, 1.4, [&](const State& s) {
-      if (s.step % 10 != 0) return;
-      const Observables o = observe(*b->dyn, s);
-      worst = std::max(worst, std::abs(o.total()));
-      work = std::max(work, std::abs(o.work));
-    }, &sim);
+    run(
+        *b, 1.4,
+        [&](const State& s) {
+          if (s.step % 10 != 0) return;
+          const Observables o = observe(*b->dyn, s);
+          worst = std::max(worst, std::abs(o.total()));
+          work = std::max(work, std::abs(o.work));
+        },
+        &sim);
     ASSERT_FALSE(sim->contacts().empty()) << "k = " << k;
     firstContact.push_back(sim->contacts().front().tStart);
     EXPECT_LT(worst, 3e-2 * work) << "k = " << k;
@@ -238,7 +245,8 @@ struct RigidSliderCrank {
 TEST(TranslationalJoint, StiffLimitMatchesRigidSliderCrank) {
   std::vector<std::string> sets{"solver.dt=2e-5", "joint.B.end_stop.enabled=false"};
   for (const char* beam : {"M", "N"})
-    for (const char* k : {"EA", "GA"}) sets.push_back(std::string("beam.") + beam + "." + k + "=1e8");
+    for (const char* k : {"EA", "GA"})
+      sets.push_back(std::string("beam.") + beam + "." + k + "=1e8");
   sets.push_back("beam.M.EI=1e6");
   sets.push_back("beam.N.EI=1e6");
   const auto b = build(sets);
@@ -361,17 +369,20 @@ TEST(TranslationalJoint, InteriorSliderPointHoldsToRoundoff) {
 // contact steps, see docs/results/performance.md).
 TEST(TranslationalJoint, ImpulseStopIntegrationIsStableAtBaseStep) {
   for (double k : {1e8, 1e11}) {
-    const auto b = build({"solver.end_stop_integration=impulse",
-                          "joint.B.end_stop.stiffness=" + std::to_string(k)});
+    const auto b = build(
+        {"solver.end_stop_integration=impulse", "joint.B.end_stop.stiffness=" + std::to_string(k)});
     double worst = 0.0, work = 0.0, residual = 0.0;
     std::unique_ptr<Simulator> sim;
-    run(*b, 1.6, [&](const State& s) {
-      if (s.step % 10 != 0) return;
-      const Observables o = observe(*b->dyn, s);
-      worst = std::max(worst, std::abs(o.total()));
-      work = std::max(work, std::abs(o.work));
-      residual = std::max(residual, o.joints[0].residual);
-    }, &sim);
+    run(
+        *b, 1.6,
+        [&](const State& s) {
+          if (s.step % 10 != 0) return;
+          const Observables o = observe(*b->dyn, s);
+          worst = std::max(worst, std::abs(o.total()));
+          work = std::max(work, std::abs(o.work));
+          residual = std::max(residual, o.joints[0].residual);
+        },
+        &sim);
     EXPECT_FALSE(sim->contacts().empty());
     EXPECT_LT(worst, 3e-2 * work) << "k = " << k;
     EXPECT_LT(residual, 1e-13);

@@ -29,7 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-void glFinishForBench() { glFinish(); }
+void glFinishForBench() {
+  glFinish();
+}
 
 constexpr int W = 1280, H = 720;
 
@@ -47,7 +49,8 @@ struct Frames {
 // Simulates the translational joint scene and keeps `count` frames evenly over the run (the
 // last repeated if the run ends early); false if a step fails.
 bool simulateFrames(int count, Frames& f) {
-  const Scene scene = loadScene(std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml");
+  const Scene scene =
+      loadScene(std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml");
   const Model model = buildModel(scene);
   const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
   const Dynamics& dyn = *dynamics;
@@ -112,8 +115,9 @@ void profileFrame(Drawer& d, int count) {
     tOverlay += std::chrono::duration<double>(e0 - c).count();
     tRead += std::chrono::duration<double>(e - e0).count();
   }
-  fmt::print("per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, read back {:.1f} ms\n",
-             1e3 * tClear / count, 1e3 * tScene / count, 1e3 * tOverlay / count, 1e3 * tRead / count);
+  fmt::print(
+      "per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, read back {:.1f} ms\n",
+      1e3 * tClear / count, 1e3 * tScene / count, 1e3 * tOverlay / count, 1e3 * tRead / count);
 }
 
 // ffmpeg alone on the same frames, from memory: the best of two runs after a warm-up (its
@@ -129,7 +133,8 @@ double ffmpegAlone(Drawer& d, int count, const fs::path& dir) {
     const auto t0 = Clock::now();
     {  // the same writer thread as the pipeline, fed from memory instead of drawing
       render::MovieWriter movie(dir / "alone.mp4", W, H, 30.0);
-      render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
+      render::AsyncWriter writer(
+          [&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
       std::vector<std::uint8_t> frame;
       for (int k = 0; k < (run == 0 ? 10 : count); ++k) {
         frame = raw[k];  // (the frames differ, as in the pipeline)
@@ -198,9 +203,12 @@ int main(int argc, char** argv) {
   fs::remove_all(dir);
   fmt::print("frames {} at {}x{}\n", count, W, H);
   fmt::print("draw+read only      {:7.1f} frames/s\n", drawRate);
-  fmt::print("ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, one thread, raw RGBA frames from memory)\n", ffmpegRate);
-  fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n", mp4Rate,
-             100.0 * mp4Rate / ffmpegRate);
+  fmt::print(
+      "ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, one thread, raw RGBA frames from "
+      "memory)\n",
+      ffmpegRate);
+  fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n",
+             mp4Rate, 100.0 * mp4Rate / ffmpegRate);
   fmt::print("WebM pipeline       {:7.1f} frames/s (libvpx-vp9 realtime, one thread)\n", webmRate);
   fmt::print("GIF pipeline        {:7.1f} frames/s (palettegen/paletteuse)\n", gifRate);
   fmt::print("PNG pipeline        {:7.1f} frames/s (target 60)\n", pngRate);

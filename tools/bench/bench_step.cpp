@@ -20,8 +20,8 @@ std::string scenePath(const char* name = "flying_spaghetti.toml") {
 
 // Advances the scene to t0 under load so that the benchmark steps a deformed, moving beam;
 // every `batch` steps it restarts from that state (untimed).
-void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double t0,
-              bool stableDt, const char* sceneName = "flying_spaghetti.toml", long batch = 1000) {
+void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double t0, bool stableDt,
+              const char* sceneName = "flying_spaghetti.toml", long batch = 1000) {
   Scene scene = loadScene(scenePath(sceneName), sets);
   Model model = buildModel(scene);
   const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
@@ -57,7 +57,9 @@ void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double
 }
 
 // The paper's resolution: EFG, 11 nodes, 10 cells, r = 5, 3-point Gauss, dt = 1e-3.
-void BM_SpaghettiRk4Step(benchmark::State& bs) { runSteps(bs, {}, 1.0, false); }
+void BM_SpaghettiRk4Step(benchmark::State& bs) {
+  runSteps(bs, {}, 1.0, false);
+}
 BENCHMARK(BM_SpaghettiRk4Step);
 
 void BM_SpaghettiRk4StepFem(benchmark::State& bs) {
@@ -79,7 +81,8 @@ void BM_JointStepAcrossContact(benchmark::State& bs) {
 BENCHMARK(BM_JointStepAcrossContact);
 
 void BM_JointStepAcrossContactImpulse(benchmark::State& bs) {
-  runSteps(bs, {"solver.end_stop_integration=impulse"}, 1.345, false, "translational_joint.toml", 30);
+  runSteps(bs, {"solver.end_stop_integration=impulse"}, 1.345, false, "translational_joint.toml",
+           30);
 }
 BENCHMARK(BM_JointStepAcrossContactImpulse);
 
@@ -100,7 +103,14 @@ void BM_StepCostVsNodes(benchmark::State& bs) {
   bs.SetComplexityN(n);
 }
 BENCHMARK(BM_StepCostVsNodes)
-    ->Arg(11)->Arg(21)->Arg(41)->Arg(81)->Arg(161)->Arg(321)->Arg(641)->Arg(1281)
+    ->Arg(11)
+    ->Arg(21)
+    ->Arg(41)
+    ->Arg(81)
+    ->Arg(161)
+    ->Arg(321)
+    ->Arg(641)
+    ->Arg(1281)
     ->Complexity(benchmark::oN);
 
 }  // namespace

@@ -5,9 +5,9 @@ namespace efgsim {
 
 enum ExitStatus : int {
   kExitDone = 0,
-  kExitOutput = 1,       // an output could not be written (efgsim compare: also "images differ")
-  kExitInput = 2,        // bad input: scene, --set, command line, study.json, a script
-  kExitSolver = 3,       // the solver failed; no output is written
+  kExitOutput = 1,         // an output could not be written (efgsim compare: also "images differ")
+  kExitInput = 2,          // bad input: scene, --set, command line, study.json, a script
+  kExitSolver = 3,         // the solver failed; no output is written
   kExitInterrupted = 130,  // Ctrl-C or SIGTERM (128 + SIGINT)
 };
 

@@ -14,7 +14,7 @@ namespace {
 // step (an end stop acted) visits again: the last visit counts. Only an accepted step's
 // states become frames.
 class Landings {
-public:
+ public:
   void visit(std::size_t k, const State& s) {
     for (auto& [index, state] : pending_)
       if (index == k) {
@@ -30,13 +30,14 @@ public:
   }
   void clear() { pending_.clear(); }
 
-private:
+ private:
   std::vector<std::pair<std::size_t, State>> pending_;
 };
 
 }  // namespace
 
-Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
+Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s,
+                       const std::vector<double>& times,
                        const std::function<void(double)>& progress) {
   Captured c;
   c.frames.reserve(times.size());

@@ -29,7 +29,8 @@ struct Captured {
 // Advances s from its time until the last of `times` (sorted, within [s.t, t_end]) is reached,
 // a step fails or interrupted(), keeping a frame at every time. `progress(t)` is called after
 // each step. The landing times are cleared again before it returns.
-Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
+Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s,
+                       const std::vector<double>& times,
                        const std::function<void(double)>& progress = {});
 
 }  // namespace efgsim

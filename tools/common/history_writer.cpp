@@ -19,8 +19,8 @@ constexpr std::size_t kBlock = 64 * 1024;
 }  // namespace
 
 std::vector<std::string> HistoryWriter::columns(const Model& model) {
-  std::vector<std::string> c{"t", "E_kin", "E_strain", "E_stop", "W_ext", "E_total",
-                             "P_x", "P_y", "H_z"};
+  std::vector<std::string> c{"t",       "E_kin", "E_strain", "E_stop", "W_ext",
+                             "E_total", "P_x",   "P_y",      "H_z"};
   for (const Beam& b : model.beams) {
     c.push_back(b.name + ".cm_x");
     c.push_back(b.name + ".cm_y");
@@ -54,8 +54,8 @@ HistoryWriter::~HistoryWriter() {
 }
 
 std::vector<double> HistoryWriter::values(const State& s, const Observables& o) {
-  std::vector<double> v{s.t, o.kinetic, o.elastic(), o.stop, o.work, o.total(),
-                        o.momentum.x(), o.momentum.y(), o.angularMomentum};
+  std::vector<double> v{s.t,       o.kinetic,      o.elastic(),    o.stop,           o.work,
+                        o.total(), o.momentum.x(), o.momentum.y(), o.angularMomentum};
   for (const auto& b : o.beams) v.insert(v.end(), {b.centreOfMass.x(), b.centreOfMass.y()});
   for (const auto& b : o.beams)
     v.insert(v.end(), {b.start[0], b.start[1], b.start[2], b.end[0], b.end[1], b.end[2]});

@@ -13,7 +13,7 @@
 namespace efgsim {
 
 class HistoryWriter {
-public:
+ public:
   HistoryWriter(const std::filesystem::path& dir, const Model& model);  // throws OutputError
   ~HistoryWriter();  // removes the temporary if finish() was not reached
   HistoryWriter(const HistoryWriter&) = delete;
@@ -27,22 +27,22 @@ public:
   void finish();
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }  // "cannot write 'DIR/history.csv': ..."
-  long rows() const { return rows_; }                   // complete rows in the file
-  double lastTime() const { return lastT_; }            // t of the last complete row
+  long rows() const { return rows_; }                  // complete rows in the file
+  double lastTime() const { return lastT_; }           // t of the last complete row
   const std::filesystem::path& path() const { return final_; }
 
   static std::vector<std::string> columns(const Model& model);
   // The row's values, in the order of columns().
   static std::vector<double> values(const State& s, const Observables& o);
 
-private:
+ private:
   bool flush();
   void fail(const std::string& why);
   std::filesystem::path tmp_, final_, target_;  // target_: where final_ points
   int fd_ = -1;
-  std::string buffer_;       // whole rows not yet written
+  std::string buffer_;           // whole rows not yet written
   std::vector<double> bufferT_;  // their times
-  long long onDisk_ = 0;     // bytes in the file, always at a row boundary
+  long long onDisk_ = 0;         // bytes in the file, always at a row boundary
   bool headerOnDisk_ = false;
   long rows_ = 0;
   double lastT_ = 0.0;

@@ -29,7 +29,9 @@ inline std::string printable(std::string_view text) {
 struct InputError : std::runtime_error {
   InputError(std::string where, std::string keyPath, std::string msg)
       : std::runtime_error(printable(where + ": " + (keyPath.empty() ? "" : keyPath + ": ") + msg)),
-        location(std::move(where)), key(std::move(keyPath)), message(std::move(msg)) {}
+        location(std::move(where)),
+        key(std::move(keyPath)),
+        message(std::move(msg)) {}
   std::string location;  // "file:line:column", "--set PATH=VALUE" or "--fps"
   std::string key;       // key path, e.g. "beam.cantilever.discretization.support"
   std::string message;   // what is wrong

@@ -22,7 +22,9 @@ extern "C" void onSignal(int) {
 }
 
 volatile std::sig_atomic_t gStop = 0;
-extern "C" void onStopSignal(int) { gStop = 1; }
+extern "C" void onStopSignal(int) {
+  gStop = 1;
+}
 
 }  // namespace
 
@@ -36,11 +38,19 @@ void installInterruptHandlers() {
   std::signal(SIGXFSZ, SIG_IGN);
 }
 
-bool interrupted() { return gSignals.load() != 0; }
-void clearInterrupt() { gSignals.store(0); }
+bool interrupted() {
+  return gSignals.load() != 0;
+}
+void clearInterrupt() {
+  gSignals.store(0);
+}
 
-DeferInterrupts::DeferInterrupts() { gDeferred.fetch_add(1); }
-DeferInterrupts::~DeferInterrupts() { gDeferred.fetch_sub(1); }
+DeferInterrupts::DeferInterrupts() {
+  gDeferred.fetch_add(1);
+}
+DeferInterrupts::~DeferInterrupts() {
+  gDeferred.fetch_sub(1);
+}
 
 StopOnInterrupt::StopOnInterrupt(Signals which) : term_(which == Signals::IntAndTerm) {
   struct sigaction sa {};
@@ -56,8 +66,14 @@ StopOnInterrupt::~StopOnInterrupt() {
   if (term_) sigaction(SIGTERM, &oldTerm_, nullptr);
 }
 
-const volatile std::sig_atomic_t* stopFlag() { return &gStop; }
-bool stopRequested() { return gStop != 0; }
-void clearStop() { gStop = 0; }
+const volatile std::sig_atomic_t* stopFlag() {
+  return &gStop;
+}
+bool stopRequested() {
+  return gStop != 0;
+}
+void clearStop() {
+  gStop = 0;
+}
 
 }  // namespace efgsim

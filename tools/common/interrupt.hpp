@@ -18,11 +18,11 @@
 namespace efgsim {
 
 void installInterruptHandlers();
-bool interrupted();    // a signal arrived inside a DeferInterrupts scope (and was not cleared)
+bool interrupted();     // a signal arrived inside a DeferInterrupts scope (and was not cleared)
 void clearInterrupt();  // forget it (the renderer: a second Ctrl-C also stops the drawing)
 
 class DeferInterrupts {
-public:
+ public:
   DeferInterrupts();
   ~DeferInterrupts();
   DeferInterrupts(const DeferInterrupts&) = delete;
@@ -34,15 +34,16 @@ public:
 // running ones. Installed without SA_RESTART, so that a read at inspect's prompt or study's
 // waitpid returns EINTR. The previous handlers come back when it ends.
 class StopOnInterrupt {
-public:
+ public:
   enum class Signals { Int, IntAndTerm };
   explicit StopOnInterrupt(Signals which);
   ~StopOnInterrupt();
   StopOnInterrupt(const StopOnInterrupt&) = delete;
   StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
 
-private:
-  struct sigaction oldInt_ {}, oldTerm_ {};
+ private:
+  struct sigaction oldInt_ {
+  }, oldTerm_{};
   bool term_;
 };
 

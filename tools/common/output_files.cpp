@@ -35,13 +35,17 @@ void StagedOutput::add(const std::string& name, const std::string& content) {
   int err = 0;
   while (done < content.size() && err == 0) {
     const ssize_t n = ::write(tmp.fd, content.data() + done, content.size() - done);
-    if (n > 0) done += static_cast<std::size_t>(n);
-    else if (n == 0) err = ENOSPC;
-    else if (errno != EINTR) err = errno;
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n == 0)
+      err = ENOSPC;
+    else if (errno != EINTR)
+      err = errno;
   }
   if (err == 0 && ::fsync(tmp.fd) != 0) err = errno;
   if (::close(tmp.fd) != 0 && err == 0) err = errno;
-  if (err) throw OutputError("cannot write '" + (dir_ / name).string() + "': " + std::strerror(err));
+  if (err)
+    throw OutputError("cannot write '" + (dir_ / name).string() + "': " + std::strerror(err));
 }
 
 void StagedOutput::adopt(const fs::path& file, const std::string& name) {

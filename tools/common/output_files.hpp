@@ -18,7 +18,7 @@ bool prepareOutputDir(const std::filesystem::path& dir);
 void removeIfEmpty(const std::filesystem::path& dir);
 
 class StagedOutput {
-public:
+ public:
   explicit StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
   ~StagedOutput();  // removes temporaries that were not committed
   StagedOutput(const StagedOutput&) = delete;
@@ -32,7 +32,7 @@ public:
   // Checks every final name again, then renames all temporaries to them.
   void commit();
 
-private:
+ private:
   std::filesystem::path dir_;
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // tmp, target
 };

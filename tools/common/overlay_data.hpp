@@ -14,7 +14,7 @@ namespace efgsim {
 // the energy history of the plot, at most `limit` samples (every stride-th step; the stride
 // doubles when the history is full).
 class OverlayTrack {
-public:
+ public:
   explicit OverlayTrack(std::size_t limit = 1200) : limit_(limit) {}
   // Records state s if its step is due (always when force is set).
   void sample(const Dynamics& dyn, const State& s, bool force = false);
@@ -28,7 +28,7 @@ public:
   // Replaces the whole track (a checkpoint); throws std::invalid_argument if inconsistent.
   void assign(long stride, double scale, std::vector<float> energy, std::vector<long> steps);
 
-private:
+ private:
   std::size_t limit_;
   long stride_ = 1;
   double scale_ = 0.0;

@@ -6,7 +6,7 @@
 namespace efgsim {
 
 class ProgressBar {
-public:
+ public:
   explicit ProgressBar(std::string label);
   // fraction in [0, 1]; `detail` is printed after the bar. Redraws at most 10 times a second.
   void update(double fraction, const std::string& detail);
@@ -14,7 +14,7 @@ public:
   void clear();  // erases the bar (if it drew one)
   bool enabled() const { return enabled_; }
 
-private:
+ private:
   std::string label_;
   bool enabled_;
   bool drawn_ = false;

@@ -30,7 +30,8 @@ namespace {
 constexpr int kExitDiffer = kExitOutput;  // the images differ (or a diff was not written)
 
 // A missing, unreadable or mismatched image (exit 2); output problems are OutputError (exit 1).
-// Its message is "PATH: what", as that of InputError (tools/common/input_error.hpp), but not escaped (as before).
+// Its message is "PATH: what", as that of InputError (tools/common/input_error.hpp), but not
+// escaped (as before).
 struct ImageInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -79,7 +80,8 @@ std::vector<Pair> directoryPairs(const CompareOptions& o) {
 std::vector<Pair> inputPairs(const CompareOptions& o) {
   const fs::file_type ref = typeOf(o.ref), test = typeOf(o.test);
   for (const auto& [path, type] : {std::pair{o.ref, ref}, std::pair{o.test, test}})
-    if (type == fs::file_type::not_found) throw ImageInputError(path + ": no such file or directory");
+    if (type == fs::file_type::not_found)
+      throw ImageInputError(path + ": no such file or directory");
   if (ref == fs::file_type::directory) {
     if (test != fs::file_type::directory)
       throw ImageInputError(o.test + ": expected a directory like " + o.ref);
@@ -202,8 +204,8 @@ void DiffOutput::add(const std::string& name, const render::Image& diff) {
   } catch (const OutputError& e) {
     throw OutputError(opt_ + ": " + e.what());
   }
-  const fs::path tmp = target.parent_path() / (".efgsim-diff-" + std::to_string(::getpid()) +
-                                               "-" + std::to_string(count_++) + ".png");
+  const fs::path tmp = target.parent_path() / (".efgsim-diff-" + std::to_string(::getpid()) + "-" +
+                                               std::to_string(count_++) + ".png");
   try {
     render::writePngTopDown(tmp, diff);
   } catch (const render::RenderError& e) {
@@ -221,7 +223,7 @@ Result compareOne(const Pair& pair, const CompareOptions& o, DiffOutput* diffs) 
   const render::Image ra = render::readPng(pair.ref), rb = render::readPng(pair.test);
   if (ra.width != rb.width || ra.height != rb.height)
     throw ImageInputError(fmt::format("{}: size {}x{} differs from {}: {}x{}", pair.test.string(),
-                                 rb.width, rb.height, pair.ref.string(), ra.width, ra.height));
+                                      rb.width, rb.height, pair.ref.string(), ra.width, ra.height));
   Result r;
   r.name = pair.test.filename().string();
   render::Image diff = ra;

@@ -6,9 +6,9 @@ namespace efgsim {
 
 struct CompareOptions {
   std::string ref, test;
-  int threshold = 16;    // largest per-channel difference ignored (rasteriser noise) [0..255]
-  long maxPixels = 16;   // differing pixels tolerated per image (docs/image-regression.md)
-  std::string diffDir;   // write <name> diff images here (differing pixels marked red)
+  int threshold = 16;   // largest per-channel difference ignored (rasteriser noise) [0..255]
+  long maxPixels = 16;  // differing pixels tolerated per image (docs/image-regression.md)
+  std::string diffDir;  // write <name> diff images here (differing pixels marked red)
   bool json = false;
 };
 

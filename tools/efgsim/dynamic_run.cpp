@@ -82,8 +82,14 @@ struct DynamicRun {
 
   DynamicRun(const Scene& scene_, const Model& model_, const Dynamics& dyn_, Simulator& sim_,
              HistoryWriter& history_, std::vector<double> shapeTimes_)
-      : scene(scene_), model(model_), dyn(dyn_), sim(sim_), spec(sim_.solver()), history(history_),
-        shapeTimes(std::move(shapeTimes_)), s(dyn_.initialState()) {}
+      : scene(scene_),
+        model(model_),
+        dyn(dyn_),
+        sim(sim_),
+        spec(sim_.solver()),
+        history(history_),
+        shapeTimes(std::move(shapeTimes_)),
+        s(dyn_.initialState()) {}
 
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
@@ -108,7 +114,8 @@ struct DynamicRun {
     if (!dyn.loadsActive(st.t)) {
       const double mech = o.mechanical();
       if (std::isnan(eRef)) eRef = mech;
-      if (std::abs(eRef) > 0.0) maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
+      if (std::abs(eRef) > 0.0)
+        maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
     } else {
       eRef = NAN;
     }
@@ -158,7 +165,10 @@ struct DynamicRun {
     nlohmann::json j;
     j["scene"] = scene.file;
     j["kind"] = "dynamic";
-    j["status"] = !ok ? "failed" : !history.ok() ? "output_failed" : stopped ? "interrupted" : "completed";
+    j["status"] = !ok             ? "failed"
+                  : !history.ok() ? "output_failed"
+                  : stopped       ? "interrupted"
+                                  : "completed";
     j["integrator"] = sim.table().name;
     j["dt"] = spec.dt;  // the step used, also when solver.dt = "auto"
     j["dt_auto"] = model.solver.autoDt;
@@ -174,13 +184,18 @@ struct DynamicRun {
     j["wall_s"] = wall;
     j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
     // The base step's stability limit at t = 0 (engine/step_limit.hpp) and its frequency.
-    auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    auto finiteOrNull = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
     j["stable_dt_at_start"] = finiteOrNull(limit.limit());
     j["omega_max_at_start"] = finiteOrNull(limit.omegaMax);
     j["history_rows"] = history.rows();
     if (!history.ok()) j["history_error"] = history.error();
-    j["final"] = {{"E_kin", last.kinetic}, {"E_strain", last.elastic()}, {"E_stop", last.stop},
-                  {"W_ext", last.work},     {"E_total", last.total()}};
+    j["final"] = {{"E_kin", last.kinetic},
+                  {"E_strain", last.elastic()},
+                  {"E_stop", last.stop},
+                  {"W_ext", last.work},
+                  {"E_total", last.total()}};
     j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
     j["final"]["H_z"] = last.angularMomentum;
     if (std::isnan(eRef))
@@ -197,21 +212,23 @@ struct DynamicRun {
   void addJointsAndFailure(nlohmann::json& j) const {
     nlohmann::json contacts = nlohmann::json::array();
     for (const Contact& c : sim.contacts())
-      contacts.push_back({{"joint", model.joints[c.joint].name},
-                          {"end", c.side > 0 ? "end" : "start"},
-                          {"start_time", c.tStart},
-                          {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
-                          {"peak_force", c.peakForce}});
+      contacts.push_back(
+          {{"joint", model.joints[c.joint].name},
+           {"end", c.side > 0 ? "end" : "start"},
+           {"start_time", c.tStart},
+           {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
+           {"peak_force", c.peakForce}});
     if (!model.joints.empty()) {
       j["contacts"] = contacts;
       double worst = 0.0;
-      for (std::size_t k = 0; k < model.joints.size(); ++k)
-        worst = std::max(worst, maxResidual[k]);
+      for (std::size_t k = 0; k < model.joints.size(); ++k) worst = std::max(worst, maxResidual[k]);
       j["max_joint_residual"] = worst;
     }
     if (!ok) {
       const StepFailure& f = sim.failure();
-      j["failure"] = {{"message", f.message}, {"t", f.t}, {"step", f.step},
+      j["failure"] = {{"message", f.message},
+                      {"t", f.t},
+                      {"step", f.step},
                       {"suggested_dt", std::isfinite(f.suggestedDt) ? nlohmann::json(f.suggestedDt)
                                                                     : nlohmann::json(nullptr)}};
     }
@@ -221,12 +238,14 @@ struct DynamicRun {
   int finish(const std::filesystem::path& out, const nlohmann::json& j) const {
     // What history.csv holds, for the messages after a failure.
     const std::string kept =
-        history.rows() > 0 ? fmt::format("{} keeps the {} complete rows up to t = {}",
-                                         history.path().string(), history.rows(), history.lastTime())
-                           : fmt::format("no {} was written", history.path().string());
+        history.rows() > 0
+            ? fmt::format("{} keeps the {} complete rows up to t = {}", history.path().string(),
+                          history.rows(), history.lastTime())
+            : fmt::format("no {} was written", history.path().string());
     try {
       StagedOutput files(out);
-      files.add("summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      files.add("summary.json",
+                j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
       files.commit();
     } catch (const OutputError& e) {
@@ -234,11 +253,13 @@ struct DynamicRun {
       return kExitOutput;
     }
     if (!history.ok()) {
-      fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
+      fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(),
+                 s.t, kept);
       return kExitOutput;
     }
     if (stopped) {
-      fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t, kept);
+      fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n",
+                 s.t, kept);
       return kExitInterrupted;
     }
     if (!ok) {
@@ -254,14 +275,15 @@ struct DynamicRun {
   // stdout after a completed run: steps, speed, final energy, the contacts and the files.
   void reportCompleted(const std::filesystem::path& out) const {
     fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
-               scene.file, s.step, sim.table().name, s.t, wall, wall > 0 ? static_cast<double>(s.step) / wall : 0.0,
-               last.total());
+               scene.file, s.step, sim.table().name, s.t, wall,
+               wall > 0 ? static_cast<double>(s.step) / wall : 0.0, last.total());
     for (const Contact& c : sim.contacts())
       fmt::print("contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}\n",
                  model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
                  c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
                  c.peakForce);
-    fmt::print("wrote {} and {}\n", (out / "history.csv").string(), (out / "summary.json").string());
+    fmt::print("wrote {} and {}\n", (out / "history.csv").string(),
+               (out / "summary.json").string());
   }
 };
 

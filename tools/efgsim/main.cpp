@@ -33,8 +33,8 @@ struct CommandLine {
   RenderOptions render;
   std::string sizeText = "1280x720";
   bool noOverlay = false, noNodes = false;
-  std::string gl = "auto";    // --gl of render and check
-  bool checkRender = false;   // check --render
+  std::string gl = "auto";   // --gl of render and check
+  bool checkRender = false;  // check --render
   CompareOptions compare;
   InspectOptions inspect;
   StudyOptions study;
@@ -42,7 +42,9 @@ struct CommandLine {
 };
 
 CLI::App* addRun(CLI::App& app, CommandLine& c) {
-  auto* run = app.add_subcommand("run", "Run a scene: static (summary.json, deformed.csv) or dynamic (history.csv, summary.json)");
+  auto* run = app.add_subcommand(
+      "run",
+      "Run a scene: static (summary.json, deformed.csv) or dynamic (history.csv, summary.json)");
   run->add_option("scene", c.run.scene, "Scene file (TOML, see docs/scene-format.md)")->required();
   run->add_option("--set", c.sets,
                   "Override a scene value, PATH=VALUE; entries of [[beam]], [[support]], [[load]] "
@@ -58,72 +60,106 @@ CLI::App* addRun(CLI::App& app, CommandLine& c) {
 
 CLI::App* addRender(CLI::App& app, CommandLine& c) {
   RenderOptions& ro = c.render;
-  auto* render = app.add_subcommand(
-      "render", "Simulate a dynamic scene and render it headlessly to a movie (MP4, WebM, GIF: ffmpeg) or PNG frames");
+  auto* render = app.add_subcommand("render",
+                                    "Simulate a dynamic scene and render it headlessly to a movie "
+                                    "(MP4, WebM, GIF: ffmpeg) or PNG frames");
   render->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
-  render->add_option("-o,--output", ro.out, "OUT.mp4 (H.264), OUT.webm (VP9), OUT.gif, or a directory (no extension) for frame_000000.png ...")->required();
-  render->add_flag("--png", ro.png, "Write a PNG sequence into the directory OUT whatever its extension");
+  render
+      ->add_option("-o,--output", ro.out,
+                   "OUT.mp4 (H.264), OUT.webm (VP9), OUT.gif, or a directory (no extension) for "
+                   "frame_000000.png ...")
+      ->required();
+  render->add_flag("--png", ro.png,
+                   "Write a PNG sequence into the directory OUT whatever its extension");
   render->add_option("--fps", ro.fps, "Frames per second of the movie")->capture_default_str();
-  render->add_option("--speed", ro.speed, "Frames every 1/(fps*speed) of simulated time: one second of movie shows 1/speed seconds of motion")->capture_default_str();
+  render
+      ->add_option("--speed", ro.speed,
+                   "Frames every 1/(fps*speed) of simulated time: one second of movie shows "
+                   "1/speed seconds of motion")
+      ->capture_default_str();
   render->add_option("--size", c.sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
-  render->add_flag("--no-overlay", c.noOverlay, "No Dear ImGui state panel (the time label and legend stay)");
-  render->add_option("--at", ro.at,
-                     "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the steps land on T)")
+  render->add_flag("--no-overlay", c.noOverlay,
+                   "No Dear ImGui state panel (the time label and legend stay)");
+  render
+      ->add_option("--at", ro.at,
+                   "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the steps land on T)")
       ->delimiter(',');
   render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
-  render->add_option("--gl", c.gl, "OpenGL backend: auto (EGL, else OSMesa), egl (surfaceless) or osmesa")
+  render
+      ->add_option("--gl", c.gl,
+                   "OpenGL backend: auto (EGL, else OSMesa), egl (surfaceless) or osmesa")
       ->capture_default_str();
   return render;
 }
 
 CLI::App* addCompare(CLI::App& app, CompareOptions& co) {
-  auto* compare = app.add_subcommand(
-      "compare", "Compare PNG images (or directories of them, matched by name): exit 0 match, 1 differ, 2 error");
+  auto* compare = app.add_subcommand("compare",
+                                     "Compare PNG images (or directories of them, matched by "
+                                     "name): exit 0 match, 1 differ, 2 error");
   compare->add_option("ref", co.ref, "Reference PNG or directory")->required();
   compare->add_option("test", co.test, "PNG or directory to check")->required();
   compare->add_option("--threshold", co.threshold, "Largest per-channel difference ignored (0-255)")
-      ->capture_default_str()->check(CLI::Range(0, 255));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 255));
   compare->add_option("--max-pixels", co.maxPixels, "Differing pixels tolerated per image")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   compare->add_option("--diff", co.diffDir, "Write diff images (differing pixels in red) here");
   compare->add_flag("--json", co.json, "One line of JSON instead of the summary lines");
   return compare;
 }
 
 CLI::App* addInspect(CLI::App& app, InspectOptions& io) {
-  auto* inspect = app.add_subcommand(
-      "inspect", "Step a dynamic scene interactively (or by a script), inspect its state, take snapshots, checkpoints");
+  auto* inspect = app.add_subcommand("inspect",
+                                     "Step a dynamic scene interactively (or by a script), inspect "
+                                     "its state, take snapshots, checkpoints");
   inspect->add_option("scene", io.scene, "Scene file (TOML)")->required();
   inspect->add_option("--set", io.sets, "Override a scene value, PATH=VALUE")->take_all();
-  inspect->add_option("--script", io.script, "Run the commands of this file and exit (also: commands piped on standard input)");
+  inspect->add_option(
+      "--script", io.script,
+      "Run the commands of this file and exit (also: commands piped on standard input)");
   inspect->add_flag("--echo", io.echo, "Print each command before its output");
   return inspect;
 }
 
 CLI::App* addStudy(CLI::App& app, CommandLine& c) {
   StudyOptions& so = c.study;
-  auto* study = app.add_subcommand(
-      "study", "Accuracy against cost: the cross product of --vary settings, each case's metrics, error and cost");
+  auto* study = app.add_subcommand("study",
+                                   "Accuracy against cost: the cross product of --vary settings, "
+                                   "each case's metrics, error and cost");
   study->add_option("scene", so.scene, "Scene file (TOML)");
-  study->add_option("--vary", so.vary, "PATH=V1,V2,... (coarse to fine; repeat for a cross product)")->take_all();
-  study->add_option("--metric", so.metrics,
-                    "COLUMN@T (history column at T), rms:COLUMN (over the run), contactN, or BEAM.end.v (static)")
+  study
+      ->add_option("--vary", so.vary, "PATH=V1,V2,... (coarse to fine; repeat for a cross product)")
+      ->take_all();
+  study
+      ->add_option("--metric", so.metrics,
+                   "COLUMN@T (history column at T), rms:COLUMN (over the run), contactN, or "
+                   "BEAM.end.v (static)")
       ->take_all();
   study->add_option("--reference", so.reference,
-                    "auto (the scene's [reference] closed form, else the finest = last case), closed, finest, case:K, or a case.json / case directory");
-  study->add_option("--jobs", so.jobs, "Cases run in parallel on this machine")->capture_default_str();
-  study->add_option("--set", so.sets, "Override a scene value in every case, PATH=VALUE")->take_all();
-  study->add_option("-o,--output", so.out, "Study directory (study.json, cases/, study.csv, study.md, charts)");
-  study->add_flag("--plan", so.plan, "Print one self-contained command per case (for GNU Parallel or a Slurm array) instead of running");
+                    "auto (the scene's [reference] closed form, else the finest = last case), "
+                    "closed, finest, case:K, or a case.json / case directory");
+  study->add_option("--jobs", so.jobs, "Cases run in parallel on this machine")
+      ->capture_default_str();
+  study->add_option("--set", so.sets, "Override a scene value in every case, PATH=VALUE")
+      ->take_all();
+  study->add_option("-o,--output", so.out,
+                    "Study directory (study.json, cases/, study.csv, study.md, charts)");
+  study->add_flag("--plan", so.plan,
+                  "Print one self-contained command per case (for GNU Parallel or a Slurm array) "
+                  "instead of running");
   study->add_option("--only", so.only, "Run only case K (what the --plan commands do)");
-  study->add_option("--collect", so.collect, "Merge the case results in DIR into the tables and charts");
+  study->add_option("--collect", so.collect,
+                    "Merge the case results in DIR into the tables and charts");
   study->add_flag("--no-plots", c.noPlots, "No gnuplot charts");
-  study->add_option("--pivot", so.pivot,
-                    "ROW,COLUMN: two --vary settings (paths or their last parts); writes pivot.md, the metric "
-                    "with ROW's values as rows and COLUMN's as columns");
-  study->add_option("--pivot-cells", so.pivotCells,
-                    "What the --pivot cells show: value (default), ratio (value / reference), relative_error");
+  study->add_option(
+      "--pivot", so.pivot,
+      "ROW,COLUMN: two --vary settings (paths or their last parts); writes pivot.md, the metric "
+      "with ROW's values as rows and COLUMN's as columns");
+  study->add_option(
+      "--pivot-cells", so.pivotCells,
+      "What the --pivot cells show: value (default), ratio (value / reference), relative_error");
   return study;
 }
 
@@ -131,7 +167,8 @@ CLI::App* addCheck(CLI::App& app, CommandLine& c) {
   auto* check = app.add_subcommand("check", "Validate a scene and print what it would model");
   check->add_option("scene", c.run.scene, "Scene file (TOML)")->required();
   check->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
-  check->add_flag("--render", c.checkRender, "Also open the OpenGL context render would use; print its backend and renderer");
+  check->add_flag("--render", c.checkRender,
+                  "Also open the OpenGL context render would use; print its backend and renderer");
   check->add_option("--gl", c.gl, "With --render: auto, egl or osmesa")->capture_default_str();
   return check;
 }

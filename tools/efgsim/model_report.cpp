@@ -9,9 +9,12 @@ namespace {
 const char* methodName(ShapeMethod m, BoundaryMethod b) {
   if (m == ShapeMethod::Fem) return "FEM, 2-node linear elements";
   switch (b) {
-    case BoundaryMethod::Modified: return "EFG, modified shape function N* (physical end values)";
-    case BoundaryMethod::Penalty: return "EFG, plain MLS shape functions, penalty method";
-    case BoundaryMethod::Lagrange: return "EFG, plain MLS shape functions, Lagrange multipliers";
+    case BoundaryMethod::Modified:
+      return "EFG, modified shape function N* (physical end values)";
+    case BoundaryMethod::Penalty:
+      return "EFG, plain MLS shape functions, penalty method";
+    case BoundaryMethod::Lagrange:
+      return "EFG, plain MLS shape functions, Lagrange multipliers";
   }
   return "";
 }
@@ -43,12 +46,13 @@ struct Report {
 // The scene's name and title and the solver: static (linear or Newton) or dynamic (integrator,
 // step, t_end).
 void solverLines(Report& r, const Scene& scene, const SolverSpec& s, const Simulator* sim) {
-  r.line(fmt::format("scene {}{}", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")"));
+  r.line(
+      fmt::format("scene {}{}", scene.file, scene.title.empty() ? "" : " (" + scene.title + ")"));
   if (s.kind == SolverKind::Static)
-    r.line(fmt::format("solver: static, {}",
-                       s.linear ? "linear (linearised Timoshenko beam)"
-                                : fmt::format("geometrically nonlinear, Newton, {} load steps",
-                                              s.loadSteps)));
+    r.line(fmt::format(
+        "solver: static, {}",
+        s.linear ? "linear (linearised Timoshenko beam)"
+                 : fmt::format("geometrically nonlinear, Newton, {} load steps", s.loadSteps)));
   else
     r.line(fmt::format("solver: dynamic, {}, dt = {}{}, t_end = {}",
                        s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)",
@@ -67,12 +71,14 @@ int beamLines(Report& r, const Scene& scene, const Model& model, bool dynamic) {
                        b.name, b.length, b.phi0, b.section.EA, b.section.GA, b.section.EI,
                        dynamic ? fmt::format(", rhoA = {:g}, rhoI = {:g}", b.rhoA, b.rhoI) : ""));
     r.line(fmt::format("  {}", methodName(d.method, b.boundary)));
-    r.line(fmt::format("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear",
-                       b.nodes(), b.bending->points(), d.gauss, b.membrane->points()));
+    r.line(
+        fmt::format("  {} nodes, {} Gauss points for bending ({} per cell), {} for axial and shear",
+                    b.nodes(), b.bending->points(), d.gauss, b.membrane->points()));
     if (d.method == ShapeMethod::Efg)
       r.line(fmt::format("  support radius r = {:g} (r/L = {:g}), at most {} nodes per point",
                          d.support, d.support / b.length, b.shape->maxSupport()));
-    if (b.boundary == BoundaryMethod::Penalty) r.line(fmt::format("  penalty factor {:g}", b.penalty));
+    if (b.boundary == BoundaryMethod::Penalty)
+      r.line(fmt::format("  penalty factor {:g}", b.penalty));
     const Model::BeamDofs dofs = model.dofs(static_cast<int>(i));
     std::string rest;
     if (dofs.fixed > 0) rest += fmt::format(", {} fixed by supports", dofs.fixed);
@@ -92,12 +98,14 @@ void jointLines(Report& r, const Model& model) {
   for (const Joint& j : model.joints) {
     const Beam& M = model.beams[j.slider];
     const Beam& N = model.beams[j.rail];
-    r.line(fmt::format("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' "
-                       "from x = {:g}",
-                       j.name, j.sliderX, M.name, N.name, j.railX0));
-    r.line(fmt::format("  unknowns: 1 sliding coordinate xi (index {}); u, v of '{}' at x = {:g} "
-                       "eliminated (Eq. 31-32)",
-                       j.xi, M.name, j.sliderX));
+    r.line(
+        fmt::format("joint '{}': translational, the point x = {:g} of '{}' slides along '{}' "
+                    "from x = {:g}",
+                    j.name, j.sliderX, M.name, N.name, j.railX0));
+    r.line(
+        fmt::format("  unknowns: 1 sliding coordinate xi (index {}); u, v of '{}' at x = {:g} "
+                    "eliminated (Eq. 31-32)",
+                    j.xi, M.name, j.sliderX));
     if (j.stop) {
       std::string how = s.stopIntegration == SolverSpec::StopIntegration::Substeps
                             ? "RK4 sub-steps, omega_stop dt_sub <= 0.1"
@@ -105,12 +113,14 @@ void jointLines(Report& r, const Model& model) {
       r.line(fmt::format("  end stops: k = {:g} within {:g} of either end of '{}'; engaged: {}",
                          j.stopStiffness, j.stopGap, N.name, how));
     } else {
-      r.line("  end stops: none (nothing stops the slider at the rail's ends; leaving the rail "
-             "is a solver failure)");
+      r.line(
+          "  end stops: none (nothing stops the slider at the rail's ends; leaving the rail "
+          "is a solver failure)");
     }
-    r.line(fmt::format("  mass matrix: {}", s.jointMass == SolverSpec::JointMass::Exact
-                                                ? "exact M(q) = J' M J with velocity-quadratic terms"
-                                                : "the paper's constant M(q0)"));
+    r.line(
+        fmt::format("  mass matrix: {}", s.jointMass == SolverSpec::JointMass::Exact
+                                             ? "exact M(q) = J' M J with velocity-quadratic terms"
+                                             : "the paper's constant M(q0)"));
   }
 }
 
@@ -118,12 +128,13 @@ void jointLines(Report& r, const Model& model) {
 void unknownsLine(Report& r, const Model& model) {
   const int xis = static_cast<int>(model.joints.size());
   const int penalty = static_cast<int>(model.constraints.size()) - model.lagrangeCount();
-  r.line(fmt::format("unknowns: {} = {} free parameters + {}{}{}", model.freeSize + model.lagrangeCount(),
-                     model.freeSize - xis, plural(xis, "sliding coordinate", "sliding coordinates"),
-                     model.lagrangeCount() > 0
-                         ? " + " + plural(model.lagrangeCount(), "Lagrange multiplier", "Lagrange multipliers")
-                         : "",
-                     penalty > 0 ? "; " + plural(penalty, "penalty constraint", "penalty constraints") : ""));
+  r.line(fmt::format(
+      "unknowns: {} = {} free parameters + {}{}{}", model.freeSize + model.lagrangeCount(),
+      model.freeSize - xis, plural(xis, "sliding coordinate", "sliding coordinates"),
+      model.lagrangeCount() > 0
+          ? " + " + plural(model.lagrangeCount(), "Lagrange multiplier", "Lagrange multipliers")
+          : "",
+      penalty > 0 ? "; " + plural(penalty, "penalty constraint", "penalty constraints") : ""));
 }
 
 // What a run evaluates (static: energy, forces, stiffness and the LU; dynamic: forces per
@@ -134,25 +145,28 @@ void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dyn
   const int n = model.freeSize;
   std::vector<std::string> notBuilt;
   if (!dynamic) {
-    r.line(fmt::format("evaluated: strain energy, internal forces and tangent stiffness (Eq. 39) "
-                       "at {} Gauss points {}; {}; sparse LU of {} unknowns",
-                       gauss, s.linear ? "once" : "per Newton iteration",
-                       plural(static_cast<int>(model.loads.size()), "load", "loads"),
-                       n + model.lagrangeCount()));
+    r.line(fmt::format(
+        "evaluated: strain energy, internal forces and tangent stiffness (Eq. 39) "
+        "at {} Gauss points {}; {}; sparse LU of {} unknowns",
+        gauss, s.linear ? "once" : "per Newton iteration",
+        plural(static_cast<int>(model.loads.size()), "load", "loads"), n + model.lagrangeCount()));
     notBuilt.push_back("mass matrix (static)");
   } else {
-    std::string mass = fmt::format("consistent mass matrix {} x {}, banded LDL^T (half-bandwidth "
-                                   "{}) factored once",
-                                   n, n, dyn->massHalfBandwidth());
+    std::string mass = fmt::format(
+        "consistent mass matrix {} x {}, banded LDL^T (half-bandwidth "
+        "{}) factored once",
+        n, n, dyn->massHalfBandwidth());
     if (xis > 0)
       mass += s.jointMass == SolverSpec::JointMass::Exact
                   ? fmt::format(", M(q) by a rank-{} Woodbury update per right-hand side", 5 * xis)
                   : fmt::format(", the rank-{} update frozen at q0", 5 * xis);
     if (model.lagrangeCount() > 0)
-      mass += fmt::format(", {} projected out", plural(model.lagrangeCount(), "constraint", "constraints"));
-    r.line(fmt::format("evaluated per right-hand side: internal forces (Eq. 39) at {} Gauss points; "
-                       "{}; {}",
-                       gauss, plural(static_cast<int>(model.loads.size()), "load", "loads"), mass));
+      mass += fmt::format(", {} projected out",
+                          plural(model.lagrangeCount(), "constraint", "constraints"));
+    r.line(
+        fmt::format("evaluated per right-hand side: internal forces (Eq. 39) at {} Gauss points; "
+                    "{}; {}",
+                    gauss, plural(static_cast<int>(model.loads.size()), "load", "loads"), mass));
     for (const Joint& j : model.joints)
       r.line(fmt::format("  joint '{}': the rail's N, N', N'' at the slider point{}", j.name,
                          j.stop ? "; its end stop's force" : ""));
@@ -173,15 +187,14 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
   const SolverSpec& s = model.solver;
   const StepLimit& l = sim.initialLimit();
   const Eigen::VectorXd q0 = dyn.initialState().q;
-  r.line(fmt::format("stability: highest frequency {:.6g} rad/time at t = 0 (end stops excluded); "
-                     "{} limit dt = {:.6g}; dt = {:.6g} is {:.3g} of it{}",
-                     l.omegaMax, l.verlet ? "impulse split (Stormer-Verlet)" : "RK4", l.limit(),
-                     sim.dt(), sim.dt() / l.limit(),
-                     s.integrator != SolverSpec::Integrator::Rk4
-                         ? " (adaptive: the initial step)"
-                     : sim.dt() > l.limit()
-                         ? " -- warning: above the limit, the run will likely blow up"
-                         : ""));
+  r.line(fmt::format(
+      "stability: highest frequency {:.6g} rad/time at t = 0 (end stops excluded); "
+      "{} limit dt = {:.6g}; dt = {:.6g} is {:.3g} of it{}",
+      l.omegaMax, l.verlet ? "impulse split (Stormer-Verlet)" : "RK4", l.limit(), sim.dt(),
+      sim.dt() / l.limit(),
+      s.integrator != SolverSpec::Integrator::Rk4 ? " (adaptive: the initial step)"
+      : sim.dt() > l.limit() ? " -- warning: above the limit, the run will likely blow up"
+                             : ""));
   if (model.anyStop()) {
     const double w = dyn.stopFrequency(q0);
     std::string extra;
@@ -195,10 +208,10 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
     const Joint& j = model.joints[k];
     if (j.stop && dyn.stopSide(static_cast<int>(k), q0) != 0) {
       const double f = dyn.stopForce(static_cast<int>(k), q0);
-      r.line(fmt::format("  note: the slider of joint '{}' starts inside the stop's gap: the "
-                         "spring is compressed by {:g} (force {:.4g}, E_stop = {:.4g}) at t = 0",
-                         j.name, std::abs(f) / j.stopStiffness, std::abs(f),
-                         dyn.stopEnergy(q0)));
+      r.line(
+          fmt::format("  note: the slider of joint '{}' starts inside the stop's gap: the "
+                      "spring is compressed by {:g} (force {:.4g}, E_stop = {:.4g}) at t = 0",
+                      j.name, std::abs(f) / j.stopStiffness, std::abs(f), dyn.stopEnergy(q0)));
     }
   }
 }

@@ -38,9 +38,9 @@ Movie outputFormat(const RenderOptions& o) {
   const std::string ext = fs::path(o.out).extension().string();
   if (ext.empty()) return std::nullopt;
   if (const Movie m = render::movieFormatOf(ext)) return m;
-  throw InputError("-o " + o.out, "",
-                   fmt::format("efgsim does not write {} files; it writes {}", ext,
-                               render::acceptedOutputs()));
+  throw InputError(
+      "-o " + o.out, "",
+      fmt::format("efgsim does not write {} files; it writes {}", ext, render::acceptedOutputs()));
 }
 
 // Refuses options that cannot render (status 2) and says which movie is written, if any.
@@ -66,7 +66,8 @@ std::vector<double> frameTimes(const Model& model, const RenderOptions& o) {
   std::sort(times.begin(), times.end());
   for (double t : times)
     if (!(t >= 0.0 && t <= model.solver.tEnd))
-      throw InputError("--at", "", fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
+      throw InputError("--at", "",
+                       fmt::format("time {} lies outside the run [0, {}]", t, model.solver.tEnd));
   if (times.empty()) {
     // Frame k at k * frameDt. Their count is checked as a double before it becomes a long and
     // a vector: --speed 1e300 asks for more frames than a long counts (0 frames and exit 0 were
@@ -119,11 +120,14 @@ Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vect
   Captured c = captureFrames(dyn, sim, s, times, [&](double t) {
     bar.update(0.5 * t / tEnd, fmt::format("simulating t = {:.3f}", t));
   });
-  if (!c.ok) fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
+  if (!c.ok)
+    fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n",
+               sim.failure().message);
   // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
   // second Ctrl-C stops the drawing too), so that the movie is never empty.
   if (c.stopped) {
-    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t, c.frames.size());
+    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t,
+               c.frames.size());
     clearInterrupt();
   }
   return c;
@@ -160,16 +164,18 @@ Drawn drawFrames(render::OffscreenGl& gl, const RenderOptions& o, const Movie& f
                  const render::View& view, ProgressBar& bar, bool stoppedSimulating) {
   render::Painter painter;
   std::unique_ptr<render::Overlay> overlay;
-  if (o.overlay) overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
+  if (o.overlay)
+    overlay = std::make_unique<render::Overlay>(o.width, o.height, static_cast<float>(o.fps));
   std::unique_ptr<render::MovieWriter> movie;
-  if (format) movie = std::make_unique<render::MovieWriter>(o.out, o.width, o.height, o.fps, *format);
+  if (format)
+    movie = std::make_unique<render::MovieWriter>(o.out, o.width, o.height, o.fps, *format);
   // Encoding (ffmpeg's pipe, or libpng) runs on a worker while the next frame is drawn.
   render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
     if (movie)
       movie->write(f);
     else
       render::writePng(fs::path(o.out) / (o.at.empty() ? fmt::format("frame_{:06d}.png", k)
-                                                        : fmt::format("t_{:g}.png", times[k])),
+                                                       : fmt::format("t_{:g}.png", times[k])),
                        o.width, o.height, f);
   });
   std::vector<std::uint8_t> rgba;
@@ -192,7 +198,8 @@ Drawn drawFrames(render::OffscreenGl& gl, const RenderOptions& o, const Movie& f
   if (movie) movie->finish();
   bar.done();
   if (interrupted() || stoppedSimulating)
-    fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
+    fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out,
+               drawn);
   return {drawn, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
@@ -216,9 +223,10 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, bar);
   const render::View view = viewOf(scene, o, c.frames);
   const Drawn d = drawFrames(gl, o, movie, times, c.frames, view, bar, c.stopped);
-  fmt::print("{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
-             scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
-             static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);
+  fmt::print(
+      "{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
+      scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
+      static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);
   if (interrupted() || c.stopped) return kExitInterrupted;
   return c.ok ? 0 : 3;
 }

@@ -10,10 +10,10 @@
 namespace efgsim {
 
 struct RenderOptions {
-  std::string out;         // *.mp4, *.webm, *.gif, or a directory for PNG frames
-  bool png = false;        // a PNG sequence whatever out's extension
+  std::string out;   // *.mp4, *.webm, *.gif, or a directory for PNG frames
+  bool png = false;  // a PNG sequence whatever out's extension
   double fps = 30.0;
-  double speed = 1.0;      // frames every 1/(fps * speed) of simulated time
+  double speed = 1.0;  // frames every 1/(fps * speed) of simulated time
   int width = 1280, height = 720;
   bool overlay = true;
   bool nodes = true;       // node markers

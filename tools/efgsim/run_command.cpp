@@ -29,7 +29,10 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
   {
     DeferInterrupts defer;  // a Ctrl-C now waits until both files are in place
     StagedOutput files(out);
-    files.add("summary.json", staticSummary(scene.file, model, r, wall).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    files.add("summary.json",
+              staticSummary(scene.file, model, r, wall)
+                      .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                  "\n");
     files.add("deformed.csv", deformedCsv(model, r.d));
     files.commit();
   }
@@ -41,8 +44,7 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
     fmt::print(stderr, "efgsim: {}: warning: {}\n", scene.file, w);
   for (const Beam& b : model.beams) {
     const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
-    fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1],
-               tip[2]);
+    fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1], tip[2]);
   }
   fmt::print("wrote {} and {} ({:.3f} s)\n", (out / "summary.json").string(),
              (out / "deformed.csv").string(), wall);

@@ -61,10 +61,8 @@ nlohmann::json staticSummary(const std::string& sceneFile, const Model& model,
   j["probes"] = endProbes(model, r.d);
   nlohmann::json beams = nlohmann::json::array();
   for (const Beam& b : model.beams)
-    beams.push_back({{"name", b.name},
-                     {"shape", b.shape->kind()},
-                     {"nodes", b.nodes()},
-                     {"length", b.length}});
+    beams.push_back(
+        {{"name", b.name}, {"shape", b.shape->kind()}, {"nodes", b.nodes()}, {"length", b.length}});
   j["beams"] = beams;
   return j;
 }
@@ -81,8 +79,8 @@ std::string deformedRows(const Model& model, const Eigen::VectorXd& d, const std
       const double s = b.length * k / samples;
       const Eigen::Vector3d f = fieldAt(b, d, s);
       const Eigen::Vector2d p = b.reference(s) + f.head<2>();
-      out += prefix + fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", b.name, s, p.x(),
-                         p.y(), f[0], f[1], f[2]);
+      out += prefix + fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", b.name, s,
+                                  p.x(), p.y(), f[0], f[1], f[2]);
     }
   }
   return out;

@@ -9,15 +9,17 @@ std::string stepNote(const Simulator& sim, const SolverSpec& spec) {
   const StepLimit& l = sim.initialLimit();
   const char* which = l.verlet ? "impulse split's (Stormer-Verlet)" : "RK4";
   if (spec.autoDt)
-    return fmt::format("efgsim: solver.dt = \"auto\": dt = {:.6g} ({:g} x the {} stability limit "
-                       "{:.6g} at t = 0, highest frequency {:.6g} rad/time)",
-                       sim.dt(), kAutoStepSafety, which, l.limit(), l.omegaMax);
+    return fmt::format(
+        "efgsim: solver.dt = \"auto\": dt = {:.6g} ({:g} x the {} stability limit "
+        "{:.6g} at t = 0, highest frequency {:.6g} rad/time)",
+        sim.dt(), kAutoStepSafety, which, l.limit(), l.omegaMax);
   if (spec.integrator == SolverSpec::Integrator::Rk4 && std::isfinite(l.limit()) &&
       spec.dt > l.limit())
-    return fmt::format("efgsim: warning: solver.dt = {:g} exceeds the {} stability limit dt = "
-                       "{:.6g} estimated at t = 0 (highest frequency {:.6g} rad/time); the run "
-                       "will likely blow up. solver.dt = \"auto\" would take {:.6g}",
-                       spec.dt, which, l.limit(), l.omegaMax, l.autoStep());
+    return fmt::format(
+        "efgsim: warning: solver.dt = {:g} exceeds the {} stability limit dt = "
+        "{:.6g} estimated at t = 0 (highest frequency {:.6g} rad/time); the run "
+        "will likely blow up. solver.dt = \"auto\" would take {:.6g}",
+        spec.dt, which, l.limit(), l.omegaMax, l.autoStep());
   return {};
 }
 

@@ -20,7 +20,9 @@ constexpr const char* kFormat = "efgsim-checkpoint";
 constexpr int kVersion = 1;
 
 // A double as a C99 hex float ("0x1.8p+1"): exact, and read back exactly by strtod.
-std::string hex(double x) { return fmt::format("{:a}", x); }
+std::string hex(double x) {
+  return fmt::format("{:a}", x);
+}
 
 double unhex(const json& j, const char* what) {
   if (!j.is_string()) throw CheckpointError(std::string(what) + ": expected a hex-float string");
@@ -47,7 +49,8 @@ Eigen::VectorXd unvec(const json& j, const char* what) {
 }
 
 const json& field(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key)) throw CheckpointError(std::string("missing '") + key + "'");
+  if (!j.is_object() || !j.contains(key))
+    throw CheckpointError(std::string("missing '") + key + "'");
   return j.at(key);
 }
 
@@ -147,7 +150,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     c.memo.rejected = integer(m, "rejected");
     c.memo.substeps = integer(m, "substeps");
     c.memo.rhsEvaluations = integer(m, "rhs_evaluations");
-    if (!field(m, "started").is_boolean()) throw CheckpointError("simulator.started: expected true or false");
+    if (!field(m, "started").is_boolean())
+      throw CheckpointError("simulator.started: expected true or false");
     c.memo.started = field(m, "started").get<bool>();
     c.memo.energy0 = unhex(field(m, "energy0"), "simulator.energy0");
     c.memo.maxWork = unhex(field(m, "max_work"), "simulator.max_work");

@@ -26,8 +26,6 @@
 namespace efgsim {
 namespace {
 
-
-
 struct Help {
   const char* name;
   const char* usage;
@@ -36,7 +34,8 @@ struct Help {
 
 const Help kHelp[] = {
     {"step", "step [N]", "Advance N time steps (default 1)."},
-    {"advance", "advance DT", "Advance by DT of simulated time (to the first step at or after t + DT)."},
+    {"advance", "advance DT",
+     "Advance by DT of simulated time (to the first step at or after t + DT)."},
     {"until", "until T | until contact",
      "Advance to the first step at or after time T, or until an end stop engages anew."},
     {"state", "state [--json]",
@@ -49,7 +48,8 @@ const Help kHelp[] = {
      "Change a scene value (as --set PATH=VALUE, e.g. set load.torque.moment 70) and go on from "
      "the current state. Changes of geometry, nodes, support radius, supports or joints restart "
      "at t = 0; everything else keeps the state."},
-    {"save", "save FILE", "Write a checkpoint (scene, overrides, state, contacts) that load restores bit for bit."},
+    {"save", "save FILE",
+     "Write a checkpoint (scene, overrides, state, contacts) that load restores bit for bit."},
     {"load", "load FILE", "Restore a checkpoint (rebuilding its own scene if it differs)."},
     {"back", "back [N]", "Return to the state N steps back (default 1) from the recent history."},
     {"reset", "reset", "Return to t = 0 with the current scene values."},
@@ -104,7 +104,7 @@ const std::string& outputName(const std::string& cmd, const std::string& token) 
 }
 
 class Shell {
-public:
+ public:
   explicit Shell(InspectSession& s) : s_(s) {}
   bool quit = false;
   std::string where;  // "script.txt:3: " in scripts, for the caption
@@ -117,7 +117,7 @@ public:
       const auto u = static_cast<unsigned char>(c);
       if ((u < 0x20 && c != '\t' && c != '\r') || u == 0x7f)
         return complain(kExitInput, fmt::format("the line '{}' holds a control byte (\\x{:02x})",
-                                            printable(line), u));
+                                                printable(line), u));
     }
     std::vector<std::string> tok;
     try {
@@ -149,7 +149,7 @@ public:
 
   std::string lastError;
 
-private:
+ private:
   int complain(int status, const std::string& msg) {
     lastError = msg;
     return status;
@@ -199,13 +199,16 @@ private:
 
   int report(const RunResult& r, long stepsBefore) {
     const State& st = s_.state();
-    fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step, st.step - stepsBefore, r.wall);
+    fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step, st.step - stepsBefore,
+               r.wall);
     if (!r.message.empty() && !r.failed) fmt::print("{}\n", r.message);
     if (r.interrupted) {
       fmt::print("interrupted\n");
       return kExitInterrupted;
     }
-    if (r.failed) return complain(kExitSolver, "the solver failed: " + r.message + " (the state is the last good one)");
+    if (r.failed)
+      return complain(kExitSolver,
+                      "the solver failed: " + r.message + " (the state is the last good one)");
     if (r.finished) fmt::print("reached t_end = {:g}\n", s_.model().solver.tEnd);
     return kExitDone;
   }
@@ -224,20 +227,22 @@ private:
 
   // Runs a command by its handler in the table of command names; an unknown name is refused,
   // with the nearest known one.
-  int dispatch(const std::string& cmd, const std::vector<std::string>& tok, const std::string& line) {
+  int dispatch(const std::string& cmd, const std::vector<std::string>& tok,
+               const std::string& line) {
     static const Entry kCommands[] = {
-        {"quit", &Shell::quitCommand},   {"exit", &Shell::quitCommand},
-        {"help", &Shell::helpCommand},   {"step", &Shell::stepCommand},
+        {"quit", &Shell::quitCommand},       {"exit", &Shell::quitCommand},
+        {"help", &Shell::helpCommand},       {"step", &Shell::stepCommand},
         {"advance", &Shell::advanceCommand}, {"until", &Shell::untilCommand},
-        {"state", &Shell::stateCommand}, {"snap", &Shell::snapCommand},
-        {"set", &Shell::setCommand},     {"save", &Shell::saveCommand},
-        {"load", &Shell::loadCommand},   {"back", &Shell::backCommand},
+        {"state", &Shell::stateCommand},     {"snap", &Shell::snapCommand},
+        {"set", &Shell::setCommand},         {"save", &Shell::saveCommand},
+        {"load", &Shell::loadCommand},       {"back", &Shell::backCommand},
         {"reset", &Shell::resetCommand},
     };
     const Command c{cmd, tok, line};
     for (const Entry& e : kCommands)
       if (cmd == e.name) return (this->*e.run)(c);
-    throw CommandError(fmt::format("unknown command '{}'{} (help lists the commands)", cmd, suggestion(cmd)));
+    throw CommandError(
+        fmt::format("unknown command '{}'{} (help lists the commands)", cmd, suggestion(cmd)));
   }
 
   // quit, exit: ends the session.
@@ -276,7 +281,8 @@ private:
     const double dt = number(c.cmd, c.tok[1]);
     if (!(dt > 0.0)) throw CommandError("advance: DT must be positive");
     finishedGuard(c.cmd);
-    return changed(c.line, report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
+    return changed(c.line,
+                   report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
   }
 
   // until T | until contact: to the first step at or after T (after now, within t_end), or
@@ -290,9 +296,9 @@ private:
     const double t = number(c.cmd, c.tok[1]);
     const double tEnd = s_.model().solver.tEnd;
     if (t > tEnd)
-      throw CommandError(fmt::format(
-          "until: T = {} lies beyond t_end = {} (set solver.t_end to run longer)", roundTrip(t),
-          roundTrip(tEnd)));
+      throw CommandError(
+          fmt::format("until: T = {} lies beyond t_end = {} (set solver.t_end to run longer)",
+                      roundTrip(t), roundTrip(tEnd)));
     if (t <= s_.state().t)
       throw CommandError(fmt::format(
           "until: T = {} is not after the current t = {} (use back, reset or load to go back)",
@@ -348,7 +354,8 @@ private:
       const auto v = rest.find_first_not_of(" \t\r", space);
       if (v != std::string::npos) value = rest.substr(v);
     }
-    while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r')) value.pop_back();
+    while (!value.empty() && (value.back() == ' ' || value.back() == '\t' || value.back() == '\r'))
+      value.pop_back();
     if (path.empty() || value.empty()) throw CommandError("usage: set PATH VALUE");
     fmt::print("{}\n", s_.set(path, value));
     return changed(line, kExitDone);
@@ -388,8 +395,9 @@ private:
 
   void finishedGuard(const std::string& cmd) const {
     if (s_.simulator().finished(s_.state()))
-      throw CommandError(fmt::format("{}: the run is at t_end = {} (set solver.t_end to run longer)",
-                                     cmd, roundTrip(s_.model().solver.tEnd)));
+      throw CommandError(
+          fmt::format("{}: the run is at t_end = {} (set solver.t_end to run longer)", cmd,
+                      roundTrip(s_.model().solver.tEnd)));
   }
 
   int changed(const std::string& line, int status) {
@@ -423,10 +431,11 @@ int runInspect(const InspectOptions& o) {
   const std::string name = o.script.empty() ? "<stdin>" : o.script;
   if (interactive) {
     const Model& m = session.model();
-    fmt::print("efgsim inspect {}{}: {} coordinates, dt = {:g}, t_end = {:g}\n"
-               "Commands: step, advance, until, state, snap, set, save, load, back, reset, help, quit.\n",
-               o.scene, session.scene().title.empty() ? "" : " (" + session.scene().title + ")",
-               session.dynamics().size(), session.simulator().dt(), m.solver.tEnd);
+    fmt::print(
+        "efgsim inspect {}{}: {} coordinates, dt = {:g}, t_end = {:g}\n"
+        "Commands: step, advance, until, state, snap, set, save, load, back, reset, help, quit.\n",
+        o.scene, session.scene().title.empty() ? "" : " (" + session.scene().title + ")",
+        session.dynamics().size(), session.simulator().dt(), m.solver.tEnd);
   }
   std::string line;
   long lineNo = 0;

@@ -43,7 +43,10 @@ std::string layoutChange(const ModelSpec& a, const ModelSpec& b) {
 
 InspectSession::InspectSession(const std::string& sceneFile, std::vector<std::string> sets,
                                const volatile std::sig_atomic_t* interrupt)
-    : file_(sceneFile), text_(readSceneText(sceneFile)), sets_(std::move(sets)), interrupt_(interrupt) {
+    : file_(sceneFile),
+      text_(readSceneText(sceneFile)),
+      sets_(std::move(sets)),
+      interrupt_(interrupt) {
   adopt(build(sets_, text_, file_));
   s_ = dyn_->initialState();
   track_.sample(*dyn_, s_, true);
@@ -52,7 +55,8 @@ InspectSession::InspectSession(const std::string& sceneFile, std::vector<std::st
 InspectSession::~InspectSession() = default;
 
 InspectSession::Built InspectSession::build(const std::vector<std::string>& sets,
-                                            const std::string& text, const std::string& file) const {
+                                            const std::string& text,
+                                            const std::string& file) const {
   Built b;
   b.scene = std::make_unique<Scene>(parseScene(text, file, sets));
   Model model = buildModel(*b.scene);
@@ -70,15 +74,19 @@ void InspectSession::adopt(Built b) {
   scene_ = std::move(b.scene);
   // The ring keeps at most 10000 recent states and at most about 256 MiB of them (a state is
   // q and qdot, 16 bytes per coordinate), but always a few.
-  const double bytes = 16.0 * static_cast<double>(dyn_->size()) + 64.0 * static_cast<double>(model().joints.size()) + 256.0;
-  const auto capacity = static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 4.0, 10000.0));
+  const double bytes = 16.0 * static_cast<double>(dyn_->size()) +
+                       64.0 * static_cast<double>(model().joints.size()) + 256.0;
+  const auto capacity =
+      static_cast<std::size_t>(std::clamp(256.0 * (1 << 20) / bytes, 4.0, 10000.0));
   if (ring_.size() != capacity || (!ring_.empty() && ring_[0].s.q.size() != dyn_->size())) {
     ring_.assign(capacity, Entry{});
     count_ = head_ = 0;
   }
 }
 
-void InspectSession::clearHistory() { count_ = head_ = 0; }
+void InspectSession::clearHistory() {
+  count_ = head_ = 0;
+}
 
 void InspectSession::push() {
   Entry& e = ring_[static_cast<std::size_t>(head_)];
@@ -251,7 +259,9 @@ Checkpoint InspectSession::checkpoint() const {
   return c;
 }
 
-void InspectSession::save(const std::string& file) const { writeCheckpoint(file, checkpoint()); }
+void InspectSession::save(const std::string& file) const {
+  writeCheckpoint(file, checkpoint());
+}
 
 std::string InspectSession::load(const std::string& file) {
   Checkpoint c = readCheckpoint(file);
@@ -278,10 +288,12 @@ std::string InspectSession::load(const std::string& file) {
   adopt(std::move(b));
   s_ = std::move(c.state);
   clearHistory();
-  return fmt::format("loaded {}: t = {:.6g}, step {}, {} contact records{}", file, s_.t, s_.step,
-                     sim_->contacts().size(),
-                     same ? "" : fmt::format("; rebuilt the model from the checkpoint's scene ({}, {} overrides)",
-                                             file_, sets_.size()));
+  return fmt::format(
+      "loaded {}: t = {:.6g}, step {}, {} contact records{}", file, s_.t, s_.step,
+      sim_->contacts().size(),
+      same ? ""
+           : fmt::format("; rebuilt the model from the checkpoint's scene ({}, {} overrides)",
+                         file_, sets_.size()));
 }
 
 }  // namespace efgsim

@@ -25,15 +25,15 @@ struct CommandError : std::runtime_error {
 // How a run of steps ended.
 struct RunResult {
   long steps = 0;
-  double wall = 0.0;          // [s]
-  bool failed = false;        // the solver failed; the state is the last good one
-  bool interrupted = false;   // Ctrl-C
-  bool finished = false;      // reached t_end
-  std::string message;        // the failure, or the contact reached
+  double wall = 0.0;         // [s]
+  bool failed = false;       // the solver failed; the state is the last good one
+  bool interrupted = false;  // Ctrl-C
+  bool finished = false;     // reached t_end
+  std::string message;       // the failure, or the contact reached
 };
 
 class InspectSession {
-public:
+ public:
   // Loads and builds the scene; throws SceneError. `interrupt` is polled between steps.
   InspectSession(const std::string& sceneFile, std::vector<std::string> sets,
                  const volatile std::sig_atomic_t* interrupt);
@@ -50,7 +50,7 @@ public:
   // `set PATH VALUE`: rebuilds the model; keeps the state where the discretization is the
   // same, else restarts at t = 0. Returns what was done, for the user. Throws SceneError.
   std::string set(const std::string& path, const std::string& value);
-  void save(const std::string& file) const;  // OutputError
+  void save(const std::string& file) const;   // OutputError
   std::string load(const std::string& file);  // CheckpointError, SceneError
   void reset();
   // Called after every step of a run (a progress display); may be empty.
@@ -66,7 +66,7 @@ public:
   long historySize() const { return count_; }
   long historyCapacity() const { return static_cast<long>(ring_.size()); }
 
-private:
+ private:
   // A scene with its model, dynamics and simulator, built together before they replace the
   // session's (so that a failed build changes nothing).
   struct Built {
@@ -84,7 +84,8 @@ private:
     SolverSpec::Integrator integrator = SolverSpec::Integrator::Rk4;
     long generation = 0;
   };
-  template <class Stop> RunResult run(long maxSteps, Stop stop);
+  template <class Stop>
+  RunResult run(long maxSteps, Stop stop);
   Built build(const std::vector<std::string>& sets, const std::string& text,
               const std::string& file) const;
   void adopt(Built b);

@@ -37,9 +37,9 @@ void SnapRenderer::snap(const InspectSession& session, const std::string& file, 
   }
   // The current configuration, below the band of the panel (or the scene's [view]).
   const ViewSpec& v = session.scene().view;
-  const render::View view = v.given ? render::View::given(v.centre, v.width, width, height)
-                                    : render::View::frame(lo, hi, width, height, 0.06,
-                                                          static_cast<int>(0.45 * height));
+  const render::View view =
+      v.given ? render::View::given(v.centre, v.width, width, height)
+              : render::View::frame(lo, hi, width, height, 0.06, static_cast<int>(0.45 * height));
   render::OverlayData data = overlayData(session.dynamics(), session.state(), session.track());
   data.caption = caption;
   render::DrawOptions draw;

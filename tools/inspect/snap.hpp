@@ -10,14 +10,14 @@
 namespace efgsim {
 
 class SnapRenderer {
-public:
+ public:
   SnapRenderer();
   ~SnapRenderer();
   // Throws render::RenderError or OutputError; never leaves a partial file under `file`.
   void snap(const InspectSession& session, const std::string& file, int width, int height,
             const std::string& caption);
 
-private:
+ private:
   struct Gl;
   std::unique_ptr<Gl> gl_;
 };

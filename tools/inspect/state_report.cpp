@@ -15,7 +15,9 @@ double drift(const Observables& ob, double scale) {
   return sc > 0.0 ? ob.total() / sc : 0.0;
 }
 
-const char* sideName(int side) { return side > 0 ? "end" : side < 0 ? "start" : "free"; }
+const char* sideName(int side) {
+  return side > 0 ? "end" : side < 0 ? "start" : "free";
+}
 
 }  // namespace
 
@@ -35,7 +37,8 @@ std::string stateTable(const InspectSession& session) {
   row("E_stop", fmt::format("{:.10g}", ob.stop));
   row("W_ext", fmt::format("{:.10g}", ob.work));
   row("E_total", fmt::format("{:.10g}  (E_kin + E_strain + E_stop - W_ext)", ob.total()));
-  row("drift", fmt::format("{:.3e}  (E_total / largest energy so far)", drift(ob, session.track().scale())));
+  row("drift",
+      fmt::format("{:.3e}  (E_total / largest energy so far)", drift(ob, session.track().scale())));
   for (std::size_t k = 0; k < ob.joints.size(); ++k) {
     const auto& j = ob.joints[k];
     const std::string p = "joint " + m.joints[k].name + ".";
@@ -48,7 +51,8 @@ std::string stateTable(const InspectSession& session) {
   for (std::size_t i = 0; i < ob.beams.size(); ++i) {
     const auto& b = ob.beams[i];
     const std::string p = "beam " + m.beams[i].name + ".";
-    row(p + "start", fmt::format("x {:.8g}, y {:.8g}, phi {:.8g}", b.start[0], b.start[1], b.start[2]));
+    row(p + "start",
+        fmt::format("x {:.8g}, y {:.8g}, phi {:.8g}", b.start[0], b.start[1], b.start[2]));
     row(p + "end", fmt::format("x {:.8g}, y {:.8g}, phi {:.8g}", b.end[0], b.end[1], b.end[2]));
   }
   const auto& contacts = session.simulator().contacts();
@@ -58,7 +62,8 @@ std::string stateTable(const InspectSession& session) {
     row(fmt::format("  contact {}", c + 1),
         fmt::format("joint {} at the rail's {}, t = {:.6f} .. {}, peak force {:.5g}",
                     m.joints[static_cast<std::size_t>(k.joint)].name, k.side > 0 ? "end" : "start",
-                    k.tStart, k.tEnd < 0.0 ? std::string("(engaged)") : fmt::format("{:.6f}", k.tEnd),
+                    k.tStart,
+                    k.tEnd < 0.0 ? std::string("(engaged)") : fmt::format("{:.6f}", k.tEnd),
                     k.peakForce));
   }
   return out;

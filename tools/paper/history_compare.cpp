@@ -83,14 +83,16 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < h.size(); ++k) {
       const int x = h[k].column(xc), y = h[k].column(yc);
       std::string line = "| " + (k < labels.size() ? labels[k] : files[k]) + " |";
-      for (double t : times) line += fmt::format(" ({:.5f}, {:.5f}) |", h[k].at(x, t), h[k].at(y, t));
+      for (double t : times)
+        line += fmt::format(" ({:.5f}, {:.5f}) |", h[k].at(x, t), h[k].at(y, t));
       double maxd = 0.0, sum = 0.0;
       for (const auto& r : h[k].rows) {
         const double d = std::hypot(r[x] - ref.at(rx, r[0]), r[y] - ref.at(ry, r[0]));
         maxd = std::max(maxd, d);
         sum += d * d;
       }
-      line += fmt::format(" {:.3e} | {:.3e} |", maxd, std::sqrt(sum / static_cast<double>(h[k].rows.size())));
+      line += fmt::format(" {:.3e} | {:.3e} |", maxd,
+                          std::sqrt(sum / static_cast<double>(h[k].rows.size())));
       fmt::print("{}\n", line);
     }
   } catch (const std::exception& e) {

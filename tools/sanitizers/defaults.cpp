@@ -22,4 +22,6 @@ extern "C" const char* __lsan_default_options() {
 // that, so the driver's own allocations would be reported from "<unknown module>", which no
 // suppression by library name can match. Kept loaded, they carry their library's name and
 // lsan.supp names them. Only in the sanitizer build (this file is linked nowhere else).
-extern "C" int dlclose(void*) { return 0; }
+extern "C" int dlclose(void*) {
+  return 0;
+}

@@ -15,7 +15,8 @@ namespace {
 // Regular subdivision of [0, L] into `count` points.
 std::vector<double> regular(long long count, double L) {
   std::vector<double> x(static_cast<std::size_t>(count));
-  for (long long i = 0; i < count; ++i) x[i] = L * static_cast<double>(i) / static_cast<double>(count - 1);
+  for (long long i = 0; i < count; ++i)
+    x[i] = L * static_cast<double>(i) / static_cast<double>(count - 1);
   x.back() = L;
   return x;
 }
@@ -90,7 +91,9 @@ int findBeam(TableReader& r, const ModelSpec& spec) {
   r.fail("beam", "no beam named '" + name + "' (beams: " + names + ")");
 }
 
-double beamLength(const BeamSpec& b) { return std::hypot(b.end.x() - b.start.x(), b.end.y() - b.start.y()); }
+double beamLength(const BeamSpec& b) {
+  return std::hypot(b.end.x() - b.start.x(), b.end.y() - b.start.y());
+}
 
 struct Loader {
   Scene& scene;
@@ -101,7 +104,7 @@ struct Loader {
     if (!t) return;
     TableReader r(*t, "solver", scene.ctx);
     s.kind = r.choice("kind", {"static", "dynamic"}, "static") == "static" ? SolverKind::Static
-                                                                          : SolverKind::Dynamic;
+                                                                           : SolverKind::Dynamic;
     s.linear = r.boolean("linear", false);
     s.loadSteps = static_cast<int>(r.integer("load_steps", 1, 100000, 10));
     s.maxIterations = static_cast<int>(r.integer("max_iterations", 1, 10000, 30));
@@ -112,8 +115,8 @@ struct Loader {
     const toml::node* dt = r.get("dt");
     if (dt && dt->is_string()) {
       if (dt->as_string()->get() != "auto")
-        r.fail("dt", "expected a positive time step or \"auto\", got \"" +
-                         dt->as_string()->get() + "\"");
+        r.fail("dt",
+               "expected a positive time step or \"auto\", got \"" + dt->as_string()->get() + "\"");
       s.autoDt = true;
     } else {
       s.dt = r.number("dt", 1e-3);
@@ -132,10 +135,10 @@ struct Loader {
     s.jointMass = r.choice("joint_mass", {"exact", "constant"}, "exact") == "exact"
                       ? SolverSpec::JointMass::Exact
                       : SolverSpec::JointMass::Constant;
-    s.stopIntegration = r.choice("end_stop_integration", {"substeps", "impulse"}, "substeps") ==
-                                "impulse"
-                            ? SolverSpec::StopIntegration::Impulse
-                            : SolverSpec::StopIntegration::Substeps;
+    s.stopIntegration =
+        r.choice("end_stop_integration", {"substeps", "impulse"}, "substeps") == "impulse"
+            ? SolverSpec::StopIntegration::Impulse
+            : SolverSpec::StopIntegration::Substeps;
     s.outputDt = r.number("output_dt", 0.0);
     if (s.outputDt < 0.0) r.fail("output_dt", "must not be negative");
     r.finish();
@@ -147,8 +150,8 @@ struct Loader {
     const toml::table* t = beam.table("discretization");
     static const toml::table empty;
     TableReader r(t ? *t : empty, beam.keyPath("discretization"), scene.ctx);
-    d.method = r.choice("method", {"efg", "fem"}, "efg") == "efg" ? ShapeMethod::Efg
-                                                                  : ShapeMethod::Fem;
+    d.method =
+        r.choice("method", {"efg", "fem"}, "efg") == "efg" ? ShapeMethod::Efg : ShapeMethod::Fem;
     d.nodes = countOrList(r, "nodes", 0, kMaxNodesPerBeam, L, regular(11, L));
     const long long defaultCells = static_cast<long long>(d.nodes.size()) - 1;
     d.cells = countOrList(r, "cells", 1, kMaxCellsPerBeam, L, regular(defaultCells + 1, L));
@@ -163,8 +166,11 @@ struct Loader {
       const std::string text = sn->as_string()->get();
       char* end = nullptr;
       const double f = std::strtod(text.c_str(), &end);
-      if (text.size() < 2 || end != text.c_str() + text.size() - 1 || text.back() != 'h' || !std::isfinite(f) || !(f > 0.0))
-        r.fail("support", "expected a length, or \"Fh\" (F times the node spacing, e.g. \"2.5h\"), got \"" + text + "\"");
+      if (text.size() < 2 || end != text.c_str() + text.size() - 1 || text.back() != 'h' ||
+          !std::isfinite(f) || !(f > 0.0))
+        r.fail("support",
+               "expected a length, or \"Fh\" (F times the node spacing, e.g. \"2.5h\"), got \"" +
+                   text + "\"");
       d.support = f * h;
     } else {
       d.support = r.number("support", 2.5 * h);
@@ -271,7 +277,8 @@ struct Loader {
         r.fail("name", "a joint name must be non-empty, without dots, spaces or quotes");
       r.choice("kind", {"translational"});
       const toml::table* sl = r.table("slider");
-      if (!sl) r.fail("slider", "required key 'slider' is missing, e.g. { beam = \"M\", at = \"end\" }");
+      if (!sl)
+        r.fail("slider", "required key 'slider' is missing, e.g. { beam = \"M\", at = \"end\" }");
       TableReader sr(*sl, r.keyPath("slider"), scene.ctx);
       j.slider = beamByName(sr, "beam");
       j.sliderAt = readAt(sr, beamLength(scene.spec.beams[j.slider]));
@@ -334,8 +341,8 @@ Scene parseScene(const std::string& text, const std::string& file,
   scene.file = file;
   scene.ctx.file = file;
   if (text.size() > kMaxSceneBytes)
-    throw SceneError(file, "", "scene file larger than " + std::to_string(kMaxSceneBytes >> 20) +
-                                   " MiB");
+    throw SceneError(file, "",
+                     "scene file larger than " + std::to_string(kMaxSceneBytes >> 20) + " MiB");
   if (const auto p = nonAsciiOutsideStrings(text))
     throw SceneError(file + ":" + std::to_string(p->line) + ":" + std::to_string(p->column), "",
                      "TOML syntax error: a non-ASCII character outside a string or comment");
@@ -375,7 +382,8 @@ Scene parseScene(const std::string& text, const std::string& file,
       if (key == "source")
         scene.referenceSource = rr.string("source");
       else if (key == "closed_form")
-        scene.referenceClosedForm = rr.choice("closed_form", {"timoshenko_cantilever", "euler_bernoulli_cantilever"});
+        scene.referenceClosedForm =
+            rr.choice("closed_form", {"timoshenko_cantilever", "euler_bernoulli_cantilever"});
       else
         scene.reference[key] = rr.number(key);
     }
@@ -397,8 +405,8 @@ std::string readSceneText(const std::string& file) {
   while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
     total += static_cast<std::size_t>(in.gcount());
     if (total > kMaxSceneBytes)
-      throw SceneError(file, "", "scene file larger than " +
-                                     std::to_string(kMaxSceneBytes >> 20) + " MiB");
+      throw SceneError(file, "",
+                       "scene file larger than " + std::to_string(kMaxSceneBytes >> 20) + " MiB");
     buf.write(chunk, in.gcount());
   }
   if (in.bad()) throw SceneError(file, "", "cannot read the scene file");

@@ -29,7 +29,8 @@ struct Scene {
   ViewSpec view;
   // `[reference]` (efgsim study, tools/study/closed_form.hpp): a closed form computed from
   // each case's data, or values of metrics for this file's own data, with their source.
-  std::string referenceClosedForm;  // "timoshenko_cantilever", "euler_bernoulli_cantilever", or empty
+  std::string
+      referenceClosedForm;  // "timoshenko_cantilever", "euler_bernoulli_cantilever", or empty
   std::map<std::string, double> reference;
   std::string referenceSource;
   ModelSpec spec;

@@ -83,8 +83,9 @@ toml::table& selectEntry(toml::array& arr, const Assignment& a, std::size_t i, K
     }
   }
   if (!found)
-    throw SceneError(a.where, a.path,
-                     "no [[" + segs[i - 1] + "]] entry named '" + sel + "' (there are: " + names + ")");
+    throw SceneError(
+        a.where, a.path,
+        "no [[" + segs[i - 1] + "]] entry named '" + sel + "' (there are: " + names + ")");
   if (i + 1 == segs.size())
     throw SceneError(a.where, a.path, "a whole [[" + segs[i - 1] + "]] entry cannot be set");
   return *found;
@@ -106,8 +107,9 @@ toml::table& descend(toml::table& root, const Assignment& a, SourceContext& ctx,
     }
     const std::string& norm = kp.norm;
     if (child && !child->is_table())
-      throw SceneError(a.where, a.path, "'" + (norm.empty() ? segs[i] : norm + "." + segs[i]) +
-                                            "' is a value, not a table");
+      throw SceneError(
+          a.where, a.path,
+          "'" + (norm.empty() ? segs[i] : norm + "." + segs[i]) + "' is a value, not a table");
     if (!child) {
       if (segs[i] == "beam" || segs[i] == "support" || segs[i] == "load" || segs[i] == "joint")
         throw SceneError(a.where, a.path, "the scene has no [[" + segs[i] + "]] entries");
@@ -148,8 +150,10 @@ void setValue(toml::table& cur, const Assignment& a) {
                           value[0] == '+' || value[0] == '.');
   // "2.5h" (a support radius in node spacings) is a string too.
   char* end = nullptr;
-  const std::string num = value.size() > 1 && value.back() == 'h' ? value.substr(0, value.size() - 1) : "";
-  const bool spacings = !num.empty() && (std::strtod(num.c_str(), &end), end == num.c_str() + num.size());
+  const std::string num =
+      value.size() > 1 && value.back() == 'h' ? value.substr(0, value.size() - 1) : "";
+  const bool spacings =
+      !num.empty() && (std::strtod(num.c_str(), &end), end == num.c_str() + num.size());
   if (!bareWord && !spacings)
     throw SceneError(a.where, a.path, "the value is not valid TOML: " + notToml);
   cur.insert_or_assign(last, value);

@@ -52,7 +52,8 @@ std::optional<TextPosition> nonAsciiOutsideStrings(std::string_view text) {
         if (c == '\\') {  // an escape, or a line-ending backslash that trims whitespace
           advance(1);
           const auto white = [&] {
-            return i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n');
+            return i < text.size() &&
+                   (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n');
           };
           if (white()) {
             while (white()) advance(1);

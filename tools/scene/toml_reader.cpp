@@ -31,16 +31,26 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
 
 std::string tomlTypeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -111,8 +121,8 @@ long long TableReader::integer(std::string_view key, long long lo, long long hi,
   if (!i) fail(key, "expected an integer, got " + tomlTypeName(*n));
   const long long v = i->get();
   if (v < lo || v > hi)
-    fail(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
-                  ", got " + std::to_string(v));
+    fail(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
+                  std::to_string(v));
   return v;
 }
 
@@ -163,8 +173,8 @@ std::vector<double> TableReader::numberList(std::string_view key) {
     else if (auto f = e.as_floating_point())
       v = f->get();
     else
-      failAt(&e, keyPath(key), "entry " + std::to_string(i) + " must be a number, got " +
-                                   tomlTypeName(e));
+      failAt(&e, keyPath(key),
+             "entry " + std::to_string(i) + " must be a number, got " + tomlTypeName(e));
     if (!std::isfinite(v))
       failAt(&e, keyPath(key), "entry " + std::to_string(i) + " must be finite");
     out.push_back(v);

@@ -23,7 +23,7 @@ struct SourceContext {
 };
 
 class TableReader {
-public:
+ public:
   TableReader(const toml::table& table, std::string path, SourceContext& ctx);
 
   const std::string& path() const { return path_; }
@@ -55,7 +55,7 @@ public:
   [[noreturn]] void failAt(const toml::node* node, const std::string& keyPath,
                            const std::string& message) const;
 
-private:
+ private:
   [[noreturn]] void missing(std::string_view key) const;
   const toml::table& table_;
   std::string path_;

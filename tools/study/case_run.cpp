@@ -18,15 +18,19 @@ namespace efgsim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-std::size_t columnIndex(const std::vector<std::string>& columns, const Metric& m, const Scene& scene) {
+std::size_t columnIndex(const std::vector<std::string>& columns, const Metric& m,
+                        const Scene& scene) {
   const auto it = std::find(columns.begin(), columns.end(), m.column);
   if (it == columns.end()) {
     std::string list;
     for (const auto& c : columns) list += (list.empty() ? "" : ", ") + c;
-    throw InputError("--metric " + m.text, "",
-                     fmt::format("no column '{}' in {}; the columns are: {}", m.column, scene.file, list));
+    throw InputError(
+        "--metric " + m.text, "",
+        fmt::format("no column '{}' in {}; the columns are: {}", m.column, scene.file, list));
   }
   return static_cast<std::size_t>(it - columns.begin());
 }
@@ -39,7 +43,8 @@ CaseResult runStaticCase(const Scene& scene, const Model& model, const std::vect
   std::vector<std::size_t> index;
   for (const Metric& m : metrics) {
     if (m.kind != Metric::Kind::Static)
-      throw InputError("--metric " + m.text, "", scene.file + " is a static scene: metrics are BEAM.start|end.u|v|phi");
+      throw InputError("--metric " + m.text, "",
+                       scene.file + " is a static scene: metrics are BEAM.start|end.u|v|phi");
     index.push_back(columnIndex(columns, m, scene));
   }
   const auto t0 = Clock::now();
@@ -70,8 +75,8 @@ struct Slot {
 
 // The landing times of a dynamic case's metrics (COLUMN@T: one; rms:COLUMN: kRmsIntervals + 1
 // over the run), sorted by time; sizes r.values. Refuses a metric that does not fit the scene.
-std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::vector<Metric>& metrics,
-                            CaseResult& r) {
+std::vector<Slot> planSlots(const Scene& scene, const Model& model,
+                            const std::vector<Metric>& metrics, CaseResult& r) {
   const double tEnd = model.solver.tEnd;
   const std::vector<std::string> columns = HistoryWriter::columns(model);
   std::vector<Slot> slots;
@@ -83,7 +88,9 @@ std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::v
                          scene.file + " is a dynamic scene: use COLUMN@T, rms:COLUMN or contactN");
       case Metric::Kind::ColumnAt:
         if (m.t > tEnd)
-          throw InputError("--metric " + m.text, "", fmt::format("T = {} lies beyond t_end = {}", roundTrip(m.t), roundTrip(tEnd)));
+          throw InputError(
+              "--metric " + m.text, "",
+              fmt::format("T = {} lies beyond t_end = {}", roundTrip(m.t), roundTrip(tEnd)));
         slots.push_back({m.t, k, 0, columnIndex(columns, m, scene)});
         r.values[k].assign(1, NAN);
         break;
@@ -106,7 +113,8 @@ std::vector<Slot> planSlots(const Scene& scene, const Model& model, const std::v
 
 // Runs the case to t_end, the steps landing on the slots' times, each filling its values from
 // the history's row there. A failed step ends the run with r.ok = false. Returns the last state.
-State integrateCase(const Dynamics& dyn, Simulator& sim, const std::vector<Slot>& slots, CaseResult& r) {
+State integrateCase(const Dynamics& dyn, Simulator& sim, const std::vector<Slot>& slots,
+                    CaseResult& r) {
   auto fill = [&](double t, const State& s) {
     const Observables o = observe(dyn, s);
     const std::vector<double> v = HistoryWriter::values(s, o);

@@ -12,8 +12,8 @@
 namespace efgsim {
 
 struct CaseResult {
-  std::vector<std::string> metrics;         // their texts, so that a reference is matched by name
-  double tEnd = 0.0;                        // dynamic: the run's end (the rms sample times)
+  std::vector<std::string> metrics;  // their texts, so that a reference is matched by name
+  double tEnd = 0.0;                 // dynamic: the run's end (the rms sample times)
   bool ok = true;
   std::string message;                      // why the run failed
   std::vector<std::vector<double>> values;  // per metric: one value, or the rms samples
@@ -23,9 +23,9 @@ struct CaseResult {
   int unknowns = 0;
 };
 
-// Throws InputError (naming the --metric) if a metric does not fit the scene (unknown column, time outside the run,
-// a static metric on a dynamic scene, ...), SceneError if the scene does not build. A solver
-// failure is a result (ok = false).
+// Throws InputError (naming the --metric) if a metric does not fit the scene (unknown column, time
+// outside the run, a static metric on a dynamic scene, ...), SceneError if the scene does not
+// build. A solver failure is a result (ok = false).
 CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics);
 
 nlohmann::json toJson(const CaseResult& r);

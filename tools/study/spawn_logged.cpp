@@ -10,10 +10,12 @@ extern char** environ;
 
 namespace efgsim {
 
-pid_t spawnLogged(const std::string& exe, std::vector<std::string> args, const std::string& log, int& error) {
+pid_t spawnLogged(const std::string& exe, std::vector<std::string> args, const std::string& log,
+                  int& error) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
   args.insert(args.begin(), exe);
   std::vector<char*> argv;

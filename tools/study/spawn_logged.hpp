@@ -7,8 +7,10 @@
 
 namespace efgsim {
 
-// args are the arguments after argv[0] = exe. Returns the pid, or -1 with the error code in `error`.
-pid_t spawnLogged(const std::string& exe, std::vector<std::string> args, const std::string& log, int& error);
+// args are the arguments after argv[0] = exe. Returns the pid, or -1 with the error code in
+// `error`.
+pid_t spawnLogged(const std::string& exe, std::vector<std::string> args, const std::string& log,
+                  int& error);
 
 // The whole text of a (log) file, without trailing newlines; empty if unreadable.
 std::string readLog(const std::string& file);

@@ -30,8 +30,8 @@ struct StudyData {
   std::filesystem::path dir;
   StudyPlan plan;
   std::vector<Metric> metrics;
-  long n = 0;                      // cases
-  std::vector<CaseResult> cases;   // [case]
+  long n = 0;                     // cases
+  std::vector<CaseResult> cases;  // [case]
   // The reference: the scene's closed form (closedRef, per case), a case (refCase) or a file.
   std::string refSpec, refText;
   long refCase = -1;
@@ -74,18 +74,19 @@ std::string cheapestAndFronts(const StudyData& s, const std::vector<std::vector<
 // A new directory in dir that no one else named (mkdtemp, mode 0700) for gnuplot's files,
 // removed with everything in it when this goes.
 class PlotDir {
-public:
+ public:
   explicit PlotDir(const std::filesystem::path& dir);
   ~PlotDir();
   PlotDir(const PlotDir&) = delete;
   PlotDir& operator=(const PlotDir&) = delete;
   const std::filesystem::path& path() const { return path_; }
 
-private:
+ private:
   std::filesystem::path path_;
 };
 // Renders every chart into tmp; returns the Markdown that shows them.
 std::string writeCharts(const StudyData& s, const Orders& orders,
-                        const std::vector<std::vector<long>>& fronts, const std::filesystem::path& tmp);
+                        const std::vector<std::vector<long>>& fronts,
+                        const std::filesystem::path& tmp);
 
 }  // namespace efgsim::collect

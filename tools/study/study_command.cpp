@@ -27,7 +27,6 @@
 #include "tools/study/study_plan.hpp"
 #include "tools/study/study_report.hpp"
 
-
 namespace efgsim {
 namespace fs = std::filesystem;
 namespace {
@@ -46,7 +45,8 @@ StudyPlan makePlan(const StudyOptions& o) {
   }
   if (!o.reference.empty()) p.reference = o.reference;
   p.check();
-  if (p.caseCount() > 100000) throw InputError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
+  if (p.caseCount() > 100000)
+    throw InputError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
   return p;
 }
 
@@ -74,7 +74,8 @@ void checkDistinctKeys(const std::string& text, const StudyPlan& p) {
       for (const auto& k : keys[i])
         if (std::find(keys[j].begin(), keys[j].end(), k) != keys[j].end())
           throw InputError("--vary " + p.vary[i].path, k,
-                           fmt::format("the same scene key as --vary {}: vary each setting once", p.vary[j].path));
+                           fmt::format("the same scene key as --vary {}: vary each setting once",
+                                       p.vary[j].path));
   }
 }
 
@@ -109,7 +110,9 @@ void writePlan(const StudyPlan& p, const fs::path& dir) {
     } catch (const nlohmann::json::exception&) {
     }
     if (old != p.toJson())
-      throw OutputError(dir.string() + " holds another study (study.json differs); choose another -o or remove it");
+      throw OutputError(
+          dir.string() +
+          " holds another study (study.json differs); choose another -o or remove it");
   }
   StagedOutput out(dir);
   out.add("study.json", p.toJson().dump(2) + "\n");
@@ -118,7 +121,8 @@ void writePlan(const StudyPlan& p, const fs::path& dir) {
 
 int runOne(const StudyPlan& p, long k, const fs::path& dir) {
   if (k < 0 || k >= p.caseCount())
-    throw InputError(fmt::format("--only {}", k), "", fmt::format("the study has cases 0..{}", p.caseCount() - 1));
+    throw InputError(fmt::format("--only {}", k), "",
+                     fmt::format("the study has cases 0..{}", p.caseCount() - 1));
   const Scene scene = loadScene(p.scene, p.caseSets(k));
   std::vector<Metric> metrics;
   for (const auto& m : p.metrics) metrics.push_back(Metric::parse(m));
@@ -145,11 +149,11 @@ pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::pa
   return pid;
 }
 
-
 }  // namespace
 
 int runStudy(const StudyOptions& o) {
-  if (!o.collect.empty()) return collectStudy({o.collect, o.reference, o.plots, o.pivot, o.pivotCells});
+  if (!o.collect.empty())
+    return collectStudy({o.collect, o.reference, o.plots, o.pivot, o.pivotCells});
   if (o.out.empty()) throw InputError("study", "", "-o DIR is needed");
   const StudyPlan p = makePlan(o);
   std::vector<Metric> parsed;  // by makePlan
@@ -171,8 +175,8 @@ int runStudy(const StudyOptions& o) {
   const long n = p.caseCount();
   if (o.plan) {
     for (long k = 0; k < n; ++k) fmt::print("{}\n", p.caseCommand(k, exe, dir.string()));
-    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}{}\n", n, exe, dir.string(),
-               pivotArguments(pivot));
+    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}{}\n",
+               n, exe, dir.string(), pivotArguments(pivot));
     return 0;
   }
   std::optional<StopOnInterrupt> stop;  // until the cases have ended: then Ctrl-C exits again
@@ -206,17 +210,22 @@ int runStudy(const StudyOptions& o) {
     const std::string log = readLog((fs::path(caseDir(dir.string(), k)) / "log.txt").string());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 0) {
-      fmt::print("[{}/{}] {}\n", done, n, log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));
+      fmt::print("[{}/{}] {}\n", done, n,
+                 log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));
     } else if (!failure && !stopRequested()) {
       failure = code == 2 ? 2 : 1;
-      failureText = fmt::format("case {} ({}) failed with status {}:\n{}", k, fmt::join(p.caseValues(k), ", "), code, log);
+      failureText = fmt::format("case {} ({}) failed with status {}:\n{}", k,
+                                fmt::join(p.caseValues(k), ", "), code, log);
       for (const auto& [c, kk] : running) ::kill(c, SIGTERM);
     }
   }
   stop.reset();
   if (stopRequested()) {
-    fmt::print(stderr, "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
-                       "needs all of them)\n", dir.string());
+    fmt::print(
+        stderr,
+        "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
+        "needs all of them)\n",
+        dir.string());
     return kExitInterrupted;
   }
   if (failure) {

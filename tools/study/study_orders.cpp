@@ -50,14 +50,17 @@ Series seriesOf(const StudyData& s, std::size_t m, std::size_t d, const std::str
     const Error& e = s.errorOf(k, m);
     numeric(s.plan.caseValues(k)[d], x);
     // Errors at round-off say nothing about the order.
-    if (k != s.refCase && std::isfinite(e.rel) && e.rel > kRoundOff) series.points.push_back({spacing(s.plan.vary[d].path, x), e.rel});
+    if (k != s.refCase && std::isfinite(e.rel) && e.rel > kRoundOff)
+      series.points.push_back({spacing(s.plan.vary[d].path, x), e.rel});
   }
-  std::sort(series.points.begin(), series.points.end(), [](auto& a, auto& b) { return a.first > b.first; });
+  std::sort(series.points.begin(), series.points.end(),
+            [](auto& a, auto& b) { return a.first > b.first; });
   if (series.points.size() >= 2) {  // least-squares slope of log e against log h
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     const double np = static_cast<double>(series.points.size());
     for (const auto& [h, e] : series.points) {
-      sx += std::log(h), sy += std::log(e), sxx += std::log(h) * std::log(h), sxy += std::log(h) * std::log(e);
+      sx += std::log(h), sy += std::log(e), sxx += std::log(h) * std::log(h),
+          sxy += std::log(h) * std::log(e);
     }
     series.label += fmt::format(" (fit p = {:.2f})", (np * sxy - sx * sy) / (np * sxx - sx * sx));
   }
@@ -74,9 +77,11 @@ std::string orderLine(const StudyData& s, std::size_t m, std::size_t d, const st
     orders += (orders.empty() ? "" : ", ") + fmt::format("{:.2f}", p);
   }
   const auto fit = series.label.rfind("(fit");
-  return fmt::format("\n- {} against {}{}: {}{}", s.metrics[m].text, s.plan.vary[d].path,
-                     others.empty() ? "" : " (" + others + ")", orders.empty() ? "too few points above round-off" : orders,
-                     fit == std::string::npos ? std::string() : fmt::format(" {}", series.label.substr(fit)));
+  return fmt::format(
+      "\n- {} against {}{}: {}{}", s.metrics[m].text, s.plan.vary[d].path,
+      others.empty() ? "" : " (" + others + ")",
+      orders.empty() ? "too few points above round-off" : orders,
+      fit == std::string::npos ? std::string() : fmt::format(" {}", series.label.substr(fit)));
 }
 
 }  // namespace
@@ -85,7 +90,10 @@ std::string orderLine(const StudyData& s, std::size_t m, std::size_t d, const st
 // cases that agree on every other setting.
 Orders convergenceOrders(const StudyData& s) {
   Orders o;
-  o.md = "\n## Observed order of convergence\n\np = log(e_i / e_i+1) / log(h_i / h_i+1) between successive refinements, h the setting (1/n for counts), and the least-squares fit of log e against log h; the reference case and errors at round-off (below 1e-12) are left out.\n";
+  o.md =
+      "\n## Observed order of convergence\n\np = log(e_i / e_i+1) / log(h_i / h_i+1) between "
+      "successive refinements, h the setting (1/n for counts), and the least-squares fit of log e "
+      "against log h; the reference case and errors at round-off (below 1e-12) are left out.\n";
   for (std::size_t d = 0; d < s.plan.vary.size(); ++d) {
     bool allNumeric = s.plan.vary[d].values.size() >= 2;
     double x = 0;
@@ -123,24 +131,29 @@ std::vector<std::vector<long>> paretoFronts(const StudyData& s) {
 
 // The cheapest case reaching each error level, and the Pareto front (error against wall time).
 std::string cheapestAndFronts(const StudyData& s, const std::vector<std::vector<long>>& fronts) {
-  std::string md = "\n## Cheapest case reaching an error level (wall time)\n\n| metric | 1 % | 0.1 % | 0.01 % |\n|---|---|---|---|\n";
+  std::string md =
+      "\n## Cheapest case reaching an error level (wall time)\n\n| metric | 1 % | 0.1 % | 0.01 % "
+      "|\n|---|---|---|---|\n";
   for (std::size_t m = 0; m < s.metrics.size(); ++m) {
     md += "| " + s.metrics[m].text + " |";
     for (double level : {1e-2, 1e-3, 1e-4}) {
       long best = -1;
       for (long k = 0; k < s.n; ++k) {
         const Error& e = s.errorOf(k, m);
-        if (k != s.refCase && e.rel <= level && (best < 0 || s.costOf(k) < s.costOf(best))) best = k;
+        if (k != s.refCase && e.rel <= level && (best < 0 || s.costOf(k) < s.costOf(best)))
+          best = k;
       }
       md += best < 0 ? std::string(" none |")
-                     : fmt::format(" case {} ({}): {} s, error {} |", best, fmt::join(s.plan.caseValues(best), ", "),
-                                   g(s.costOf(best)), g(s.errorOf(best, m).rel));
+                     : fmt::format(" case {} ({}): {} s, error {} |", best,
+                                   fmt::join(s.plan.caseValues(best), ", "), g(s.costOf(best)),
+                                   g(s.errorOf(best, m).rel));
     }
     md += "\n";
   }
   for (std::size_t m = 0; m < s.metrics.size(); ++m)
-    md += fmt::format("\nPareto front of {} (no case is both cheaper and more accurate): cases {}.\n", s.metrics[m].text,
-                      fmt::join(fronts[m], ", "));
+    md +=
+        fmt::format("\nPareto front of {} (no case is both cheaper and more accurate): cases {}.\n",
+                    s.metrics[m].text, fmt::join(fronts[m], ", "));
   return md;
 }
 

@@ -20,17 +20,21 @@ std::size_t settingOf(const std::string& name, const std::string& where, const S
   for (std::size_t i = 0; i < plan.vary.size(); ++i) {
     const std::string& path = plan.vary[i].path;
     if (path == name) return i;
-    if (path.size() > name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0 &&
+    if (path.size() > name.size() &&
+        path.compare(path.size() - name.size(), name.size(), name) == 0 &&
         path[path.size() - name.size() - 1] == '.')
       hits.push_back(i);
     paths.append(paths.empty() ? "" : ", ").append(path);
   }
   if (hits.size() == 1) return hits[0];
   if (hits.empty())
-    throw InputError(where, name, fmt::format("is not a varied setting (the --vary settings are {})", paths));
+    throw InputError(where, name,
+                     fmt::format("is not a varied setting (the --vary settings are {})", paths));
   std::string both;
   for (std::size_t i : hits) both.append(both.empty() ? "" : ", ").append(plan.vary[i].path);
-  throw InputError(where, name, fmt::format("matches {} varied settings ({}): give more of the path", hits.size(), both));
+  throw InputError(
+      where, name,
+      fmt::format("matches {} varied settings ({}): give more of the path", hits.size(), both));
 }
 
 Pivot::Cells cellsOf(const std::string& cells) {
@@ -67,7 +71,8 @@ std::vector<Group> groupsOf(const StudyPlan& plan, const Pivot& p) {
     std::string label;
     for (std::size_t i = 0; i < plan.vary.size(); ++i)
       if (i != p.row && i != p.column)
-        label.append(label.empty() ? "" : ", ").append(plan.vary[i].path + " = " + plan.vary[i].values[at[i]]);
+        label.append(label.empty() ? "" : ", ")
+            .append(plan.vary[i].path + " = " + plan.vary[i].values[at[i]]);
     const auto [it, fresh] = index.emplace(label, groups.size());
     if (fresh) groups.push_back({label, std::vector<long>(cells, -1)});
     groups[it->second].cases[at[p.row] * columns + at[p.column]] = k;
@@ -86,9 +91,12 @@ std::string cellOf(const StudyData& s, const Pivot& p, long k, std::size_t m) {
   if (!r.missing[m].empty()) return "-";
   const bool rms = s.metrics[m].kind == Metric::Kind::Rms;
   switch (p.cells) {
-    case Pivot::Cells::Ratio: return collect::g(r.values[m][0] / referenceOf(s, k, m));
-    case Pivot::Cells::RelativeError: return collect::g(s.errorOf(k, m).rel);
-    case Pivot::Cells::Value: break;
+    case Pivot::Cells::Ratio:
+      return collect::g(r.values[m][0] / referenceOf(s, k, m));
+    case Pivot::Cells::RelativeError:
+      return collect::g(s.errorOf(k, m).rel);
+    case Pivot::Cells::Value:
+      break;
   }
   return rms ? collect::g(s.errorOf(k, m).abs) : fmt::format("{:.10g}", r.values[m][0]);
 }
@@ -96,9 +104,12 @@ std::string cellOf(const StudyData& s, const Pivot& p, long k, std::size_t m) {
 std::string caption(const StudyData& s, const Pivot& p, std::size_t m) {
   const std::string& text = s.metrics[m].text;
   switch (p.cells) {
-    case Pivot::Cells::Ratio: return text + " / reference";
-    case Pivot::Cells::RelativeError: return "relative error of " + text;
-    case Pivot::Cells::Value: break;
+    case Pivot::Cells::Ratio:
+      return text + " / reference";
+    case Pivot::Cells::RelativeError:
+      return "relative error of " + text;
+    case Pivot::Cells::Value:
+      break;
   }
   return s.metrics[m].kind == Metric::Kind::Rms ? text + " (abs. error)" : text;
 }
@@ -116,7 +127,8 @@ std::string table(const StudyData& s, const Pivot& p, std::size_t m, const Group
       const long k = group.cases[i * columns.values.size() + j];
       md += fmt::format(" {} |", cellOf(s, p, k, m));
       if (!s.at(k).missing[m].empty())
-        notes += fmt::format("\nCase {} ({}): {}\n", k, cell(fmt::format("{}", fmt::join(s.plan.caseValues(k), ", "))),
+        notes += fmt::format("\nCase {} ({}): {}\n", k,
+                             cell(fmt::format("{}", fmt::join(s.plan.caseValues(k), ", "))),
                              cell(s.at(k).ok ? s.at(k).missing[m] : s.at(k).message));
     }
   }
@@ -138,19 +150,22 @@ Pivot parsePivot(const std::string& pivot, const std::string& cells, const Study
   const auto comma = pivot.find(',');
   if (comma == std::string::npos || comma == 0 || comma + 1 == pivot.size() ||
       pivot.find(',', comma + 1) != std::string::npos)
-    throw InputError(where, "", "expected ROW,COLUMN, two varied settings, e.g. --pivot support,boundary");
+    throw InputError(where, "",
+                     "expected ROW,COLUMN, two varied settings, e.g. --pivot support,boundary");
   p.rowName = pivot.substr(0, comma);
   p.columnName = pivot.substr(comma + 1);
   p.row = settingOf(p.rowName, where, plan);
   p.column = settingOf(p.columnName, where, plan);
   if (p.row == p.column)
-    throw InputError(where, plan.vary[p.row].path, "rows and columns are the same setting: give two varied settings");
+    throw InputError(where, plan.vary[p.row].path,
+                     "rows and columns are the same setting: give two varied settings");
   p.cells = cellsOf(cells);
   if (p.cells == Pivot::Cells::Ratio)
     for (const Metric& m : metrics)
       if (m.kind == Metric::Kind::Rms)
-        throw InputError("--pivot-cells " + cells, m.text,
-                         "an rms: metric has no single value to divide by the reference's: use relative_error");
+        throw InputError(
+            "--pivot-cells " + cells, m.text,
+            "an rms: metric has no single value to divide by the reference's: use relative_error");
   p.enabled = true;
   return p;
 }
@@ -162,10 +177,13 @@ std::string pivotArguments(const Pivot& p) {
 
 std::string pivotTables(const StudyData& s, const Pivot& p) {
   const StudyPlan& plan = s.plan;
-  std::string md = fmt::format("# Pivot of the study of {}\n\n{} cases; reference: {}.\n\n", printable(plan.scene), s.n,
-                               printable(s.refText));
-  if (!plan.sets.empty()) md += fmt::format("Every case: `--set {}`.\n\n", printable(fmt::format("{}", fmt::join(plan.sets, " "))));
-  md += fmt::format("Rows: {}; columns: {}.\n", printable(plan.vary[p.row].path), printable(plan.vary[p.column].path));
+  std::string md = fmt::format("# Pivot of the study of {}\n\n{} cases; reference: {}.\n\n",
+                               printable(plan.scene), s.n, printable(s.refText));
+  if (!plan.sets.empty())
+    md += fmt::format("Every case: `--set {}`.\n\n",
+                      printable(fmt::format("{}", fmt::join(plan.sets, " "))));
+  md += fmt::format("Rows: {}; columns: {}.\n", printable(plan.vary[p.row].path),
+                    printable(plan.vary[p.column].path));
   const std::vector<Group> groups = groupsOf(plan, p);
   for (std::size_t m = 0; m < s.metrics.size(); ++m) {
     md += fmt::format("\n## {}\n", printable(caption(s, p, m)));

@@ -25,7 +25,7 @@ struct Pivot {
   std::size_t row = 0, column = 0;  // indices into the plan's vary
   std::string rowName, columnName;  // as given in --pivot
   Cells cells = Cells::Value;
-  std::string text, cellsText;      // the --pivot and --pivot-cells values
+  std::string text, cellsText;  // the --pivot and --pivot-cells values
 };
 
 // --pivot ROW,COLUMN (each a varied setting: its --vary path or the last dotted parts of it,

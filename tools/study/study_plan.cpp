@@ -10,8 +10,9 @@ namespace efgsim {
 namespace {
 
 std::string quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
-                                        "_-+=.,/:@%") == std::string::npos)
+  if (!s.empty() &&
+      s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                          "_-+=.,/:@%") == std::string::npos)
     return s;
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -37,15 +38,20 @@ void checkValues(const Variation& v, const std::string& where) {
   for (std::size_t i = 0; i < v.values.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
       double a = 0, b = 0;
-      if (v.values[i] == v.values[j] || (number(v.values[i], a) && number(v.values[j], b) && a == b))
-        throw InputError(where, v.path, fmt::format("values {} ({}) and {} ({}) are the same: give each value once",
-                                                    j + 1, v.values[j], i + 1, v.values[i]));
+      if (v.values[i] == v.values[j] ||
+          (number(v.values[i], a) && number(v.values[j], b) && a == b))
+        throw InputError(
+            where, v.path,
+            fmt::format("values {} ({}) and {} ({}) are the same: give each value once", j + 1,
+                        v.values[j], i + 1, v.values[i]));
     }
 }
 
 }  // namespace
 
-std::string caseDir(const std::string& dir, long k) { return fmt::format("{}/cases/case_{:04d}", dir, k); }
+std::string caseDir(const std::string& dir, long k) {
+  return fmt::format("{}/cases/case_{:04d}", dir, k);
+}
 
 Variation StudyPlan::parseVary(const std::string& text) {
   const std::string where = "--vary " + text;
@@ -54,16 +60,19 @@ Variation StudyPlan::parseVary(const std::string& text) {
     throw InputError(where, "", "expected PATH=V1,V2,..., e.g. solver.dt=2e-3,1e-3,5e-4");
   Variation v;
   v.path = text.substr(0, eq);
-  if (v.path.find_first_of(" \t\n\r") != std::string::npos || v.path.front() == '.' || v.path.back() == '.' ||
-      v.path.find("..") != std::string::npos)
+  if (v.path.find_first_of(" \t\n\r") != std::string::npos || v.path.front() == '.' ||
+      v.path.back() == '.' || v.path.find("..") != std::string::npos)
     throw InputError(where, v.path, "a key path is dotted keys without spaces, e.g. solver.dt");
   if (eq + 1 == text.size()) throw InputError(where, v.path, "no values after '=': give V1,V2,...");
   const std::string rest = text.substr(eq + 1);
   std::size_t start = 0;
   while (true) {
     const auto comma = rest.find(',', start);
-    const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty()) throw InputError(where, v.path, fmt::format("value {} of the list is empty", v.values.size() + 1));
+    const std::string item =
+        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty())
+      throw InputError(where, v.path,
+                       fmt::format("value {} of the list is empty", v.values.size() + 1));
     if (v.values.size() == 10000) throw InputError(where, v.path, "more than 10000 values");
     v.values.push_back(item);
     if (comma == std::string::npos) break;
@@ -79,8 +88,10 @@ void StudyPlan::check() const {
     checkValues(vary[i], where);
     for (std::size_t j = 0; j < i; ++j)
       if (vary[j].path == vary[i].path)
-        throw InputError(where, vary[i].path, fmt::format("also varied by --vary {}={}: vary each setting once, "
-                                                          "with all its values", vary[j].path, join(vary[j].values, ",")));
+        throw InputError(where, vary[i].path,
+                         fmt::format("also varied by --vary {}={}: vary each setting once, "
+                                     "with all its values",
+                                     vary[j].path, join(vary[j].values, ",")));
   }
   for (std::size_t i = 0; i < metrics.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
@@ -145,7 +156,8 @@ StudyPlan StudyPlan::fromJson(const nlohmann::json& j) {
   p.scene = j.at("scene").get<std::string>();
   p.sets = j.at("sets").get<std::vector<std::string>>();
   for (const auto& v : j.at("vary"))
-    p.vary.push_back({v.at("path").get<std::string>(), v.at("values").get<std::vector<std::string>>()});
+    p.vary.push_back(
+        {v.at("path").get<std::string>(), v.at("values").get<std::vector<std::string>>()});
   p.metrics = j.at("metrics").get<std::vector<std::string>>();
   p.reference = j.at("reference").get<std::string>();
   p.check();

@@ -15,11 +15,11 @@ struct Variation {
 };
 
 struct StudyPlan {
-  std::string scene;                 // absolute path
-  std::vector<std::string> sets;     // PATH=VALUE for every case
+  std::string scene;              // absolute path
+  std::vector<std::string> sets;  // PATH=VALUE for every case
   std::vector<Variation> vary;
   std::vector<std::string> metrics;
-  std::string reference = "auto";    // auto | finest | case:K | FILE (a case.json)
+  std::string reference = "auto";  // auto | finest | case:K | FILE (a case.json)
 
   // "--vary PATH=V1,V2" -> a Variation; throws InputError naming the --vary: no '=', an
   // empty or spaced path, no values, an empty value, a value given twice (also as a number).

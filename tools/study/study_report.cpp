@@ -49,17 +49,22 @@ CaseResult readPlanCase(const fs::path& file, const StudyPlan& plan, long k) {
   const nlohmann::json j = readJson(file);
   const auto field = [&](const char* name) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(name))
-      throw InputError(file.string(), name, "missing: the file is not a case result of efgsim study --only");
+      throw InputError(file.string(), name,
+                       "missing: the file is not a case result of efgsim study --only");
     return j[name];
   };
   if (field("case") != nlohmann::json(k))
-    throw InputError(file.string(), "case", fmt::format("is {}: this is not the result of case {}", field("case").dump(), k));
+    throw InputError(
+        file.string(), "case",
+        fmt::format("is {}: this is not the result of case {}", field("case").dump(), k));
   if (field("sets") != nlohmann::json(plan.caseSets(k)))
-    throw InputError(file.string(), "sets", fmt::format("are {}, but case {} of {} has {}", field("sets").dump(), k,
-                                                        plan.scene, nlohmann::json(plan.caseSets(k)).dump()));
+    throw InputError(file.string(), "sets",
+                     fmt::format("are {}, but case {} of {} has {}", field("sets").dump(), k,
+                                 plan.scene, nlohmann::json(plan.caseSets(k)).dump()));
   if (field("metrics") != nlohmann::json(plan.metrics))
-    throw InputError(file.string(), "metrics", fmt::format("are {}, but the study measures {}", field("metrics").dump(),
-                                                           nlohmann::json(plan.metrics).dump()));
+    throw InputError(file.string(), "metrics",
+                     fmt::format("are {}, but the study measures {}", field("metrics").dump(),
+                                 nlohmann::json(plan.metrics).dump()));
   try {
     return caseFromJson(j);
   } catch (const std::exception& e) {
@@ -91,7 +96,8 @@ StudyPlan readPlan(const fs::path& dir) {
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw InputError((dir / "study.json").string(), "", std::string("not a study plan: ") + e.what());
+    throw InputError((dir / "study.json").string(), "",
+                     std::string("not a study plan: ") + e.what());
   }
 }
 
@@ -109,7 +115,9 @@ std::vector<long> loadCases(StudyData& s) {
     for (std::size_t m = 0; m < s.metrics.size(); ++m) {
       const std::size_t want = s.metrics[m].kind == Metric::Kind::Rms ? kRmsIntervals + 1 : 1;
       if (c.missing[m].empty() && c.values[m].size() != want)
-        throw InputError(f.string(), "", fmt::format("metric {} has {} values, not {}", s.metrics[m].text, c.values[m].size(), want));
+        throw InputError(f.string(), "",
+                         fmt::format("metric {} has {} values, not {}", s.metrics[m].text,
+                                     c.values[m].size(), want));
     }
   }
   return missing;
@@ -122,15 +130,20 @@ void referenceCase(StudyData& s) {
   s.refCase = n - 1;
   if (refSpec.rfind("case:", 0) == 0) {
     double x = 0;
-    if (!numeric(refSpec.substr(5), x) || x < 0 || x >= static_cast<double>(n) || x != std::floor(x))
-      throw InputError("--reference " + refSpec, "", fmt::format("expected case:K with K in 0..{}", n - 1));
+    if (!numeric(refSpec.substr(5), x) || x < 0 || x >= static_cast<double>(n) ||
+        x != std::floor(x))
+      throw InputError("--reference " + refSpec, "",
+                       fmt::format("expected case:K with K in 0..{}", n - 1));
     s.refCase = static_cast<long>(x);
   }
   const CaseResult& r = s.at(s.refCase);
-  if (!r.ok) throw InputError("--reference " + refSpec, "", fmt::format("the reference case {} failed: {}", s.refCase, r.message));
+  if (!r.ok)
+    throw InputError("--reference " + refSpec, "",
+                     fmt::format("the reference case {} failed: {}", s.refCase, r.message));
   s.ref = r.values;
-  s.refText = fmt::format("case {} ({}){}", s.refCase, fmt::join(s.plan.caseValues(s.refCase), ", "),
-                          s.refCase == n - 1 ? ", the finest: the last case of the cross product" : "");
+  s.refText =
+      fmt::format("case {} ({}){}", s.refCase, fmt::join(s.plan.caseValues(s.refCase), ", "),
+                  s.refCase == n - 1 ? ", the finest: the last case of the cross product" : "");
   if (refSpec == "auto" && s.closedRef.inScene)
     s.refText += fmt::format(" (the scene's closed form does not apply: {})", s.closedRef.why);
 }
@@ -150,10 +163,12 @@ void referenceRun(StudyData& s) {
   for (std::size_t m = 0; m < s.metrics.size(); ++m) {
     const auto it = std::find(r.metrics.begin(), r.metrics.end(), s.metrics[m].text);
     if (it == r.metrics.end())
-      throw InputError(f.string(), "", "the reference run did not measure " + s.metrics[m].text +
-                                           " (it measured " + fmt::format("{}", fmt::join(r.metrics, ", ")) + ")");
+      throw InputError(f.string(), "",
+                       "the reference run did not measure " + s.metrics[m].text + " (it measured " +
+                           fmt::format("{}", fmt::join(r.metrics, ", ")) + ")");
     const std::size_t i = static_cast<std::size_t>(it - r.metrics.begin());
-    if (!r.missing[i].empty()) throw InputError(f.string(), "", s.metrics[m].text + ": " + r.missing[i]);
+    if (!r.missing[i].empty())
+      throw InputError(f.string(), "", s.metrics[m].text + ": " + r.missing[i]);
     s.ref[m] = r.values[i];
   }
   s.refText = "the run in " + f.string();
@@ -166,8 +181,7 @@ void chooseReference(StudyData& s, const std::string& refSpec) {
   s.closed = refSpec == "closed";
   if (refSpec == "auto" || s.closed) {
     s.closedRef = closedReference(s.plan, s.metrics);
-    if (s.closed && !s.closedRef.applies())
-      throw closedRefused(s.closedRef);
+    if (s.closed && !s.closedRef.applies()) throw closedRefused(s.closedRef);
     s.closed = s.closedRef.applies();
   }
   if (s.closed)
@@ -185,11 +199,15 @@ void checkSampleTimes(const StudyData& s) {
     const double t0 = s.cases[0].tEnd;
     for (long k = 0; k < s.n; ++k)
       if (s.at(k).tEnd != t0)
-        throw InputError(s.plan.scene, "solver.t_end", fmt::format("{}: cases end at different times ({} and {})", s.metrics[m].text, t0, s.at(k).tEnd));
+        throw InputError(s.plan.scene, "solver.t_end",
+                         fmt::format("{}: cases end at different times ({} and {})",
+                                     s.metrics[m].text, t0, s.at(k).tEnd));
     if (!s.closed && s.refCase < 0) {
       const fs::path f = referenceFile(s.refSpec);
       if (readCase(f).tEnd != t0)
-        throw InputError(f.string(), "solver.t_end", fmt::format("{}: the reference run ends at {}, the cases at {}", s.metrics[m].text, readCase(f).tEnd, t0));
+        throw InputError(f.string(), "solver.t_end",
+                         fmt::format("{}: the reference run ends at {}, the cases at {}",
+                                     s.metrics[m].text, readCase(f).tEnd, t0));
     }
   }
 }
@@ -205,13 +223,17 @@ void computeErrors(StudyData& s) {
     for (std::size_t m = 0; m < M; ++m)
       if (r.missing[m].empty())
         s.err[static_cast<std::size_t>(k)][m] =
-            error(s.metrics[m], r.values[m], s.closed ? std::vector<double>{s.closedRef.values[static_cast<std::size_t>(k)][m]} : s.ref[m]);
+            error(s.metrics[m], r.values[m],
+                  s.closed ? std::vector<double>{s.closedRef.values[static_cast<std::size_t>(k)][m]}
+                           : s.ref[m]);
   }
 }
 
 }  // namespace
 
-std::string findGnuplot() { return render::findOnPath("gnuplot"); }
+std::string findGnuplot() {
+  return render::findOnPath("gnuplot");
+}
 
 int collectStudy(const CollectOptions& o) {
   StudyData s;
@@ -226,7 +248,8 @@ int collectStudy(const CollectOptions& o) {
   if (!missing.empty()) {
     std::string list;
     for (long k : missing) list += (list.empty() ? "" : ", ") + std::to_string(k);
-    fmt::print(stderr, "efgsim study: {}: {} of {} cases have no result yet (case {}); run them first\n",
+    fmt::print(stderr,
+               "efgsim study: {}: {} of {} cases have no result yet (case {}); run them first\n",
                s.dir.string(), missing.size(), s.n, list);
     return 2;
   }
@@ -256,8 +279,9 @@ int collectStudy(const CollectOptions& o) {
       if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
   for (const auto& p : pngs) out.adopt(tmp->path() / p, p);
   out.commit();
-  fmt::print("{}: {} cases, reference {}; wrote study.csv, study.md{}{}\n", s.dir.string(), s.n, s.refText,
-             pivot.enabled ? ", pivot.md" : "", pngs.empty() ? "" : fmt::format(" and {} charts", pngs.size()));
+  fmt::print("{}: {} cases, reference {}; wrote study.csv, study.md{}{}\n", s.dir.string(), s.n,
+             s.refText, pivot.enabled ? ", pivot.md" : "",
+             pngs.empty() ? "" : fmt::format(" and {} charts", pngs.size()));
   if (pivot.enabled) fmt::print("\n{}", pivotMd);
   return 0;
 }
