@@ -19,7 +19,8 @@ Eigen::SparseMatrix<double> restrictToFree(const Eigen::SparseMatrix<double>& A,
   for (int k = 0; k < A.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) {
       const int i = m.freeIndex[it.row()], j = m.freeIndex[it.col()];
-      if (i >= 0 && j >= 0) t.emplace_back(i, j, it.value());
+      if (i >= 0 && j >= 0)
+        t.emplace_back(i, j, m.freeScale[it.row()] * m.freeScale[it.col()] * it.value());
     }
   Eigen::SparseMatrix<double> R(m.freeSize, m.freeSize);
   R.setFromTriplets(t.begin(), t.end());
@@ -85,7 +86,7 @@ void Dynamics::buildMass() {
   fullMass_ = massMatrix(model);
   mass0_ = restrictToFree(fullMass_, model);
   for (int k = 0; k < static_cast<int>(model.joints.size()); ++k) {
-    joints_.emplace_back(model, k, fullMass_);
+    joints_.emplace_back(model, k, fullMass_, mass0_);
     mass0_.coeffRef(joints_.back().xi(), joints_.back().xi()) += joints_.back().mu();
     const Joint& j = model.joints[k];
     if (j.stop)
@@ -128,7 +129,7 @@ void Dynamics::buildLagrange() {
   for (const ConstraintRow& c : model.constraints) {
     if (c.method != BoundaryMethod::Lagrange) continue;
     for (auto [i, v] : c.coeffs)
-      if (model.freeIndex[i] >= 0) g_(row, model.freeIndex[i]) += v;
+      if (model.freeIndex[i] >= 0) g_(row, model.freeIndex[i]) += model.freeScale[i] * v;
     ++row;
   }
   y_ = g_.transpose();
@@ -166,7 +167,7 @@ void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full,
   const Model& m = *model_;
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
-    full[i] = f >= 0 ? q[f] : 0.0;
+    full[i] = f >= 0 ? m.freeScale[i] * q[f] : 0.0;
   }
   for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].expand(q, full, ws.joints[k]);
 }
@@ -176,7 +177,7 @@ void Dynamics::expandVelocity(const Eigen::VectorXd& qdot, Eigen::VectorXd& full
   const Model& m = *model_;
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
-    fullVel[i] = f >= 0 ? qdot[f] : 0.0;
+    fullVel[i] = f >= 0 ? m.freeScale[i] * qdot[f] : 0.0;
   }
   for (std::size_t k = 0; k < joints_.size(); ++k)
     joints_[k].expandVelocity(qdot, fullVel, ws.joints[k]);
@@ -201,7 +202,7 @@ void Dynamics::applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q,
   const Model& m = *model_;
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
-    if (f >= 0) Q[f] += F[i];
+    if (f >= 0) Q[f] += m.freeScale[i] * F[i];
   }
   for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].applyJT(F, Q, ws.joints[k]);
 }

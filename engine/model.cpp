@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+
+#include "engine/parameter_classes.hpp"
 
 namespace efgsim {
 
@@ -9,7 +12,7 @@ namespace {
 
 // Eq. 26-35 set up: the slider point must lie on the rail's axis at t = 0; its u, v become
 // dependent parameters and xi a generalized coordinate.
-void buildJoint(Model& m, const JointSpec& js) {
+void buildJoint(Model& m, const JointSpec& js, const ParameterClasses& classes) {
   Joint j;
   j.name = js.name;
   j.key = js.key;
@@ -65,6 +68,10 @@ void buildJoint(Model& m, const JointSpec& js) {
                      "a support fixes the slider point, which must move with the rail");
   if (m.freeIndex[j.uFull] == -2 || m.freeIndex[j.vFull] == -2)
     throw ModelError(js.key + ".slider", "the slider point is already used by a joint");
+  if (classes.tied(j.uFull) || classes.tied(j.vFull))
+    throw ModelError(js.key + ".slider",
+                     "the slider point is pinned to another beam or on a roller: a slider "
+                     "point may not carry another joint (its rail may)");
   m.freeIndex[j.uFull] = m.freeIndex[j.vFull] = -2;
   j.stop = js.stop.enabled;
   if (!std::isfinite(js.stop.stiffness) || !(js.stop.stiffness > 0.0))
@@ -79,18 +86,26 @@ void buildJoint(Model& m, const JointSpec& js) {
 // Essential boundary conditions (Sec. 3, 6.1): with modified shape functions the parameter at
 // the point is fixed (eliminated, as in FEM); with plain MLS the constraint sum_j N_j(x) d_j
 // becomes a penalty or Lagrange row.
-void addSupports(Model& m, const ModelSpec& spec) {
+void addSupports(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
   ShapeEval e;
   for (const SupportSpec& s : spec.supports) {
     const Beam& b = m.beams[s.beam];
     e.reserve(b.shape->maxSupport());
+    if (s.hasSlide) {
+      const int node = b.physicalNode(s.at);
+      if (b.boundary != BoundaryMethod::Modified || node < 0)
+        throw ModelError(s.key + ".slide",
+                         "a roller needs physical values at its point: "
+                         "boundary = \"modified\" (or FEM at a node)");
+      addRoller(s, b.offset + 3 * node, classes);
+    }
     for (int c = 0; c < 3; ++c) {
       if (!s.fix[c]) continue;
       if (b.boundary == BoundaryMethod::Modified) {
         // Physical values at x: fix the parameter as in FEM (Sec. 3).
         const int node = b.physicalNode(s.at);
         if (node < 0) throw ModelError(s.key + ".at", "no physical parameter at the support");
-        m.freeIndex[b.offset + 3 * node + c] = -1;
+        classes.fix(b.offset + 3 * node + c);
       } else {
         ConstraintRow row;
         row.method = b.boundary;
@@ -140,6 +155,16 @@ Model Model::build(const ModelSpec& spec) {
       throw ModelError(j.key + ".slider.at", "the slider point lies outside its beam [0, L]");
     if (j.sliderAt > 0.0 && j.sliderAt < L) interior[j.slider].push_back(j.sliderAt);
   }
+  for (const PinSpec& p : spec.pins)
+    for (auto [b, at, side] :
+         {std::tuple{p.beamA, p.atA, ".a"}, std::tuple{p.beamB, p.atB, ".b"}}) {
+      checkBeam(b, p.key + side + ".beam");
+      const Eigen::Vector2d ax = spec.beams[b].end - spec.beams[b].start;
+      const double L = std::hypot(ax.x(), ax.y());
+      if (!(at >= 0.0 && at <= L))
+        throw ModelError(p.key + side + ".at", "the point lies outside its beam [0, L]");
+      if (at > 0.0 && at < L) interior[b].push_back(at);
+    }
   for (std::size_t i = 0; i < spec.beams.size(); ++i) {
     m.beams.push_back(buildBeam(spec.beams[i], interior[i]));
     m.beams.back().offset = m.fullSize;
@@ -147,16 +172,20 @@ Model Model::build(const ModelSpec& spec) {
   }
   m.freeIndex.assign(m.fullSize, 0);
   m.supports = spec.supports;
-  addSupports(m, spec);
+  // The linear elimination (supports, rollers, pins), then the translational joints on top.
+  ParameterClasses classes(m.fullSize);
+  addSupports(m, spec, classes);
+  addPins(m, spec, classes);
+  for (int i = 0; i < m.fullSize; ++i)
+    if (classes.fixed(i)) m.freeIndex[i] = -1;
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)
     throw ModelError(spec.joints.front().key,
                      "a joint needs solver.kind = \"dynamic\": scenes "
                      "with joints are solved as motion");
-  for (const JointSpec& js : spec.joints) buildJoint(m, js);
-  for (int& f : m.freeIndex)
-    if (f >= 0) f = m.freeSize++;
+  for (const JointSpec& js : spec.joints) buildJoint(m, js, classes);
+  classes.number(m.freeIndex, m.freeScale, m.freeSize);
   for (Joint& j : m.joints) j.xi = m.freeSize++;
   for (const LoadSpec& l : spec.loads) {
     checkBeam(l.beam, l.key + ".beam");

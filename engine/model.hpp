@@ -8,6 +8,7 @@
 
 #include "engine/beam.hpp"
 #include "engine/model_spec.hpp"
+#include "engine/pin_joint.hpp"
 
 namespace efgsim {
 
@@ -45,12 +46,16 @@ class Model {
   std::vector<LoadSpec> loads;
   std::vector<ConstraintRow> constraints;  // penalty and Lagrange rows
   SolverSpec solver;
-  int fullSize = 0;  // number of parameters of all beams (3 per node)
-  std::vector<Joint> joints;
+  int fullSize = 0;                   // number of parameters of all beams (3 per node)
+  std::vector<Joint> joints;          // translational
+  std::vector<Pin> pins;              // revolute and rigid (engine/pin_joint.hpp)
   std::vector<SupportSpec> supports;  // as given (the snapshot draws them)
   // full parameter -> generalized coordinate; -1 fixed by elimination, -2 dependent (a slider
-  // point, given by its joint)
+  // point, given by its joint). Pins map several parameters to one coordinate, a roller along
+  // a skew direction with a weight: d_i = freeScale[i] q[freeIndex[i]] (engine/
+  // parameter_classes.hpp); freeScale is 1 but for a skew roller's smaller component.
   std::vector<int> freeIndex;
+  std::vector<double> freeScale;
   int freeSize = 0;  // generalized coordinates: free parameters, then one xi per joint
 
   int lagrangeCount() const;

@@ -43,12 +43,15 @@ struct BeamSpec {
   DiscretizationSpec disc;
 };
 
-// A support fixes some of u, v, psi of a beam at a material coordinate (usually an end).
+// A support fixes some of u, v, psi of a beam at a material coordinate (usually an end). A
+// roller (`slide`) lets the point move only along a direction: -c_y u + c_x v = 0.
 struct SupportSpec {
   int beam = 0;
   double at = 0.0;                               // material coordinate [length]
   std::array<bool, 3> fix{false, false, false};  // u, v, psi
-  std::string key;                               // scene key path, for error messages
+  bool hasSlide = false;
+  Eigen::Vector2d slide = Eigen::Vector2d::UnitX();  // roller direction c (any length)
+  std::string key;                                   // scene key path, for error messages
 };
 
 // External dead loads in the global frame.
@@ -84,6 +87,18 @@ struct JointSpec {
   std::string key;
 };
 
+// A pin (revolute: the two points' positions coincide, rotations free) or a weld (rigid:
+// positions and rotations coincide) between two beam points that coincide in the reference
+// geometry. Both constraints are linear in the parameters and eliminated once
+// (engine/pin_joint.hpp).
+struct PinSpec {
+  enum class Kind { Revolute, Rigid } kind = Kind::Revolute;
+  std::string name;
+  int beamA = 0, beamB = 0;
+  double atA = 0.0, atB = 0.0;  // material coordinates on each beam [length]
+  std::string key;
+};
+
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
   bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
@@ -111,7 +126,8 @@ struct ModelSpec {
   std::vector<BeamSpec> beams;
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
-  std::vector<JointSpec> joints;
+  std::vector<JointSpec> joints;  // translational
+  std::vector<PinSpec> pins;      // revolute and rigid
   SolverSpec solver;
 };
 

@@ -69,8 +69,8 @@ struct System {
           const int fi = m.freeIndex[i];
           if (fi < 0) continue;
           if (J) {
-            out.emplace_back(fi, row, v);
-            out.emplace_back(row, fi, v);
+            out.emplace_back(fi, row, m.freeScale[i] * v);
+            out.emplace_back(row, fi, m.freeScale[i] * v);
           }
         }
         r[row] = g;
@@ -80,11 +80,12 @@ struct System {
     roundoff = std::max(roundoff, fpen.norm());
     f += fpen;
     for (int i = 0; i < m.fullSize; ++i)
-      if (m.freeIndex[i] >= 0) r[m.freeIndex[i]] = f[i];
+      if (m.freeIndex[i] >= 0) r[m.freeIndex[i]] += m.freeScale[i] * f[i];
     if (J) {
       for (const auto& t : trip) {
         const int a = m.freeIndex[t.row()], b = m.freeIndex[t.col()];
-        if (a >= 0 && b >= 0) out.emplace_back(a, b, t.value());
+        if (a >= 0 && b >= 0)
+          out.emplace_back(a, b, m.freeScale[t.row()] * m.freeScale[t.col()] * t.value());
       }
       J->resize(nFree + nLag, nFree + nLag);
       J->setFromTriplets(out.begin(), out.end());
@@ -112,7 +113,7 @@ std::pair<double, double> update(const System& sys, const Eigen::VectorXd& dz, S
   double dmax = 0.0, dnorm = 0.0;
   for (int i = 0; i < sys.m.fullSize; ++i)
     if (const int fi = sys.m.freeIndex[i]; fi >= 0) {
-      res.d[i] += dz[fi];
+      res.d[i] += sys.m.freeScale[i] * dz[fi];
       dmax = std::max(dmax, std::abs(dz[fi]));
       dnorm = std::max(dnorm, std::abs(res.d[i]));
     }

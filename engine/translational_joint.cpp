@@ -20,7 +20,8 @@ void railShape(const Beam& rail, double s, ShapeEval& e) {
 // The constant data of J6: the columns of M_full at the slider point (c = P' M_full E_k and
 // m = E_k' M_full E_k), mu = m_xx, and the rail's block among the coordinates.
 TranslationalJoint::TranslationalJoint(const Model& model, int index,
-                                       const Eigen::SparseMatrix<double>& fullMass)
+                                       const Eigen::SparseMatrix<double>& fullMass,
+                                       const Eigen::SparseMatrix<double>& mass0)
     : model_(&model), index_(index) {
   const Joint& j = spec();
   for (auto [col, out] : {std::pair{j.uFull, &colU_}, std::pair{j.vFull, &colV_}})
@@ -41,6 +42,16 @@ TranslationalJoint::TranslationalJoint(const Model& model, int index,
       railLo_ = std::min(railLo_, model.freeIndex[i]);
       railHi_ = std::max(railHi_, model.freeIndex[i] + 1);
     }
+  // Widen to a block of M0: pins couple the rail's mass to other beams'.
+  for (int lo = -1, hi = -1; railLo_ < railHi_ && (lo != railLo_ || hi != railHi_);) {
+    lo = railLo_;
+    hi = railHi_;
+    for (int c = lo; c < hi; ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(mass0, c); it; ++it) {
+        railLo_ = std::min(railLo_, static_cast<int>(it.row()));
+        railHi_ = std::max(railHi_, static_cast<int>(it.row()) + 1);
+      }
+  }
 }
 
 JointKinematics TranslationalJoint::kinematics() const {
@@ -93,8 +104,8 @@ void TranslationalJoint::applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q,
   for (std::size_t e = 0; e < jk.rail.size(); ++e) {
     const int i = N.offset + 3 * jk.rail.index[e];
     const int fu = model_->freeIndex[i], fv = model_->freeIndex[i + 1];
-    if (fu >= 0) Q[fu] += jk.rail.N[e] * Fk.x();
-    if (fv >= 0) Q[fv] += jk.rail.N[e] * Fk.y();
+    if (fu >= 0) Q[fu] += model_->freeScale[i] * (jk.rail.N[e] * Fk.x());
+    if (fv >= 0) Q[fv] += model_->freeScale[i + 1] * (jk.rail.N[e] * Fk.y());
   }
 }
 
@@ -113,7 +124,7 @@ void TranslationalJoint::subtractJdotForce(double xd, const Eigen::VectorXd& ful
 void TranslationalJoint::constantColumns(Eigen::Ref<Eigen::MatrixXd> U) const {
   for (auto [col, c] : {std::pair{&colU_, 0}, std::pair{&colV_, 1}})
     for (auto [i, v] : *col)
-      if (model_->freeIndex[i] >= 0) U(model_->freeIndex[i], c) += v;
+      if (model_->freeIndex[i] >= 0) U(model_->freeIndex[i], c) += model_->freeScale[i] * v;
   U(xi(), 4) = 1.0;
 }
 
@@ -128,11 +139,12 @@ void TranslationalJoint::fillColumns(const JointKinematics& jk, const BandedLdlt
     col.setZero();
     col[j.xi] = jk.tangent[c];
     for (std::size_t e = 0; e < jk.rail.size(); ++e) {
-      const int f = model_->freeIndex[N.offset + 3 * jk.rail.index[e] + c];
-      if (f >= 0) col[f] += jk.rail.N[e];
+      const int i = N.offset + 3 * jk.rail.index[e] + c;
+      if (model_->freeIndex[i] >= 0)
+        col[model_->freeIndex[i]] += model_->freeScale[i] * jk.rail.N[e];
     }
-    // M0 is block diagonal (beams do not share mass, xi sits alone on the diagonal), so
-    // only the rail's block and xi need solving.
+    // M0 is block diagonal (beams share mass only through pins, xi sits alone on the
+    // diagonal), so only the rail's block and xi need solving.
     auto z = Z.col(2 + c);
     z = col;
     if (railHi_ > railLo_) m0.solveInPlace(z, railLo_, railHi_);

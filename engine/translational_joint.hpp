@@ -32,7 +32,10 @@ class TranslationalJoint {
   static constexpr int kRank = 5;
 
   // `model` must outlive the joint (the Dynamics holding both shares its ownership).
-  TranslationalJoint(const Model& model, int index, const Eigen::SparseMatrix<double>& fullMass);
+  // mass0: the constant part of M on the generalized coordinates, whose block holding the
+  // rail is the only one a Woodbury column of this joint needs solved.
+  TranslationalJoint(const Model& model, int index, const Eigen::SparseMatrix<double>& fullMass,
+                     const Eigen::SparseMatrix<double>& mass0);
 
   const Joint& spec() const { return model_->joints[index_]; }
   int xi() const { return spec().xi; }  // index of xi among the generalized coordinates
@@ -72,7 +75,9 @@ class TranslationalJoint {
   double mu_ = 1.0;
   Eigen::Vector2d X0_ = Eigen::Vector2d::Zero();  // reference position of the slider point
   Eigen::Vector2d railStart_ = Eigen::Vector2d::Zero(), railAxis_ = Eigen::Vector2d::Zero();
-  int railLo_ = 0, railHi_ = 0;  // range of the rail's free parameters among the coordinates
+  // The block of M0 that holds the rail's free parameters: the rail alone, or with the beams
+  // pinned to it (no coupling between [railLo_, railHi_) and the other coordinates).
+  int railLo_ = 0, railHi_ = 0;
 };
 
 // Shape functions of a rail at s; beyond the rail's ends they are continued linearly (C1),

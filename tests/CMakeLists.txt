@@ -20,6 +20,7 @@ add_executable(efgsim_tests
   modified_shape_test.cpp
   output_faults_test.cpp
   output_paths_test.cpp
+  pin_joint_test.cpp
   png_fixtures.cpp
   png_read_test.cpp
   quadrature_test.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "engine/number_text.hpp"
 #include "tools/scene/set_override.hpp"
@@ -220,10 +221,18 @@ struct Loader {
       r.string("name", "");
       s.beam = findBeam(r, scene.spec);
       s.at = readAt(r, beamLength(scene.spec.beams[s.beam]));
+      if (r.has("slide")) {  // a roller: the point moves only along this direction
+        const auto c = r.numbers("slide", 2);
+        s.hasSlide = true;
+        s.slide = {c[0], c[1]};
+        if (!s.slide.allFinite() || !(s.slide.norm() > 0.0))
+          r.fail("slide", "the direction must be a finite, non-zero vector");
+      }
       const toml::array* fix = r.array("fix");
-      if (!fix) r.fail("fix", "required key 'fix' is missing (a list of \"u\", \"v\", \"phi\")");
-      if (fix->empty()) r.fail("fix", "fixes nothing: give some of \"u\", \"v\", \"phi\"");
-      for (std::size_t i = 0; i < fix->size(); ++i) {
+      if (!fix && !s.hasSlide)
+        r.fail("fix", "required key 'fix' is missing (a list of \"u\", \"v\", \"phi\")");
+      if (fix && fix->empty()) r.fail("fix", "fixes nothing: give some of \"u\", \"v\", \"phi\"");
+      for (std::size_t i = 0; fix && i < fix->size(); ++i) {
         const auto* str = fix->get(i)->as_string();
         const std::string v = str ? str->get() : "";
         const int c = v == "u" ? 0 : v == "v" ? 1 : v == "phi" ? 2 : -1;
@@ -231,6 +240,9 @@ struct Loader {
           r.failAt(fix->get(i), r.keyPath("fix"),
                    "entry " + std::to_string(i) + " must be \"u\", \"v\" or \"phi\"");
         if (s.fix[c]) r.failAt(fix->get(i), r.keyPath("fix"), "\"" + v + "\" is fixed twice");
+        if (s.hasSlide && c < 2)
+          r.failAt(fix->get(i), r.keyPath("fix"),
+                   "a roller (slide) already constrains u and v; fix may only add \"phi\"");
         s.fix[c] = true;
       }
       r.finish();
@@ -275,7 +287,11 @@ struct Loader {
       j.name = r.string("name");
       if (j.name.empty() || j.name.find_first_of(". \t\"'") != std::string::npos)
         r.fail("name", "a joint name must be non-empty, without dots, spaces or quotes");
-      r.choice("kind", {"translational"});
+      const std::string kind = r.choice("kind", {"translational", "revolute", "rigid"});
+      if (kind != "translational") {
+        pin(r, key, j.name, kind);
+        continue;
+      }
       const toml::table* sl = r.table("slider");
       if (!sl)
         r.fail("slider", "required key 'slider' is missing, e.g. { beam = \"M\", at = \"end\" }");
@@ -300,6 +316,28 @@ struct Loader {
       r.finish();
       scene.spec.joints.push_back(j);
     }
+  }
+
+  // A revolute or rigid joint: a = { beam, at }, b = { beam, at } (engine/pin_joint.hpp).
+  void pin(TableReader& r, const std::string& key, const std::string& name,
+           const std::string& kind) {
+    PinSpec p;
+    p.key = key;
+    p.name = name;
+    p.kind = kind == "rigid" ? PinSpec::Kind::Rigid : PinSpec::Kind::Revolute;
+    for (auto [side, beam, at] :
+         {std::tuple{"a", &p.beamA, &p.atA}, std::tuple{"b", &p.beamB, &p.atB}}) {
+      const toml::table* t = r.table(side);
+      if (!t)
+        r.fail(side, std::string("required key '") + side +
+                         "' is missing, e.g. { beam = \"crank\", at = \"end\" }");
+      TableReader pr(*t, r.keyPath(side), scene.ctx);
+      *beam = beamByName(pr, "beam");
+      *at = readAt(pr, beamLength(scene.spec.beams[*beam]));
+      pr.finish();
+    }
+    r.finish();
+    scene.spec.pins.push_back(p);
   }
 
   void loads(TableReader& root) {
