@@ -208,8 +208,12 @@ int Model::lagrangeCount() const {
 Model::BeamDofs Model::dofs(int beam) const {
   BeamDofs d;
   const Beam& b = beams[beam];
+  std::vector<int> uses(freeSize, 0);
+  for (int f : freeIndex)
+    if (f >= 0) ++uses[f];
   for (int i = b.offset; i < b.offset + b.params(); ++i) {
     d.free += freeIndex[i] >= 0;
+    d.shared += freeIndex[i] >= 0 && uses[freeIndex[i]] > 1;
     d.fixed += freeIndex[i] == -1;
     d.dependent += freeIndex[i] == -2;
   }

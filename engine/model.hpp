@@ -65,6 +65,7 @@ class Model {
   // slider point, given by its joint's xi and the rail).
   struct BeamDofs {
     int free = 0, fixed = 0, dependent = 0;
+    int shared = 0;  // free, but one coordinate with another parameter (a pin, a skew roller)
   };
   BeamDofs dofs(int beam) const;
   // Only then are end stops evaluated anywhere (forces, frequencies, sub-steps, contacts).

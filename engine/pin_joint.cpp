@@ -56,7 +56,8 @@ void addPins(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
         throw ModelError(ps.key + side[s] + ".beam", "refers to a beam that does not exist");
     if (p.beam[0] == p.beam[1])
       throw ModelError(ps.key + ".b.beam", "a joint connects two different beams");
-    for (int s = 0; s < 2; ++s) p.first[s] = pointParameter(m, p.beam[s], p.at[s], ps.key + side[s]);
+    for (int s = 0; s < 2; ++s)
+      p.first[s] = pointParameter(m, p.beam[s], p.at[s], ps.key + side[s]);
     const Eigen::Vector2d A = m.beams[p.beam[0]].reference(p.at[0]);
     const Eigen::Vector2d B = m.beams[p.beam[1]].reference(p.at[1]);
     const double scale = std::max(m.beams[p.beam[0]].length, m.beams[p.beam[1]].length);
@@ -81,8 +82,9 @@ void addRoller(const SupportSpec& s, int uFull, ParameterClasses& classes) {
   const auto joined = std::abs(c.x()) >= std::abs(c.y()) ? classes.join(v, u, c.y() / c.x())
                                                          : classes.join(u, v, c.x() / c.y());
   if (joined != ParameterClasses::Join::Joined)
-    throw ModelError(s.key + ".slide", "the point's u and v are already tied: the roller is "
-                                       "redundant");
+    throw ModelError(s.key + ".slide",
+                     "the point's u and v are already tied: the roller is "
+                     "redundant");
 }
 
 }  // namespace efgsim

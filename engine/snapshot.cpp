@@ -52,8 +52,11 @@ Snapshot makeSnapshot(const Model& model, const Eigen::VectorXd& d, double t, in
     s.beams.push_back(std::move(c));
   }
   for (const SupportSpec& sp : model.supports)
-    s.supports.push_back(
-        {positionAt(model.beams[sp.beam], d, sp.at), sp.fix[0], sp.fix[1], sp.fix[2]});
+    s.supports.push_back({positionAt(model.beams[sp.beam], d, sp.at), sp.fix[0], sp.fix[1],
+                          sp.fix[2], sp.hasSlide, std::atan2(sp.slide.y(), sp.slide.x())});
+  for (const Pin& pin : model.pins)
+    s.pins.push_back(
+        {positionAt(model.beams[pin.beam[0]], d, pin.at[0]), pin.kind == PinSpec::Kind::Rigid});
   for (const LoadSpec& l : model.loads) {
     const double factor = l.history.factor(t);
     const Beam& b = model.beams[l.beam];

@@ -23,6 +23,12 @@ struct Snapshot {
   struct Support {
     Eigen::Vector2d position;                // current position of the supported point
     bool u = false, v = false, phi = false;  // fixed components (u, v: pin; v: roller; all: clamp)
+    bool slide = false;                      // a roller along slideAngle
+    double slideAngle = 0.0;                 // [rad]
+  };
+  struct Pin {                 // a revolute or rigid joint between two beams
+    Eigen::Vector2d position;  // the joined point [length]
+    bool rigid = false;
   };
   struct Sleeve {
     std::string joint;
@@ -41,6 +47,7 @@ struct Snapshot {
   };
   std::vector<BeamCurve> beams;
   std::vector<Support> supports;
+  std::vector<Pin> pins;
   std::vector<Sleeve> sleeves;
   std::vector<Stop> stops;
   std::vector<Load> loads;

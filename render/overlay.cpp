@@ -52,8 +52,12 @@ void Overlay::draw(const OverlayData& d, bool panel) {
   const float s = static_cast<float>(h_) / 720.0f;
   // Time label and legend, top right.
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w_) - 230.0f * s, 10.0f * s));
-  const float legendRows = static_cast<float>(d.legend.size());
-  ImGui::SetNextWindowSize(ImVec2(220.0f * s, (48.0f + 22.0f * legendRows) * s));
+  // Its height from the font's own line height (a fixed height per row clipped the third
+  // beam at small frame sizes, where the font does not shrink with the frame).
+  const float legendRows = 1.0f + static_cast<float>(d.legend.size());
+  const ImGuiStyle& style = ImGui::GetStyle();
+  ImGui::SetNextWindowSize(ImVec2(
+      220.0f * s, 2.0f * style.WindowPadding.y + legendRows * ImGui::GetFrameHeightWithSpacing()));
   ImGui::SetNextWindowBgAlpha(0.75f);
   ImGui::Begin("legend", nullptr, fixed);
   ImGui::Text("t = %.3f", d.t);

@@ -36,6 +36,13 @@ void drawSnapshot(Painter& p, const Snapshot& s, const View& v, const DrawOption
       p.polygon({c, offset(c, -a, 1.8f * a), offset(c, a, 1.8f * a)}, kInk);
       p.polyline({offset(c, -1.6f * a, 1.8f * a), offset(c, 1.6f * a, 1.8f * a)}, 0.6f * w, kInk);
       p.disc(c, 0.7f * w, {1, 1, 1});
+    } else if (sp.slide) {  // a roller on a guide along its direction
+      const float ca = std::cos(static_cast<float>(sp.slideAngle)),
+                  sa = -std::sin(static_cast<float>(sp.slideAngle));
+      p.polyline({offset(c, -6 * a * ca, -6 * a * sa), offset(c, 6 * a * ca, 6 * a * sa)}, 0.6f * w,
+                 kInk);
+      p.disc(c, a, kInk);
+      p.disc(c, a - 0.6f * w, {1, 1, 1});
     } else if (sp.v || sp.u) {  // roller
       p.disc(offset(c, 0, a), a, kInk);
       p.disc(offset(c, 0, a), a - 0.6f * w, {1, 1, 1});
@@ -52,6 +59,16 @@ void drawSnapshot(Painter& p, const Snapshot& s, const View& v, const DrawOption
         p.disc(v.toPixel(q), 0.9f * w, kInk);
         p.disc(v.toPixel(q), 0.5f * w, {1, 1, 1});
       }
+  }
+  for (const auto& pin : s.pins) {  // a hinge: a ring; a weld: a filled square
+    const Point c = v.toPixel(pin.position);
+    const float a = 1.6f * w;
+    if (pin.rigid) {
+      p.polygon({offset(c, -a, -a), offset(c, a, -a), offset(c, a, a), offset(c, -a, a)}, kInk);
+    } else {
+      p.disc(c, a, kInk);
+      p.disc(c, a - 0.6f * w, {1, 1, 1});
+    }
   }
   for (const auto& st : s.stops) {  // a bar across the rail at each stopped end
     const Point c = v.toPixel(st.position);

@@ -108,8 +108,9 @@ TEST(Cli, CheckReportsWhatEachSceneModels) {
   };
   CommandResult r = check("cantilever.toml");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(has(
-      r, "not built: mass matrix (static), sliding coordinates (no joints), end stops (no joints)"))
+  EXPECT_TRUE(has(r,
+                  "not built: mass matrix (static), sliding coordinates (no translational joints), "
+                  "end stops (no translational joints)"))
       << r.output;
   EXPECT_FALSE(has(r, "stability:")) << r.output;
 
@@ -117,7 +118,9 @@ TEST(Cli, CheckReportsWhatEachSceneModels) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 33 of its 33 parameters")) << r.output;
   EXPECT_TRUE(has(r, "consistent mass matrix 33 x 33, banded LDL^T")) << r.output;
-  EXPECT_TRUE(has(r, "not built: sliding coordinates (no joints), end stops (no joints)"))
+  EXPECT_TRUE(has(r,
+                  "not built: sliding coordinates (no translational joints), end stops (no "
+                  "translational joints)"))
       << r.output;
   EXPECT_TRUE(has(r, "RK4 limit dt = 0.00694475; dt = 0.001 is 0.144 of it")) << r.output;
 

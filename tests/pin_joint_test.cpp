@@ -201,7 +201,8 @@ TEST(PinJoint, WeldedBeamsAreOneBeam) {
   ModelSpec one = two;
   one.pins.clear();
   one.beams.pop_back();
-  one.beams[0] = test::straightBeam("one", 2.5, 0.0, 11, ShapeMethod::Fem, 2.0, two.beams[0].section);
+  one.beams[0] =
+      test::straightBeam("one", 2.5, 0.0, 11, ShapeMethod::Fem, 2.0, two.beams[0].section);
   one.loads[0].beam = 0;
   one.loads[0].at = 2.5;
   const Model m2 = Model::build(two), m1 = Model::build(one);

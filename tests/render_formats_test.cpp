@@ -191,3 +191,29 @@ TEST(RenderFormatsFrameTimes, AdaptiveStepCutAtALandingTimeEndsOnIt) {
   EXPECT_EQ(s.t, T);
   EXPECT_EQ(seen, std::vector<double>{T});
 }
+
+// Every dynamic scene in scenes/ (the new ones too, without listing them here) renders to an
+// MP4 that ffprobe decodes with every frame: t = 0 .. 0.1 at 20 fps, 3 frames.
+TEST(SceneMovies, EveryDynamicSceneRendersToAPlayableMp4) {
+  const fs::path dir = freshDir("scenes");
+  int rendered = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(EFGSIM_SOURCE_DIR) / "scenes")) {
+    if (e.path().extension() != ".toml") continue;
+    if (efgsim::loadScene(e.path().string()).spec.solver.kind != efgsim::SolverKind::Dynamic)
+      continue;
+    const fs::path movie = dir / (e.path().stem().string() + ".mp4");
+    const Ended r = run({EFGSIM_BINARY, "render", e.path().string(), "--set", "solver.t_end=0.1",
+                         "--fps", "20", "--size", "96x64", "-o", movie.string()},
+                        dir);
+    ASSERT_TRUE(r.exited && r.status == 0) << e.path() << ": " << r.output;
+    const Ended p = run({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0",
+                         "-count_frames", "-show_entries", "stream=codec_name,nb_read_frames",
+                         "-of", "default=noprint_wrappers=1", movie.string()},
+                        dir);
+    ASSERT_TRUE(p.exited && p.status == 0) << p.output;
+    EXPECT_NE(p.output.find("codec_name=h264\nnb_read_frames=3\n"), std::string::npos)
+        << e.path() << ": " << p.output;
+    ++rendered;
+  }
+  EXPECT_GE(rendered, 4);  // the paper's two, the four-bar and the slider-crank at least
+}

@@ -82,6 +82,9 @@ int beamLines(Report& r, const Scene& scene, const Model& model, bool dynamic) {
     const Model::BeamDofs dofs = model.dofs(static_cast<int>(i));
     std::string rest;
     if (dofs.fixed > 0) rest += fmt::format(", {} fixed by supports", dofs.fixed);
+    if (dofs.shared > 0)
+      rest += fmt::format(
+          ", {} shared (one unknown with a parameter of a pin, weld or skew roller)", dofs.shared);
     if (dofs.dependent > 0)
       rest += fmt::format(", {} dependent (the slider point of {})", dofs.dependent,
                           dependentOf(model, static_cast<int>(i)));
@@ -95,6 +98,14 @@ int beamLines(Report& r, const Scene& scene, const Model& model, bool dynamic) {
 // Each joint: what slides along what, its unknown (Eq. 31-32), its end stops and mass matrix.
 void jointLines(Report& r, const Model& model) {
   const SolverSpec& s = model.solver;
+  for (const Pin& p : model.pins) {
+    const bool rigid = p.kind == PinSpec::Kind::Rigid;
+    r.line(fmt::format("joint '{}': {}, x = {:g} of '{}' on x = {:g} of '{}'", p.name,
+                       rigid ? "rigid" : "revolute", p.at[0], model.beams[p.beam[0]].name, p.at[1],
+                       model.beams[p.beam[1]].name));
+    r.line(fmt::format("  eliminated: {}: one unknown each for both beams (engine/pin_joint.hpp)",
+                       rigid ? "u, v and phi" : "u and v (phi free on each side)"));
+  }
   for (const Joint& j : model.joints) {
     const Beam& M = model.beams[j.slider];
     const Beam& N = model.beams[j.rail];
@@ -171,9 +182,10 @@ void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dyn
       r.line(fmt::format("  joint '{}': the rail's N, N', N'' at the slider point{}", j.name,
                          j.stop ? "; its end stop's force" : ""));
   }
-  if (xis == 0) notBuilt.push_back("sliding coordinates (no joints)");
+  if (xis == 0) notBuilt.push_back("sliding coordinates (no translational joints)");
   if (!model.anyStop())
-    notBuilt.push_back(xis == 0 ? "end stops (no joints)" : "end stops (no joint has one)");
+    notBuilt.push_back(xis == 0 ? "end stops (no translational joints)"
+                                : "end stops (no joint has one)");
   if (!notBuilt.empty()) {
     std::string nb;
     for (const auto& x : notBuilt) nb += (nb.empty() ? "" : ", ") + x;
