@@ -49,9 +49,9 @@ struct SupportSpec {
   int beam = 0;
   double at = 0.0;                               // material coordinate [length]
   std::array<bool, 3> fix{false, false, false};  // u, v, psi
+  std::string key;                               // scene key path, for error messages
   bool hasSlide = false;
   Eigen::Vector2d slide = Eigen::Vector2d::UnitX();  // roller direction c (any length)
-  std::string key;                                   // scene key path, for error messages
 };
 
 // External dead loads in the global frame.

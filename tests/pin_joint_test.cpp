@@ -10,6 +10,7 @@
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
 #include "engine/static_solver.hpp"
+#include "engine/strain_energy.hpp"
 #include "tests/test_support.hpp"
 #include "tools/scene/scene_loader.hpp"
 
@@ -303,4 +304,34 @@ TEST(PinJoint, FreeMechanismConservesMomenta) {
   EXPECT_NEAR(P0.y(), -1.0 * 0.2, 1e-12);
   EXPECT_LT(pDrift, 1e-12);
   EXPECT_LT(hDrift, 1e-7);
+}
+
+// Statics of the slider-crank with stiff links: the crank clamped at A, a force P along X on
+// the slider C. The rigid mechanism's virtual work, M_A dphi + P dx_C = 0, gives the moment at A
+// M_A = -P dx_C/dphi = P (r sin(phi) + r^2 sin(phi) cos(phi) / sqrt(l^2 - r^2 sin^2(phi))),
+// = P at the drawn angle (sin = 0.8, cos = 0.6, sqrt(6.4 - 0.64) = 2.4). The clamp's moment is
+// read off the equilibrium as f_int - f_ext at A's rotation (not from the reactions module).
+TEST(PinJoint, StaticSliderCrankMatchesVirtualWork) {
+  const double P = 100.0, r = 1.0, l = std::sqrt(6.4), s = 0.8, c = 0.6;
+  std::vector<std::string> sets{"solver.kind=\"static\"", "support.A.fix=[\"u\",\"v\",\"phi\"]"};
+  for (const char* beam : {"crank", "rod"})
+    for (const char* k : {"EA", "GA", "EI"})
+      sets.push_back(std::string("beam.") + beam + "." + k + "=" +
+                     std::to_string((std::string(k) == "EI" ? 200.0 : 1e4) * 1e4));
+  Scene scene = loadScene(test::scenepath("slider_crank.toml"), sets);
+  LoadSpec& load = scene.spec.loads.at(0);
+  load.beam = 1;  // the rod's end, C
+  load.at = l;
+  load.moment = 0.0;
+  load.force = {P, 0.0};
+  load.history = LoadHistory{};
+  const Model model = Model::build(scene.spec);
+  const StaticResult res = solveStatic(model);
+  ASSERT_TRUE(res.converged) << res.message;
+  Eigen::VectorXd fint = Eigen::VectorXd::Zero(model.fullSize);
+  efgsim::strainEnergy(model, res.d, false, &fint, nullptr);
+  const double moment = fint[2];  // psi of the crank's node 0 (no external moment there)
+  const double virtualWork = P * (r * s + r * r * s * c / std::sqrt(l * l - r * r * s * s));
+  EXPECT_NEAR(virtualWork, P, 1e-12 * P);
+  EXPECT_NEAR(moment, virtualWork, 1e-4 * P) << "measured " << moment;
 }
