@@ -13,6 +13,8 @@ add_library(efgsim_engine STATIC
   model.cpp
   modified_shape.cpp
   observables.cpp
+  point_mass.cpp
+  reactions.cpp
   quadrature.cpp
   reissner_beam.cpp
   runge_kutta.cpp

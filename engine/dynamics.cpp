@@ -114,6 +114,7 @@ void Dynamics::buildLoads() {
     histories_.push_back(&l.history);
     for (double t : l.history.breakpoints()) breakpoints_.push_back(t);
   }
+  if (model_->hasGravity) gravity_ = gravityLoad(*model_);
   std::sort(breakpoints_.begin(), breakpoints_.end());
   breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
 }
@@ -288,6 +289,7 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   addPenalty(m, ws.full, &ws.fullForce);
   externalForce(t, side, ws.y);
   const double power = ws.y.dot(ws.fullVel);
+  if (gravity_.size() > 0) ws.y += gravity_;  // a potential force: not in the power of W_ext
   ws.y -= ws.fullForce;
   // Exact M(q): the velocity-quadratic force -M_full Jdot qdot (J4).
   if (exact_)
@@ -346,6 +348,31 @@ double Dynamics::mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorX
   const double kinetic = 0.5 * ws.fullVel.dot(ws.fullForce);
   return kinetic + efgsim::strainEnergy(*model_, ws.full, false, nullptr, nullptr) +
          addPenalty(*model_, ws.full, nullptr) + stopEnergy(q);
+}
+
+double Dynamics::gravityEnergy(const Eigen::VectorXd& q) const {
+  if (gravity_.size() == 0) return 0.0;
+  Eigen::VectorXd full(model_->fullSize);
+  expand(q, full);
+  return gravityEnergyOf(full);
+}
+
+double Dynamics::gravityEnergyOf(const Eigen::VectorXd& full) const {
+  return gravity_.size() == 0 ? 0.0 : -gravity_.dot(full);
+}
+
+// ddot = J qdot, dddot = J qdd + Jdot qdot; each joint adds M_full Jdot qdot (J4).
+void Dynamics::fullInertiaForce(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& qdd, Eigen::VectorXd& f) const {
+  DynamicsWorkspace ws = workspace();
+  expand(q, ws.full, ws);
+  expandVelocity(qdot, ws.fullVel, ws);
+  expandVelocity(qdd, ws.fullForce, ws);
+  f = fullMass_ * ws.fullForce;
+  ws.y.setZero();
+  for (std::size_t k = 0; k < joints_.size(); ++k)
+    joints_[k].subtractJdotForce(qdot[joints_[k].xi()], ws.fullVel, ws.joints[k], ws.y);
+  f -= ws.y;
 }
 
 double Dynamics::jointResidual(int k, const Eigen::VectorXd& q) const {

@@ -76,8 +76,18 @@ class Dynamics {
   void expand(const Eigen::VectorXd& q, Eigen::VectorXd& full) const;
   Eigen::VectorXd fullVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
 
-  // External load on the full parameters at time t.
+  // External load on the full parameters at time t (gravity not included).
   void externalForce(double t, int side, Eigen::VectorXd& f) const;
+  // Gravity (engine/loads.hpp, gravityLoad): a constant potential force, not in W_ext.
+  bool hasGravity() const { return model_->hasGravity; }
+  const Eigen::VectorXd& gravityForce() const { return gravity_; }  // empty without gravity
+  // E_gravity = -f_g . d, zero in the reference configuration; 0 without gravity.
+  double gravityEnergy(const Eigen::VectorXd& q) const;
+  double gravityEnergyOf(const Eigen::VectorXd& full) const;  // from d; allocates nothing
+  // M_full (J qdd + Jdot qdot): the inertia forces on the full parameters at (q, qdot, qdd),
+  // with the exact Jdot qdot of the joints (engine/reactions.cpp).
+  void fullInertiaForce(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                        const Eigen::VectorXd& qdd, Eigen::VectorXd& f) const;
   bool loadsActive(double t) const;
 
   double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
@@ -144,6 +154,7 @@ class Dynamics {
   Eigen::MatrixXd constU_;
   DynamicsWorkspace frozen_;                  // the constant-M option: the Woodbury data at q0
   std::vector<Eigen::VectorXd> loadVectors_;  // unit-factor load on the full parameters
+  Eigen::VectorXd gravity_;                   // f_g on the full parameters, or empty
   std::vector<const LoadHistory*> histories_;
   std::vector<double> breakpoints_;
   // Lagrange rows G (k x n), Y = M^-1 G^T and S^-1 = (G M^-1 G^T)^-1: qdd = a0 - Y S^-1 G a0.

@@ -32,6 +32,29 @@ Eigen::VectorXd loadVector(const Model& model, const LoadSpec& l) {
 Eigen::VectorXd externalLoad(const Model& model) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(model.fullSize);
   for (const LoadSpec& l : model.loads) f += loadVector(model, l);
+  if (model.hasGravity) f += gravityLoad(model);  // statics: the weight is a dead load too
+  return f;
+}
+
+// Gravity, a consistent load: f_{3i+c} = integral rhoA g_c N_i dx (c = u, v) with the mass
+// matrix's Gauss rule, plus m g_c at each point mass's physical node.
+Eigen::VectorXd gravityLoad(const Model& model) {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.fullSize);
+  const Eigen::Vector2d g = model.gravity;
+  for (const Beam& b : model.beams) {
+    const ShapeTable& t = *b.bending;
+    for (int gp = 0; gp < t.points(); ++gp)
+      for (int k = t.start[gp]; k < t.start[gp + 1]; ++k) {
+        const int i = b.offset + 3 * t.index[k];
+        const double wN = t.weight[gp] * t.N[k] * b.rhoA;
+        f[i] += wN * g.x();
+        f[i + 1] += wN * g.y();
+      }
+  }
+  for (const PointMass& p : model.masses) {
+    f[p.full] += p.m * g.x();
+    f[p.full + 1] += p.m * g.y();
+  }
   return f;
 }
 

@@ -18,6 +18,12 @@ Eigen::SparseMatrix<double> massMatrix(const Model& model) {
           trip.emplace_back(i + 2, j + 2, b.rhoI * nn);
         }
   }
+  // Point masses: 1/2 (m (u_t^2 + v_t^2) + J psi_t^2) at a physical node (engine/point_mass.hpp).
+  for (const PointMass& p : model.masses) {
+    trip.emplace_back(p.full, p.full, p.m);
+    trip.emplace_back(p.full + 1, p.full + 1, p.m);
+    if (p.J > 0.0) trip.emplace_back(p.full + 2, p.full + 2, p.J);
+  }
   Eigen::SparseMatrix<double> M(model.fullSize, model.fullSize);
   M.setFromTriplets(trip.begin(), trip.end());
   return M;

@@ -7,7 +7,8 @@
 
 namespace efgsim {
 
-// On the full parameter vector, integrated with each beam's bending (full) Gauss rule.
+// On the full parameter vector, integrated with each beam's bending (full) Gauss rule, plus
+// each point mass's m (u, v) and J (psi) on the diagonal at its physical node.
 Eigen::SparseMatrix<double> massMatrix(const Model& model);
 
 }  // namespace efgsim

@@ -140,6 +140,7 @@ Model Model::build(const ModelSpec& spec) {
       throw ModelError(j.key + ".slider.at", "the slider point lies outside its beam [0, L]");
     if (j.sliderAt > 0.0 && j.sliderAt < L) interior[j.slider].push_back(j.sliderAt);
   }
+  checkMasses(spec, interior);  // engine/point_mass.cpp
   for (std::size_t i = 0; i < spec.beams.size(); ++i) {
     m.beams.push_back(buildBeam(spec.beams[i], interior[i]));
     m.beams.back().offset = m.fullSize;
@@ -148,6 +149,9 @@ Model Model::build(const ModelSpec& spec) {
   m.freeIndex.assign(m.fullSize, 0);
   m.supports = spec.supports;
   addSupports(m, spec);
+  m.masses = buildMasses(m, spec);
+  m.hasGravity = spec.hasGravity;
+  m.gravity = spec.gravity;
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)

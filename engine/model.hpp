@@ -8,6 +8,7 @@
 
 #include "engine/beam.hpp"
 #include "engine/model_spec.hpp"
+#include "engine/point_mass.hpp"
 
 namespace efgsim {
 
@@ -51,7 +52,10 @@ class Model {
   // full parameter -> generalized coordinate; -1 fixed by elimination, -2 dependent (a slider
   // point, given by its joint)
   std::vector<int> freeIndex;
-  int freeSize = 0;  // generalized coordinates: free parameters, then one xi per joint
+  int freeSize = 0;               // generalized coordinates: free parameters, then one xi per joint
+  std::vector<PointMass> masses;  // rigid point masses (engine/point_mass.hpp)
+  bool hasGravity = false;        // only then is any gravity code run
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // g [length/time^2]
 
   int lagrangeCount() const;
   int beamIndex(const std::string& name) const;  // -1 if absent

@@ -49,6 +49,7 @@ struct SupportSpec {
   double at = 0.0;                               // material coordinate [length]
   std::array<bool, 3> fix{false, false, false};  // u, v, psi
   std::string key;                               // scene key path, for error messages
+  std::string name;  // optional; a named support's reaction is in the history
 };
 
 // External dead loads in the global frame.
@@ -84,6 +85,17 @@ struct JointSpec {
   std::string key;
 };
 
+// A rigid point mass attached to a beam point: translational mass m and rotary inertia J
+// about the point, added to the mass matrix at the point's physical parameters.
+struct MassSpec {
+  std::string name;
+  int beam = 0;
+  double at = 0.0;  // material coordinate [length]
+  double m = 0.0;   // mass [mass]
+  double J = 0.0;   // rotary inertia about the point [mass length^2]
+  std::string key;  // scene key path, for error messages
+};
+
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
   bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
@@ -112,6 +124,9 @@ struct ModelSpec {
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
   std::vector<JointSpec> joints;
+  std::vector<MassSpec> masses;
+  bool hasGravity = false;                            // no gravity unless the scene gives one
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // acceleration g [length/time^2]
   SolverSpec solver;
 };
 

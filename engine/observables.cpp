@@ -2,7 +2,7 @@
 
 namespace efgsim {
 
-Observables observe(const Dynamics& dyn, const State& s) {
+Observables observe(const Dynamics& dyn, const State& s, bool reactions) {
   const Model& m = dyn.model();
   Observables o;
   o.kinetic = dyn.kineticEnergy(s.q, s.qdot);
@@ -39,6 +39,15 @@ Observables observe(const Dynamics& dyn, const State& s) {
     }
     o.beams.push_back(bo);
   }
+  for (const PointMass& p : m.masses) {  // at a physical node: the parameters are the values
+    const Eigen::Vector2d r = m.beams[p.beam].reference(p.at) + d.segment<2>(p.full);
+    const Eigen::Vector3d ud = v.segment<3>(p.full);
+    o.momentum += p.m * ud.head<2>();
+    o.angularMomentum += p.m * (r.x() * ud.y() - r.y() * ud.x()) + p.J * ud[2];
+  }
+  o.hasGravity = m.hasGravity;
+  if (m.hasGravity) o.gravity = dyn.gravityEnergyOf(d);
+  if (reactions) o.reactions = supportReactions(dyn, s);
   for (std::size_t k = 0; k < m.joints.size(); ++k) {
     JointObservables jo;
     jo.xi = s.q[m.joints[k].xi];

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/dynamics.hpp"
+#include "engine/reactions.hpp"
 
 namespace efgsim {
 
@@ -22,22 +23,30 @@ struct JointObservables {
 };
 
 struct Observables {
-  double kinetic = 0.0;  // E_kin = 1/2 qdot' M qdot (Eq. 38) [energy]
-  double strain = 0.0;   // E_strain, the beams' strain energy, Eq. 39 [energy]
-  double penalty = 0.0;  // E_penalty, stored in penalty supports, alpha/2 g^2 [energy]
-  double stop = 0.0;     // E_stop, end-stop springs [energy]
-  double work = 0.0;     // W_ext [energy]
+  double kinetic = 0.0;     // E_kin = 1/2 qdot' M qdot (Eq. 38) [energy]
+  double strain = 0.0;      // E_strain, the beams' strain energy, Eq. 39 [energy]
+  double penalty = 0.0;     // E_penalty, stored in penalty supports, alpha/2 g^2 [energy]
+  double stop = 0.0;        // E_stop, end-stop springs [energy]
+  double work = 0.0;        // W_ext, the work of the loads; gravity is not a load here [energy]
+  bool hasGravity = false;  // the scene has gravity (history.csv has an E_gravity column)
+  double gravity = 0.0;     // E_gravity = -f_g . d, the potential of the weight (0: none) [energy]
   // E_strain + E_penalty: the elastic energy of the discrete system, what the history's
   // "E_strain" column records (the two differ only with penalty supports).
   double elastic() const { return strain + penalty; }
-  double mechanical() const { return kinetic + elastic() + stop; }
-  double total() const { return kinetic + elastic() + stop - work; }  // constant in exact motion
-  Eigen::Vector2d momentum = Eigen::Vector2d::Zero();  // P = integral rhoA rdot [mass length/time]
-  double angularMomentum = 0.0;  // H_z about the origin: integral rhoA r x rdot + rhoI psidot
+  // E_kin + E_strain + E_stop + E_gravity (E_gravity is 0.0 without gravity, which changes no
+  // bit of the sum).
+  double mechanical() const { return kinetic + elastic() + stop + gravity; }
+  double total() const { return mechanical() - work; }  // constant in exact motion
+  // P = integral rhoA rdot + sum m rdot (point masses) [mass length/time]
+  Eigen::Vector2d momentum = Eigen::Vector2d::Zero();
+  // H_z about the origin: integral rhoA r x rdot + rhoI psidot, + m r x rdot + J psidot
+  double angularMomentum = 0.0;
   std::vector<BeamObservables> beams;
   std::vector<JointObservables> joints;
+  std::vector<SupportReaction> reactions;  // named supports only, if asked (engine/reactions.hpp)
 };
 
-Observables observe(const Dynamics& dyn, const State& s);
+// With `reactions`, also the named supports' reactions (one more evaluation of qdd).
+Observables observe(const Dynamics& dyn, const State& s, bool reactions = false);
 
 }  // namespace efgsim

@@ -104,6 +104,7 @@ void Simulator::begin(const State& s) {
   memo_.startWork = s.work;
   memo_.started = true;
   memo_.energy0 = dyn_.mechanicalEnergy(s.q, s.qdot, ws_);
+  if (dyn_.hasGravity()) memo_.energy0 += dyn_.gravityEnergyOf(ws_.full);
   memo_.maxWork = 0.0;
 }
 
@@ -275,11 +276,20 @@ bool Simulator::checkStep(State& s) {
   if (const std::string m = offRail(s); !m.empty()) return fail(s, m, Hint::None);
   if (s.step % kEnergyCheckSteps == 0 || finished(s)) {
     const double work = s.work - memo_.startWork;
-    memo_.maxWork = std::max(memo_.maxWork, std::abs(work));
-    const double created = dyn_.mechanicalEnergy(s.q, s.qdot, ws_) - work - memo_.energy0;
+    double energy = dyn_.mechanicalEnergy(s.q, s.qdot, ws_), putIn = std::abs(work);
+    // Gravity is a potential (docs/mechanisms.md): E_gravity is in the energy, and the work
+    // the weight did since the reference configuration, |E_gravity|, is energy put in.
+    if (dyn_.hasGravity()) {
+      const double eg = dyn_.gravityEnergyOf(ws_.full);
+      energy += eg;
+      putIn += std::abs(eg);
+    }
+    memo_.maxWork = std::max(memo_.maxWork, putIn);
+    const double created = energy - work - memo_.energy0;
     if (created > 0.0 && created > memo_.energy0 + memo_.maxWork) {
       std::ostringstream m;
-      m << "energy was created: E_kin + E_strain + E_stop - W_ext grew by " << created
+      m << "energy was created: E_kin + E_strain + E_stop"
+        << (dyn_.hasGravity() ? " + E_gravity" : "") << " - W_ext grew by " << created
         << ", more than all the energy put in (" << memo_.energy0 + memo_.maxWork << ")";
       return fail(s, m.str());
     }

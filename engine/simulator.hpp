@@ -29,9 +29,10 @@ struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's ope
   double tBase = 0.0;  // constant steps count from here: step n ends at tBase + (n - stepBase) dt
   long stepBase = 0;
   long rejected = 0, substeps = 0, rhsEvaluations = 0;
-  bool started = false;    // the energy check's reference: set at the first step
-  double energy0 = 0.0;    // mechanical energy at the start [energy]
-  double maxWork = 0.0;    // largest |W_ext| since the start, at the energy checks [energy]
+  bool started = false;  // the energy check's reference: set at the first step
+  double energy0 = 0.0;  // mechanical energy (with E_gravity) at the start [energy]
+  double maxWork = 0.0;  // largest |W_ext| (+ |E_gravity|) since the start, at the checks
+
   double startWork = 0.0;  // W_ext of the first state advanced [energy]
 };
 

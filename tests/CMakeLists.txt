@@ -10,6 +10,7 @@ add_executable(efgsim_tests
   engine_parts_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp
+  gravity_mass_test.cpp
   joint_extremes_test.cpp
   fem_shape_test.cpp
   gl_backend_test.cpp
@@ -54,7 +55,7 @@ add_dependencies(efgsim_tests efgsim)
 #            also every suite not named below, so that no test is left out of ctest.
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
-    StepLimit Extremes JointExtremes)
+    StepLimit Extremes JointExtremes Pendulum PointMass Gravity)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes)
 set(efgsim_render_suites Snapshot PngRead GlBackend)

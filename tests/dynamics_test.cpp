@@ -47,8 +47,8 @@ struct SimplySupported {
     b.rhoA = rhoA;
     b.rhoI = rhoI;
     s.beams.push_back(b);
-    s.supports.push_back({0, 0.0, {true, true, false}, "support.0"});
-    s.supports.push_back({0, L, {false, true, false}, "support.1"});
+    s.supports.push_back({0, 0.0, {true, true, false}, "support.0", ""});
+    s.supports.push_back({0, L, {false, true, false}, "support.1", ""});
     return s;
   }
   // Timoshenko beam, mode n: (GA k^2 - rhoA w^2)(EI k^2 + GA - rhoI w^2) = GA^2 k^2,

@@ -180,8 +180,8 @@ struct SlenderSpan {
     b.rhoI = I;
     b.disc.reducedGauss = reducedGauss;
     s.beams.push_back(b);
-    s.supports.push_back({0, 0.0, {true, true, false}, "support.0"});
-    s.supports.push_back({0, L, {false, true, false}, "support.1"});
+    s.supports.push_back({0, 0.0, {true, true, false}, "support.0", ""});
+    s.supports.push_back({0, L, {false, true, false}, "support.1", ""});
     return s;
   }
   double timoshenko() const {

@@ -23,7 +23,7 @@ Model cantilever(BoundaryMethod bm, int nodes, const LoadSpec& load) {
   BeamSpec b = test::straightBeam("b", kL, 0.0, nodes, ShapeMethod::Efg, 2.5, {kEA, kGA, kEI});
   b.disc.boundary = bm;
   spec.beams.push_back(b);
-  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0"});
+  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0", ""});
   spec.loads.push_back(load);
   spec.solver.linear = false;
   return Model::build(spec);

@@ -109,7 +109,7 @@ double patchError(ShapeMethod method, BoundaryMethod bm, bool linear, double jit
   b.disc.boundary = bm;
   b.disc.penalty = 1e13;
   spec.beams.push_back(b);
-  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0"});
+  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0", ""});
   LoadSpec l;
   l.at = L;
   l.force = F * Eigen::Vector2d(std::cos(angle), std::sin(angle));

@@ -25,7 +25,7 @@ struct RollUp {
     BeamSpec b = test::straightBeam("b", L, 0.0, nodes, method, 2.5, {EA, EA, EI});
     b.disc.boundary = bm;
     spec.beams.push_back(b);
-    spec.supports.push_back({0, 0.0, {true, true, true}, "support.0"});
+    spec.supports.push_back({0, 0.0, {true, true, true}, "support.0", ""});
     LoadSpec l;
     l.at = L;
     l.moment = moment;

@@ -33,7 +33,7 @@ Model column(BoundaryMethod bm, double f, double imperfection = 1e-5, int nodes 
   BeamSpec b = test::straightBeam("c", kL, 0.0, nodes, ShapeMethod::Efg, 2.5, {kEA, kEA, kEI});
   b.disc.boundary = bm;
   spec.beams.push_back(b);
-  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0"});
+  spec.supports.push_back({0, 0.0, {true, true, true}, "support.0", ""});
   LoadSpec load;
   load.at = kL;
   load.force = {-f * kEuler, imperfection * f * kEuler};

@@ -28,8 +28,8 @@ ModelSpec simplySupported(int nodes) {
   b.rhoA = 1.0;
   b.rhoI = 0.5;
   s.beams.push_back(b);
-  s.supports.push_back({0, 0.0, {true, true, false}, "support.0"});
-  s.supports.push_back({0, 10.0, {false, true, false}, "support.1"});
+  s.supports.push_back({0, 0.0, {true, true, false}, "support.0", ""});
+  s.supports.push_back({0, 10.0, {false, true, false}, "support.1", ""});
   return s;
 }
 

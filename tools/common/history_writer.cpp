@@ -21,6 +21,9 @@ constexpr std::size_t kBlock = 64 * 1024;
 std::vector<std::string> HistoryWriter::columns(const Model& model) {
   std::vector<std::string> c{"t",       "E_kin", "E_strain", "E_stop", "W_ext",
                              "E_total", "P_x",   "P_y",      "H_z"};
+  // Columns that only some scenes have come after the others, so that a scene without them
+  // keeps its history byte for byte.
+  if (model.hasGravity) c.push_back("E_gravity");
   for (const Beam& b : model.beams) {
     c.push_back(b.name + ".cm_x");
     c.push_back(b.name + ".cm_y");
@@ -30,6 +33,11 @@ std::vector<std::string> HistoryWriter::columns(const Model& model) {
       for (const char* q : {"x", "y", "phi"}) c.push_back(b.name + "." + end + "." + q);
   for (const Joint& j : model.joints)
     for (const char* q : {"xi", "xi_dot", "residual", "stop_force"}) c.push_back(j.name + "." + q);
+  // A named support's reaction on the beam (engine/reactions.hpp); 0 in a free component.
+  for (const SupportSpec& s : model.supports)
+    if (!s.name.empty())
+      for (const char* q : {"reaction_x", "reaction_y", "reaction_moment"})
+        c.push_back(s.name + "." + q);
   return c;
 }
 
@@ -56,10 +64,12 @@ HistoryWriter::~HistoryWriter() {
 std::vector<double> HistoryWriter::values(const State& s, const Observables& o) {
   std::vector<double> v{s.t,       o.kinetic,      o.elastic(),    o.stop,           o.work,
                         o.total(), o.momentum.x(), o.momentum.y(), o.angularMomentum};
+  if (o.hasGravity) v.push_back(o.gravity);
   for (const auto& b : o.beams) v.insert(v.end(), {b.centreOfMass.x(), b.centreOfMass.y()});
   for (const auto& b : o.beams)
     v.insert(v.end(), {b.start[0], b.start[1], b.start[2], b.end[0], b.end[1], b.end[2]});
   for (const auto& j : o.joints) v.insert(v.end(), {j.xi, j.xiDot, j.residual, j.stopForce});
+  for (const auto& r : o.reactions) v.insert(v.end(), {r.value[0], r.value[1], r.value[2]});
   return v;
 }
 

@@ -18,7 +18,7 @@ void OverlayTrack::sample(const Dynamics& dyn, const State& s, bool force) {
   if (!steps_.empty() && steps_.back() == s.step) return;
   const Observables ob = observe(dyn, s);
   const double e = ob.mechanical();
-  scale_ = std::max({scale_, std::abs(ob.work), e});
+  scale_ = std::max({scale_, std::abs(ob.work), e, std::abs(ob.gravity)});
   energy_.push_back(static_cast<float>(e));
   steps_.push_back(s.step);
   if (energy_.size() >= limit_) {  // keep every other sample, sample half as often
@@ -69,7 +69,8 @@ render::OverlayData overlayData(const Dynamics& dyn, const State& s, const Overl
   d.stop = ob.stop;
   d.work = ob.work;
   d.total = ob.total();
-  const double scale = std::max({track.scale(), std::abs(ob.work), ob.mechanical()});
+  const double scale =
+      std::max({track.scale(), std::abs(ob.work), ob.mechanical(), std::abs(ob.gravity)});
   d.drift = scale > 0.0 ? d.total / scale : 0.0;
   for (std::size_t k = 0; k < ob.joints.size(); ++k) {
     const auto& j = ob.joints[k];

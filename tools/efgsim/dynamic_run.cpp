@@ -107,7 +107,7 @@ struct DynamicRun {
   // and the energy drift since the loads stopped.
   Observables record(const State& st) {
     recordedStep = st.step;
-    const Observables o = observe(dyn, st);
+    const Observables o = observe(dyn, st, true);  // with the named supports' reactions
     for (std::size_t k = 0; k < o.joints.size(); ++k)
       maxResidual[k] = std::max(maxResidual[k], o.joints[k].residual);
     history.row(st, o);
@@ -196,6 +196,7 @@ struct DynamicRun {
                   {"E_stop", last.stop},
                   {"W_ext", last.work},
                   {"E_total", last.total()}};
+    if (model.hasGravity) j["final"]["E_gravity"] = last.gravity;
     j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
     j["final"]["H_z"] = last.angularMomentum;
     if (std::isnan(eRef))

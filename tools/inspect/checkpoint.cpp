@@ -311,8 +311,14 @@ void checkEnergy(const Checkpoint& c, const Dynamics& dyn) {
   if (!m.started) return;
   DynamicsWorkspace ws = dyn.workspace();
   const double work = c.state.work - m.startWork;
-  const double created = dyn.mechanicalEnergy(c.state.q, c.state.qdot, ws) - work - m.energy0;
-  const double budget = m.energy0 + std::max(m.maxWork, std::abs(work));
+  double energy = dyn.mechanicalEnergy(c.state.q, c.state.qdot, ws), putIn = std::abs(work);
+  if (dyn.hasGravity()) {  // a potential: in the energy, and its work is energy put in
+    const double eg = dyn.gravityEnergyOf(ws.full);
+    energy += eg;
+    putIn += std::abs(eg);
+  }
+  const double created = energy - work - m.energy0;
+  const double budget = m.energy0 + std::max(m.maxWork, putIn);
   // The slack: a state between two checks may be up to round-off above the balance.
   if (created > 0.0 &&
       !(created <= budget + 1e-6 * std::max(std::abs(budget), std::abs(m.energy0)))) {
@@ -322,9 +328,9 @@ void checkEnergy(const Checkpoint& c, const Dynamics& dyn) {
       if (joints[k].stop && dyn.stopSide(static_cast<int>(k), c.state.q) != 0)
         where += fmt::format(" (joint '{}' is in its end stop at xi = {:.6g})", joints[k].name,
                              c.state.q[joints[k].xi]);
-    bad("state.q", fmt::format("the state's E_kin + E_strain + E_stop - W_ext exceeds the start's "
-                               "by {:.6g}, more than all the energy put in ({:.6g}){}",
-                               created, budget, where));
+    bad("state.q", fmt::format("the state's E_kin + E_strain + E_stop{} - W_ext exceeds the "
+                               "start's by {:.6g}, more than all the energy put in ({:.6g}){}",
+                               dyn.hasGravity() ? " + E_gravity" : "", created, budget, where));
   }
 }
 

@@ -11,7 +11,7 @@ namespace efgsim {
 namespace {
 
 double drift(const Observables& ob, double scale) {
-  const double sc = std::max({scale, std::abs(ob.work), ob.mechanical()});
+  const double sc = std::max({scale, std::abs(ob.work), ob.mechanical(), std::abs(ob.gravity)});
   return sc > 0.0 ? ob.total() / sc : 0.0;
 }
 
@@ -35,8 +35,10 @@ std::string stateTable(const InspectSession& session) {
   row("E_kin", fmt::format("{:.10g}", ob.kinetic));
   row("E_strain", fmt::format("{:.10g}", ob.elastic()));
   row("E_stop", fmt::format("{:.10g}", ob.stop));
+  if (m.hasGravity) row("E_gravity", fmt::format("{:.10g}", ob.gravity));
   row("W_ext", fmt::format("{:.10g}", ob.work));
-  row("E_total", fmt::format("{:.10g}  (E_kin + E_strain + E_stop - W_ext)", ob.total()));
+  row("E_total", fmt::format("{:.10g}  (E_kin + E_strain + E_stop{} - W_ext)", ob.total(),
+                             m.hasGravity ? " + E_gravity" : ""));
   row("drift",
       fmt::format("{:.3e}  (E_total / largest energy so far)", drift(ob, session.track().scale())));
   for (std::size_t k = 0; k < ob.joints.size(); ++k) {
@@ -81,6 +83,7 @@ std::string stateJson(const InspectSession& session) {
   j["E_kin"] = ob.kinetic;
   j["E_strain"] = ob.elastic();
   j["E_stop"] = ob.stop;
+  if (m.hasGravity) j["E_gravity"] = ob.gravity;
   j["W_ext"] = ob.work;
   j["E_total"] = ob.total();
   j["drift"] = drift(ob, session.track().scale());

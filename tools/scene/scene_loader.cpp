@@ -217,7 +217,7 @@ struct Loader {
       TableReader r(*t, key, scene.ctx);
       SupportSpec s;
       s.key = key;
-      r.string("name", "");
+      s.name = r.string("name", "");  // a named support's reaction is in history.csv
       s.beam = findBeam(r, scene.spec);
       s.at = readAt(r, beamLength(scene.spec.beams[s.beam]));
       const toml::array* fix = r.array("fix");
@@ -302,6 +302,33 @@ struct Loader {
     }
   }
 
+  // [[mass]]: a rigid point mass on a beam; m, J and where it may sit are checked by the
+  // engine (engine/point_mass.cpp), whose ModelError buildModel() locates at the key.
+  void masses(TableReader& root) {
+    for (auto [t, key] : entries(root, "mass")) {
+      TableReader r(*t, key, scene.ctx);
+      MassSpec ms;
+      ms.key = key;
+      ms.name = r.string("name");
+      if (ms.name.empty() || ms.name.find_first_of(". \t\"'") != std::string::npos)
+        r.fail("name", "a mass name must be non-empty, without dots, spaces or quotes");
+      ms.beam = findBeam(r, scene.spec);
+      ms.at = readAt(r, beamLength(scene.spec.beams[ms.beam]));
+      ms.m = r.number("m");
+      ms.J = r.number("J", 0.0);
+      r.finish();
+      scene.spec.masses.push_back(ms);
+    }
+  }
+
+  // gravity = [gx, gy] [length/time^2]: none unless given.
+  void gravity(TableReader& root) {
+    if (!root.has("gravity")) return;
+    const auto g = root.numbers("gravity", 2);
+    scene.spec.hasGravity = true;
+    scene.spec.gravity = {g[0], g[1]};
+  }
+
   void loads(TableReader& root) {
     for (auto [t, key] : entries(root, "load")) {
       TableReader r(*t, key, scene.ctx);
@@ -364,6 +391,8 @@ Scene parseScene(const std::string& text, const std::string& file,
   loader.supports(r);
   loader.loads(r);
   loader.joints(r);
+  loader.masses(r);
+  loader.gravity(r);
   if (const toml::table* v = r.table("view")) {
     TableReader vr(*v, "view", scene.ctx);
     const auto c = vr.numbers("centre", 2);

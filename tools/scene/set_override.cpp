@@ -111,7 +111,8 @@ toml::table& descend(toml::table& root, const Assignment& a, SourceContext& ctx,
           a.where, a.path,
           "'" + (norm.empty() ? segs[i] : norm + "." + segs[i]) + "' is a value, not a table");
     if (!child) {
-      if (segs[i] == "beam" || segs[i] == "support" || segs[i] == "load" || segs[i] == "joint")
+      if (segs[i] == "beam" || segs[i] == "support" || segs[i] == "load" || segs[i] == "joint" ||
+          segs[i] == "mass")
         throw SceneError(a.where, a.path, "the scene has no [[" + segs[i] + "]] entries");
       child = cur->insert_or_assign(segs[i], toml::table{}).first->second.as_table();
       ctx.overrides[norm.empty() ? segs[i] : norm + "." + segs[i]] = a.where;  // made by the --set

@@ -82,10 +82,11 @@ for c in "${cases[@]}"; do
     if [[ $f == summary.json ]]; then
       if ! cmp -s <(strip_clock "$work/$n.ref/$f") <(strip_clock "$work/$n.cur/$f"); then
         problems+=("$f: $(diff <(strip_clock "$work/$n.ref/$f") <(strip_clock "$work/$n.cur/$f") |
-          grep '^[<>]' | head -4 | tr '\n' ' ')")
+          grep '^[<>]' | head -4 | tr '\n' ' ' || true)")
       fi
     elif ! cmp -s "$work/$n.ref/$f" "$work/$n.cur/$f"; then
-      problems+=("$f: $(cmp "$work/$n.ref/$f" "$work/$n.cur/$f" 2>&1 | head -1)")
+      # (cmp exits 1 when the files differ: not a failure of this script.)
+      problems+=("$f: $(cmp "$work/$n.ref/$f" "$work/$n.cur/$f" 2>&1 | head -1 || true)")
     fi
   done
   if [[ ${#problems[@]} -eq 0 ]]; then
