@@ -18,10 +18,10 @@ double specLength(const BeamSpec& b) {
 void checkPlace(const MassSpec& ms, const BeamSpec& b, double L) {
   const std::string where = "beam '" + b.name + "'";
   if (b.disc.boundary != BoundaryMethod::Modified)
-    throw ModelError(ms.key + ".beam",
-                     "a point mass needs physical values at its point, but " + where +
-                         " has no physical parameters (boundary = \"penalty\" or "
-                         "\"lagrange\"); use boundary = \"modified\"");
+    throw ModelError(ms.key + ".beam", "a point mass needs physical values at its point, but " +
+                                           where +
+                                           " has no physical parameters (boundary = \"penalty\" or "
+                                           "\"lagrange\"); use boundary = \"modified\"");
   if (b.disc.method == ShapeMethod::Fem &&
       std::none_of(b.disc.nodes.begin(), b.disc.nodes.end(),
                    [&](double n) { return std::abs(n - ms.at) <= 1e-12 * L; }))

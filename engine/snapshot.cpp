@@ -54,6 +54,13 @@ Snapshot makeSnapshot(const Model& model, const Eigen::VectorXd& d, double t, in
   for (const SupportSpec& sp : model.supports)
     s.supports.push_back(
         {positionAt(model.beams[sp.beam], d, sp.at), sp.fix[0], sp.fix[1], sp.fix[2]});
+  for (const PointMass& p : model.masses) {
+    const Beam& b = model.beams[p.beam];
+    const double beamMass = b.rhoA * b.length;
+    s.masses.push_back({positionAt(b, d, p.at), beamMass > 0.0 ? p.m / beamMass : 1.0});
+  }
+  s.hasGravity = model.hasGravity;
+  s.gravity = model.gravity;
   for (const LoadSpec& l : model.loads) {
     const double factor = l.history.factor(t);
     const Beam& b = model.beams[l.beam];

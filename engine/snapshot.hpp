@@ -1,7 +1,8 @@
 #pragma once
 // What a renderer draws, built from a model and its state and nothing else: each beam's
 // deformed centerline sampled through its own shape functions, node markers, supports, joint
-// sleeves, end stops and the applied loads. The renderer never sees solver internals.
+// sleeves, end stops, the applied loads, point masses and gravity. The renderer never sees solver
+// internals.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -44,6 +45,13 @@ struct Snapshot {
   std::vector<Sleeve> sleeves;
   std::vector<Stop> stops;
   std::vector<Load> loads;
+  struct Mass {
+    Eigen::Vector2d position;  // current position of the point mass [length]
+    double relative = 0.0;     // m over its beam's mass rhoA L (the disc's size)
+  };
+  std::vector<Mass> masses;
+  bool hasGravity = false;
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // g [length/time^2], drawn in a corner
 
   // Axis-aligned bounds of all centerlines.
   Eigen::Vector2d lower() const;

@@ -100,6 +100,7 @@ void Overlay::draw(const OverlayData& d, bool panel) {
       cell("W_ext", "%.6g", d.work);
       cell("E_total", "%.6g", d.total);
       cell("drift", "%.2e", d.drift);
+      if (d.hasGravity) cell("E_gravity", "%.6g", d.gravity);
       for (const auto& j : d.joints) {
         column = 0;
         ImGui::TableNextRow();
@@ -116,9 +117,10 @@ void Overlay::draw(const OverlayData& d, bool panel) {
       ImGui::EndTable();
     }
     if (!d.energyHistory.empty())
-      ImGui::PlotLines("##energy", d.energyHistory.data(), static_cast<int>(d.energyHistory.size()),
-                       0, "E_kin + E_strain + E_stop", FLT_MAX, FLT_MAX,
-                       ImVec2(420.0f * s, 80.0f * s));
+      ImGui::PlotLines(
+          "##energy", d.energyHistory.data(), static_cast<int>(d.energyHistory.size()), 0,
+          d.hasGravity ? "E_kin + E_strain + E_stop + E_gravity" : "E_kin + E_strain + E_stop",
+          FLT_MAX, FLT_MAX, ImVec2(420.0f * s, 80.0f * s));
     if (!d.caption.empty()) ImGui::TextWrapped("%s", d.caption.c_str());
     ImGui::End();
   }

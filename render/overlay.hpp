@@ -14,13 +14,15 @@ struct OverlayData {
   long step = 0;
   double kinetic = 0, strain = 0, stop = 0, work = 0, total = 0;
   double drift = 0;  // E_total relative to the largest energy so far
+  bool hasGravity = false;
+  double gravity = 0;  // E_gravity (a row only with gravity)
   struct JointRow {
     std::string name;
     double xi = 0, xiDot = 0, residual = 0, stopForce = 0;
     std::string contact;  // "free", "engaged at the rail's end", ...
   };
   std::vector<JointRow> joints;
-  std::vector<float> energyHistory;  // E_kin + E_strain + E_stop per frame so far
+  std::vector<float> energyHistory;  // E_kin + E_strain + E_stop (+ E_gravity) per frame
   std::vector<std::pair<std::string, Color>> legend;
   std::string caption;  // e.g. the command that made the frame
 };

@@ -1,5 +1,6 @@
 #include "render/scene_drawer.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace efgsim::render {
@@ -8,6 +9,7 @@ namespace {
 const Color kInk{0.15f, 0.15f, 0.18f};
 const Color kLoad{0.80f, 0.10f, 0.10f};
 const Color kStop{0.10f, 0.10f, 0.10f};
+const Color kMass{0.30f, 0.30f, 0.34f};
 
 Point offset(Point p, float dx, float dy) {
   return {p.x + dx, p.y + dy};
@@ -71,6 +73,26 @@ void drawSnapshot(Painter& p, const Snapshot& s, const View& v, const DrawOption
     const Color col = sl.engaged ? Color{0.85f, 0.1f, 0.1f} : kInk;
     p.polyline({corner(-L, -H), corner(L, -H), corner(L, H), corner(-L, H), corner(-L, -H)},
                0.5f * w, col);
+  }
+  // Point masses: discs whose area grows with m (relative to their beam's mass), 1.5 to 6
+  // line widths in radius.
+  for (const auto& m : s.masses) {
+    const float r =
+        w * std::clamp(1.5f + 1.5f * std::sqrt(static_cast<float>(m.relative)), 1.5f, 6.0f);
+    p.disc(v.toPixel(m.position), r, kInk);
+    p.disc(v.toPixel(m.position), r - 0.5f * w, kMass);
+  }
+  // Gravity: an arrow of fixed length along g in the lower right corner.
+  const double g = s.gravity.norm();
+  if (s.hasGravity && g > 0.0) {
+    const float len = 12.0f * w;
+    const Point c{static_cast<float>(v.width) - 2.0f * len,
+                  static_cast<float>(v.height) - 2.0f * len};
+    const Point from{c.x - 0.5f * len * static_cast<float>(s.gravity.x() / g),
+                     c.y + 0.5f * len * static_cast<float>(s.gravity.y() / g)};
+    const Point to{c.x + 0.5f * len * static_cast<float>(s.gravity.x() / g),
+                   c.y - 0.5f * len * static_cast<float>(s.gravity.y() / g)};
+    p.arrow(from, to, 0.6f * w, kInk);
   }
   for (const auto& l : s.loads) {
     const Point c = v.toPixel(l.position);

@@ -1,7 +1,8 @@
 #pragma once
 // Draws a Snapshot: each beam's deformed centerline in its own colour, node markers, supports
 // (pin, roller on a ground line, clamp), the joint's sleeve, the rail's end stops and the
-// applied loads (force arrows, torque arcs).
+// applied loads (force arrows, torque arcs), point masses (discs scaled by mass) and gravity (an
+// arrow in the lower right corner).
 #include <string>
 #include <vector>
 

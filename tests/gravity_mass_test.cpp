@@ -82,8 +82,8 @@ struct PendulumTrace {
   // Pivot force on the rod, mean over the window around the first passage, and the rigid
   // rod's at the same instants (at the rod's measured angle).
   Eigen::Vector2d reaction = Eigen::Vector2d::Zero(), rigid = Eigen::Vector2d::Zero();
-  double maxEnergyError = 0.0;              // |E_kin + E_strain + E_gravity| / (m g d)
-  double minGravity = 0.0;                  // most negative E_gravity
+  double maxEnergyError = 0.0;  // |E_kin + E_strain + E_gravity| / (m g d)
+  double minGravity = 0.0;      // most negative E_gravity
   bool ok = true;
 };
 
@@ -111,7 +111,8 @@ PendulumTrace trace(const BuiltScene& r, double tEnd, double window, const Rigid
       return out;
     }
     dyn.expand(s.q, full);
-    const Eigen::Vector2d tip = rod.reference(rod.length) + fieldAt(rod, full, rod.length).head<2>();
+    const Eigen::Vector2d tip =
+        rod.reference(rod.length) + fieldAt(rod, full, rod.length).head<2>();
     const double x = tip.x();
     if ((prevX > 0.0) != (x > 0.0))
       out.crossings.push_back(prevT + (s.t - prevT) * prevX / (prevX - x));
@@ -181,9 +182,10 @@ TEST(Pendulum, PivotForceAtLowestPointIsFiveHalvesWeight) {
   const double m = 1.0, d = 0.5;
   const double bottom = m * kG * (1.0 + 2.0 * m * d * d / p.I);
   EXPECT_NEAR(p.pivotForce(kPi / 2).y(), bottom, 1e-12);  // the two closed forms agree
-  std::printf("pivot force around the bottom (%.6f, %.6f), rigid rod (%.6f, %.6f); at the "
-              "bottom %.6f (5/2 m g = %.4f)\n",
-              t.reaction.x(), t.reaction.y(), t.rigid.x(), t.rigid.y(), bottom, 2.5 * m * kG);
+  std::printf(
+      "pivot force around the bottom (%.6f, %.6f), rigid rod (%.6f, %.6f); at the "
+      "bottom %.6f (5/2 m g = %.4f)\n",
+      t.reaction.x(), t.reaction.y(), t.rigid.x(), t.rigid.y(), bottom, 2.5 * m * kG);
   EXPECT_NEAR(t.reaction.y() / t.rigid.y(), 1.0, 1e-3);
   EXPECT_LT(std::abs(t.reaction.x() - t.rigid.x()), 1e-3 * bottom);
   // rhoI's share: I is 3 % above m L^2 / 3, the force 2 % below 5/2 m g.
@@ -230,9 +232,9 @@ TEST(Gravity, FreeBeamFallsAsRigidBody) {
   text.replace(text.find("[[support]]"), text.find("[view]") - text.find("[[support]]"), "");
   for (bool withMass : {false, true}) {
     const BuiltScene r = build(text + (withMass ? "\n[[mass]]\nname = \"block\"\nbeam = \"rod\"\n"
-                                           "at = 0.3\nm = 0.5\nJ = 0.01\n"
-                                         : ""),
-                        {"gravity=[1.5, -9.81]"});
+                                                  "at = 0.3\nm = 0.5\nJ = 0.01\n"
+                                                : ""),
+                               {"gravity=[1.5, -9.81]"});
     SolverSpec spec = r.solver;
     spec.tEnd = 0.2;
     Simulator sim(r.dyn, spec);
@@ -269,7 +271,8 @@ TEST(Gravity, FreeBeamFallsAsRigidBody) {
 TEST(PointMass, EntersExactJointMassMatrix) {
   const std::string base = sceneText("translational_joint.toml");
   const BuiltScene plain = build(base);
-  const BuiltScene loaded = build(base + "\n[[mass]]\nname = \"slider\"\nbeam = \"M\"\nat = \"end\"\n"
+  const BuiltScene loaded = build(base +
+                                  "\n[[mass]]\nname = \"slider\"\nbeam = \"M\"\nat = \"end\"\n"
                                   "m = 3.0\nJ = 0.25\n");
   const Model& m = loaded.dyn->model();
   const int u = m.joints[0].uFull;
@@ -314,7 +317,7 @@ TEST(Gravity, AbsentMeansNoGravityCode) {
 // The consistent gravity load sums to the weight of beam and masses, (rhoA L + m) g.
 TEST(Gravity, ConsistentLoadSumsToWeight) {
   const BuiltScene r = build(sceneText("pendulum.toml") +
-                      "\n[[mass]]\nname = \"block\"\nbeam = \"rod\"\nat = 0.45\nm = 0.7\n");
+                             "\n[[mass]]\nname = \"block\"\nbeam = \"rod\"\nat = 0.45\nm = 0.7\n");
   const Model& m = r.dyn->model();
   const Eigen::VectorXd f = gravityLoad(m);
   double fx = 0.0, fy = 0.0;

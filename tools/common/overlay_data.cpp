@@ -69,6 +69,8 @@ render::OverlayData overlayData(const Dynamics& dyn, const State& s, const Overl
   d.stop = ob.stop;
   d.work = ob.work;
   d.total = ob.total();
+  d.hasGravity = ob.hasGravity;
+  d.gravity = ob.gravity;
   const double scale =
       std::max({track.scale(), std::abs(ob.work), ob.mechanical(), std::abs(ob.gravity)});
   d.drift = scale > 0.0 ? d.total / scale : 0.0;

@@ -32,7 +32,7 @@ class OverlayTrack {
   std::size_t limit_;
   long stride_ = 1;
   double scale_ = 0.0;
-  std::vector<float> energy_;  // E_kin + E_strain + E_stop
+  std::vector<float> energy_;  // E_kin + E_strain + E_stop (+ E_gravity)
   std::vector<long> steps_;
 };
 

@@ -124,6 +124,29 @@ void jointLines(Report& r, const Model& model) {
   }
 }
 
+// Point masses, gravity and the supports whose reactions are recorded; nothing without them
+// (a scene without gravity runs no gravity code).
+void massAndGravityLines(Report& r, const Model& model) {
+  for (const PointMass& p : model.masses)
+    r.line(
+        fmt::format("mass '{}': m = {:g}, J = {:g} at x = {:g} of '{}' (its node {}): on the "
+                    "diagonal of the mass matrix (u, v: m; phi: J)",
+                    p.name, p.m, p.J, p.at, model.beams[p.beam].name, p.node));
+  if (model.hasGravity)
+    r.line(
+        fmt::format("gravity: g = ({:g}, {:g}) on rhoA and {}, a constant consistent load "
+                    "added per right-hand side; a potential, E_gravity = -f_g . d (not in "
+                    "W_ext)",
+                    model.gravity.x(), model.gravity.y(),
+                    plural(static_cast<int>(model.masses.size()), "point mass", "point masses")));
+  std::string named;
+  for (const SupportSpec& sp : model.supports)
+    if (!sp.name.empty()) named += (named.empty() ? "'" : ", '") + sp.name + "'";
+  if (!named.empty())
+    r.line("reactions in history.csv (dynamic): supports " + named +
+           ", evaluated at history rows only");
+}
+
 // The count of unknowns: free parameters, sliding coordinates, multipliers; penalty constraints.
 void unknownsLine(Report& r, const Model& model) {
   const int xis = static_cast<int>(model.joints.size());
@@ -226,6 +249,7 @@ std::string modelReport(const Scene& scene, const Model& model, const Dynamics* 
   solverLines(r, scene, s, sim);
   const int gauss = beamLines(r, scene, model, dynamic);
   jointLines(r, model);
+  massAndGravityLines(r, model);
   unknownsLine(r, model);
   evaluatedLines(r, model, dyn, dynamic, gauss);
   if (dynamic) stabilityLines(r, model, *dyn, *sim);
