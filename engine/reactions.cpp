@@ -24,6 +24,31 @@ Eigen::VectorXd fullResidual(const Dynamics& dyn, const State& s) {
   return r;
 }
 
+// A parameter fixed by a support may still carry a joint's dependent rows: the slider point of
+// a translational joint follows the rail, d_B = sum_i N*_i(s) d_i + ..., also through the
+// rail's fixed parameters. The support then holds what the joint passes on, R_i = res_i +
+// N*_i(s) res_B (J' res with the fixed parameter taken as free), where res_B = F_B is the
+// force the joint exerts on the slider beam at B and -F_B N*_i(s) its reaction on the rail.
+// (Another joint kind adds its own dependent rows here the same way.)
+void passJointRows(const Dynamics& dyn, const State& s, Eigen::VectorXd& r) {
+  const Model& m = dyn.model();
+  if (m.joints.empty()) return;
+  DynamicsWorkspace ws = dyn.workspace();
+  Eigen::VectorXd d(m.fullSize);
+  dyn.expand(s.q, d, ws);
+  for (std::size_t k = 0; k < m.joints.size(); ++k) {
+    const Joint& j = m.joints[k];
+    const Eigen::Vector2d F(r[j.uFull], r[j.vFull]);
+    const Beam& N = m.beams[j.rail];
+    const ShapeEval& e = ws.joints[k].rail;
+    for (std::size_t n = 0; n < e.size(); ++n) {
+      const int i = N.offset + 3 * e.index[n];
+      r[i] += e.N[n] * F.x();
+      r[i + 1] += e.N[n] * F.y();
+    }
+  }
+}
+
 // The multipliers of the penalty and Lagrange rows: min |R - G' lambda| (G G' is small and
 // positive definite: one row per constrained component of each such support).
 Eigen::VectorXd rowMultipliers(const Model& m, const Eigen::VectorXd& r) {
@@ -42,7 +67,8 @@ std::vector<SupportReaction> supportReactions(const Dynamics& dyn, const State& 
   bool any = false;
   for (const SupportSpec& sp : m.supports) any = any || !sp.name.empty();
   if (!any) return out;
-  const Eigen::VectorXd r = fullResidual(dyn, s);
+  Eigen::VectorXd r = fullResidual(dyn, s);
+  passJointRows(dyn, s, r);
   const Eigen::VectorXd lambda = m.constraints.empty() ? Eigen::VectorXd() : rowMultipliers(m, r);
   // Constraint rows are made in the order of the supports and their fixed components
   // (engine/model.cpp, addSupports).

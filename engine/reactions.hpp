@@ -7,7 +7,9 @@
 // support exerts on the beam, since N_i(x_support) = delta. With plain MLS (penalty, Lagrange)
 // nothing is fixed: R = sum_r G_r' lambda_r over the constraint rows (G_r = the row's N_j(x)),
 // and the multiplier lambda_r, solved from R by least squares, is the point force of row r
-// (-alpha g for a penalty row, the Lagrange multiplier itself for a Lagrange row).
+// (-alpha g for a penalty row, the Lagrange multiplier itself for a Lagrange row). A joint's
+// dependent rows that depend on a fixed parameter pass their share to it (a translational
+// joint's slider point near a supported rail end): R_i = (J' res)_i with parameter i free.
 #include <Eigen/Core>
 #include <array>
 #include <vector>

@@ -55,7 +55,7 @@ add_dependencies(efgsim_tests efgsim)
 #            also every suite not named below, so that no test is left out of ctest.
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
-    StepLimit Extremes JointExtremes Pendulum PointMass Gravity)
+    StepLimit Extremes JointExtremes Pendulum PointMass Gravity Reactions)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes)
 set(efgsim_render_suites Snapshot PngRead GlBackend)

@@ -563,3 +563,43 @@ TEST(Cli, InspectLoadRefusesAnImpossibleCheckpointByField) {
   EXPECT_EQ(r.output.find("reached t_end"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
+
+// scenes/pendulum.toml through the commands: check lists gravity and the named support, run
+// writes E_gravity and the pivot's reaction columns (and a scene without gravity has neither),
+// render makes an MP4 of it.
+TEST(Cli, PendulumRunsChecksAndRendersWithGravity) {
+  const std::string scene = efgsim::test::scenepath("pendulum.toml");
+  const CommandResult c = runEfgsim("check " + scene);
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_NE(c.output.find("gravity: g = (0, -9.81) on rhoA and 0 point masses"), std::string::npos)
+      << c.output;
+  EXPECT_NE(c.output.find("reactions in history.csv (dynamic): supports 'pivot'"),
+            std::string::npos)
+      << c.output;
+  const CommandResult none = runEfgsim("check " + efgsim::test::scenepath("flying_spaghetti.toml"));
+  EXPECT_EQ(none.output.find("gravity:"), std::string::npos) << none.output;
+
+  const fs::path out = tempDir("pendulum");
+  const CommandResult r =
+      runEfgsim("run " + scene + " --set solver.t_end=0.1 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out / "history.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "t,E_kin,E_strain,E_stop,W_ext,E_total,P_x,P_y,H_z,E_gravity,rod.cm_x,rod.cm_y,"
+            "rod.start.x,rod.start.y,rod.start.phi,rod.end.x,rod.end.y,rod.end.phi,"
+            "pivot.reaction_x,pivot.reaction_y,pivot.reaction_moment");
+  std::ifstream sj(out / "summary.json");
+  const auto j = nlohmann::json::parse(sj);
+  EXPECT_LT(j["final"]["E_gravity"].get<double>(), 0.0);  // the rod has fallen
+  fs::remove_all(out);
+
+  const fs::path movie =
+      fs::temp_directory_path() / ("efgsim-pendulum-" + std::to_string(::getpid()) + ".mp4");
+  const CommandResult m = runEfgsim(
+      "render " + scene + " --set solver.t_end=0.5 --fps 10 --size 320x180 -o " + movie.string());
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_EQ(probe(movie).substr(0, 9), "320,180,6") << probe(movie);  // t = 0 .. 0.5 at 10 fps
+  fs::remove(movie);
+}

@@ -341,3 +341,54 @@ TEST(Gravity, SceneKeysTakeOverrides) {
   EXPECT_EQ(s.spec.masses[0].at, 1.0);
   EXPECT_EQ(s.spec.supports[0].name, "pivot");
 }
+
+// The reactions are the forces the supports exert: Newton's second law for the whole
+// translational-joint mechanism (no gravity, the load a pure torque), dP/dt = R_A + R_D, with
+// dP/dt by central differences of the momentum before the first contact. The roller D is moved
+// to the rail's start C, so that the slider (s from 4 towards 0) stays within the rail's support
+// radius of it: D's reaction includes what the joint passes on to it (without that share the
+// balance is off by 30 %; measured with it: 4.2e-6 of the largest reaction). The
+// step is 1/40 of the scene's: the reactions carry the beams' vibrations (omega dt = 0.4 at
+// the scene's step), which a central difference over two steps of 1e-3 misses by 3 %.
+TEST(Reactions, SupportForcesBalanceTheMomentumRate) {
+  const BuiltScene r =
+      build(sceneText("translational_joint.toml"), {"solver.dt=2.5e-5", "support.D.at=start"});
+  SolverSpec spec = r.solver;
+  spec.tEnd = 0.6;
+  Simulator sim(r.dyn, spec);
+  State s = r.dyn->initialState();
+  std::vector<State> states;
+  while (!sim.finished(s)) {
+    ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
+    if (s.t > 0.5 - 1e-9) states.push_back(s);
+  }
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t k = 1; k + 1 < states.size(); k += 400) {
+    const Observables a = observe(*r.dyn, states[k - 1]), c = observe(*r.dyn, states[k + 1]);
+    const Observables o = observe(*r.dyn, states[k], true);
+    const Eigen::Vector2d rate = (c.momentum - a.momentum) / (states[k + 1].t - states[k - 1].t);
+    ASSERT_EQ(o.reactions.size(), 2u);
+    const Eigen::Vector2d sum = o.reactions[0].value.head<2>() + o.reactions[1].value.head<2>();
+    EXPECT_EQ(o.reactions[0].value[2], 0.0);  // A is a pin: no moment
+    EXPECT_EQ(o.reactions[1].value[0], 0.0);  // D is a roller: v only
+    worst = std::max(worst, (sum - rate).norm());
+    scale = std::max(scale, sum.norm());
+  }
+  std::printf("|R_A + R_D - dP/dt| <= %.3e of max |R| = %.4g\n", worst / scale, scale);
+  EXPECT_LT(worst, 1e-4 * scale);
+}
+
+// With plain MLS and a penalty pivot nothing is fixed; the reaction is the penalty row's
+// force -alpha g (its multiplier), and around the bottom it is the rigid rod's again (alpha =
+// 1e6: the pivot gives by 2.5e-5 at the bottom, and the step of the scene stays stable).
+TEST(Reactions, PenaltyPivotGivesTheRigidRodsForce) {
+  const BuiltScene r =
+      build(sceneText("pendulum.toml"),
+            {"beam.rod.discretization.boundary=penalty", "beam.rod.discretization.penalty=1e6"});
+  const PendulumTrace t = trace(r, 0.6, 0.02, sceneRod());
+  ASSERT_TRUE(t.ok);
+  ASSERT_GE(t.crossings.size(), 1u);
+  std::printf("penalty pivot around the bottom (%.6f, %.6f), rigid rod (%.6f, %.6f)\n",
+              t.reaction.x(), t.reaction.y(), t.rigid.x(), t.rigid.y());
+  EXPECT_NEAR(t.reaction.y() / t.rigid.y(), 1.0, 1e-3);
+}
