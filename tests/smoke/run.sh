@@ -75,6 +75,19 @@ expect_status 2 "$EFGSIM" study "$CANT" --vary beam.cantilever.EI=1e8,-1 --metri
 [ ! -e "$OUT/bad/cases" ] || fail "study: cases ran despite a bad --vary value"
 echo "smoke: study ok (--jobs, --plan | parallel, --collect, a bad value refused first)"
 
+# 4b. Every scene in scenes/ (the paper's and issue 13's pendulum) is checked, and every dynamic
+#     one runs a little and renders a frame.
+for s in scenes/*.toml; do
+  expect_status 0 "$EFGSIM" check "$s"
+  if grep -q '^kind = "dynamic"' "$s"; then
+    expect_status 0 "$EFGSIM" run "$s" --set solver.t_end=0.05 --out "$OUT/scene_run"
+    expect_status 0 "$EFGSIM" render "$s" --set solver.t_end=0.05 --at 0.05 --size 320x180 -o "$OUT/scene_png"
+    [ -s "$OUT/scene_png/t_0.05.png" ] || fail "render $s: no frame"
+    rm -rf "$OUT/scene_run" "$OUT/scene_png"
+  fi
+done
+echo "smoke: every scene checks; the dynamic ones run and render"
+
 # 5. Garbage commands: 300 random lines (fixed seed) of command words, numbers, paths, quotes
 #    and bytes, each its own script. Every one ends with status 0 to 3 and a located message,
 #    never a crash (>= 128), a hang (timeout 20 s each) or an internal error.

@@ -93,6 +93,9 @@ struct DynamicRun {
 
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
+  // With gravity E_kin + E_strain + E_gravity can be 0 throughout (a pendulum released from
+  // rest): the drift is the largest deviation relative to the largest |E_gravity| of the run.
+  double maxDeviation = 0.0, energyScale = 0.0;
   std::vector<double> maxResidual = std::vector<double>(model.joints.size(), 0.0);
   long recordedStep = -1;
   std::size_t nextShape = 0;
@@ -114,8 +117,12 @@ struct DynamicRun {
     if (!dyn.loadsActive(st.t)) {
       const double mech = o.mechanical();
       if (std::isnan(eRef)) eRef = mech;
-      if (std::abs(eRef) > 0.0)
+      if (model.hasGravity) {
+        maxDeviation = std::max(maxDeviation, std::abs(mech - eRef));
+        energyScale = std::max({energyScale, std::abs(eRef), std::abs(o.gravity)});
+      } else if (std::abs(eRef) > 0.0) {
         maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
+      }
     } else {
       eRef = NAN;
     }
@@ -202,7 +209,8 @@ struct DynamicRun {
     if (std::isnan(eRef))
       j["max_energy_drift_no_load"] = nullptr;
     else
-      j["max_energy_drift_no_load"] = maxDrift;
+      j["max_energy_drift_no_load"] =
+          model.hasGravity ? (energyScale > 0.0 ? maxDeviation / energyScale : 0.0) : maxDrift;
     j["substeps"] = sim.substeps();
     addJointsAndFailure(j);
     return j;
