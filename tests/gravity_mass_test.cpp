@@ -13,6 +13,7 @@
 #include "engine/observables.hpp"
 #include "engine/reactions.hpp"
 #include "engine/simulator.hpp"
+#include "engine/static_solver.hpp"
 #include "tests/test_support.hpp"
 #include "tools/scene/scene_loader.hpp"
 
@@ -278,10 +279,10 @@ TEST(PointMass, EntersExactJointMassMatrix) {
   const int u = m.joints[0].uFull;
   const Eigen::MatrixXd diff =
       Eigen::MatrixXd(loaded.dyn->fullMass()) - Eigen::MatrixXd(plain.dyn->fullMass());
-  EXPECT_EQ(diff(u, u), 3.0);
-  EXPECT_EQ(diff(u + 1, u + 1), 3.0);
-  EXPECT_EQ(diff(u + 2, u + 2), 0.25);
-  EXPECT_EQ(diff.cwiseAbs().sum(), 6.25);
+  EXPECT_NEAR(diff(u, u), 3.0, 1e-14);
+  EXPECT_NEAR(diff(u + 1, u + 1), 3.0, 1e-14);
+  EXPECT_NEAR(diff(u + 2, u + 2), 0.25, 1e-14);
+  EXPECT_NEAR(diff.cwiseAbs().sum(), 6.25, 1e-13);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.freeSize);
   for (int i = 0; i < m.freeSize; ++i) q[i] = 0.1 * std::sin(1.3 * i + 0.4);
   q[m.joints[0].xi] = 7.3;
@@ -391,4 +392,40 @@ TEST(Reactions, PenaltyPivotGivesTheRigidRodsForce) {
   std::printf("penalty pivot around the bottom (%.6f, %.6f), rigid rod (%.6f, %.6f)\n",
               t.reaction.x(), t.reaction.y(), t.rigid.x(), t.rigid.y());
   EXPECT_NEAR(t.reaction.y() / t.rigid.y(), 1.0, 1e-3);
+}
+
+// In statics the weight is a dead load: the cantilever of scenes/cantilever.toml under its own
+// weight (rhoA = 1, g = 1 down) is the same as under its uniform load p = 1 (the consistent load
+// integral rhoA g N_i is integral p N_i), to round-off. (Both tips are at -613.346, the
+// 11-node EFG discretization's 1.9 % from the Timoshenko beam's -(p L^4/(8 EI) + p L^2/(2 GA)).)
+TEST(Gravity, StaticSelfWeightIsTheUniformLoad) {
+  const std::string text = sceneText("cantilever.toml");
+  const Model loaded = buildModel(parseScene(text, "c.toml", {}));
+  const Model weighed = buildModel(parseScene(
+      text, "c.toml", {"load.0.q=[0.0, 0.0]", "beam.cantilever.rhoA=1", "gravity=[0.0, -1.0]"}));
+  const StaticResult a = solveStatic(loaded), b = solveStatic(weighed);
+  ASSERT_TRUE(a.converged && b.converged);
+  EXPECT_LT((a.d - b.d).cwiseAbs().maxCoeff(), 1e-12 * a.d.cwiseAbs().maxCoeff());
+  const Beam& beam = weighed.beams[0];
+  EXPECT_LT(fieldAt(beam, b.d, beam.length)[1], -600.0);
+}
+
+// A point mass at an interior FEM node adds m, m, J on that node's diagonal.
+TEST(PointMass, SitsOnAnInteriorFemNode) {
+  std::string text = sceneText("pendulum.toml");
+  text.replace(text.find("method = \"efg\""), 14, "method = \"fem\"");
+  const BuiltScene plain = build(text);
+  const BuiltScene loaded =
+      build(text + "\n[[mass]]\nname = \"block\"\nbeam = \"rod\"\nat = 0.4\nm = 0.2\nJ = 0.03\n");
+  const Model& m = loaded.dyn->model();
+  ASSERT_EQ(m.masses.size(), 1u);
+  EXPECT_EQ(m.masses[0].node, 4);  // x = 0.4 of 11 regular nodes on [0, 1]
+  const Eigen::MatrixXd diff =
+      Eigen::MatrixXd(loaded.dyn->fullMass()) - Eigen::MatrixXd(plain.dyn->fullMass());
+  const int u = m.masses[0].full;
+  // (To round-off: the mass is summed with the beam's own entries.)
+  EXPECT_NEAR(diff(u, u), 0.2, 1e-15);
+  EXPECT_NEAR(diff(u + 1, u + 1), 0.2, 1e-15);
+  EXPECT_NEAR(diff(u + 2, u + 2), 0.03, 1e-15);
+  EXPECT_NEAR(diff.cwiseAbs().sum(), 0.43, 1e-15);
 }
