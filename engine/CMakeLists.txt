@@ -15,6 +15,8 @@ add_library(efgsim_engine STATIC
   observables.cpp
   parameter_classes.cpp
   pin_joint.cpp
+  point_mass.cpp
+  reactions.cpp
   quadrature.cpp
   reissner_beam.cpp
   runge_kutta.cpp

@@ -165,6 +165,7 @@ Model Model::build(const ModelSpec& spec) {
         throw ModelError(p.key + side + ".at", "the point lies outside its beam [0, L]");
       if (at > 0.0 && at < L) interior[b].push_back(at);
     }
+  checkMasses(spec, interior);  // engine/point_mass.cpp
   for (std::size_t i = 0; i < spec.beams.size(); ++i) {
     m.beams.push_back(buildBeam(spec.beams[i], interior[i]));
     m.beams.back().offset = m.fullSize;
@@ -178,6 +179,9 @@ Model Model::build(const ModelSpec& spec) {
   addPins(m, spec, classes);
   for (int i = 0; i < m.fullSize; ++i)
     if (classes.fixed(i)) m.freeIndex[i] = -1;
+  m.masses = buildMasses(m, spec);
+  m.hasGravity = spec.hasGravity;
+  m.gravity = spec.gravity;
   // A joint's sliding coordinate is a dynamic unknown (its elimination, Eq. 31-35, is set up
   // for the equations of motion); the static solver has no use for it.
   if (!spec.joints.empty() && spec.solver.kind != SolverKind::Dynamic)

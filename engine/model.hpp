@@ -9,6 +9,7 @@
 #include "engine/beam.hpp"
 #include "engine/model_spec.hpp"
 #include "engine/pin_joint.hpp"
+#include "engine/point_mass.hpp"
 
 namespace efgsim {
 
@@ -56,7 +57,10 @@ class Model {
   // parameter_classes.hpp); freeScale is 1 but for a skew roller's smaller component.
   std::vector<int> freeIndex;
   std::vector<double> freeScale;
-  int freeSize = 0;  // generalized coordinates: free parameters, then one xi per joint
+  int freeSize = 0;               // generalized coordinates: free parameters, then one xi per joint
+  std::vector<PointMass> masses;  // rigid point masses (engine/point_mass.hpp)
+  bool hasGravity = false;        // only then is any gravity code run
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // g [length/time^2]
 
   int lagrangeCount() const;
   int beamIndex(const std::string& name) const;  // -1 if absent

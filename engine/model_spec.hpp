@@ -50,6 +50,7 @@ struct SupportSpec {
   double at = 0.0;                               // material coordinate [length]
   std::array<bool, 3> fix{false, false, false};  // u, v, psi
   std::string key;                               // scene key path, for error messages
+  std::string name;  // optional; a named support's reaction is in the history
   bool hasSlide = false;
   Eigen::Vector2d slide = Eigen::Vector2d::UnitX();  // roller direction c (any length)
 };
@@ -99,6 +100,17 @@ struct PinSpec {
   std::string key;
 };
 
+// A rigid point mass attached to a beam point: translational mass m and rotary inertia J
+// about the point, added to the mass matrix at the point's physical parameters.
+struct MassSpec {
+  std::string name;
+  int beam = 0;
+  double at = 0.0;  // material coordinate [length]
+  double m = 0.0;   // mass [mass]
+  double J = 0.0;   // rotary inertia about the point [mass length^2]
+  std::string key;  // scene key path, for error messages
+};
+
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
   bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
@@ -128,6 +140,9 @@ struct ModelSpec {
   std::vector<LoadSpec> loads;
   std::vector<JointSpec> joints;  // translational
   std::vector<PinSpec> pins;      // revolute and rigid
+  std::vector<MassSpec> masses;
+  bool hasGravity = false;                            // no gravity unless the scene gives one
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // acceleration g [length/time^2]
   SolverSpec solver;
 };
 

@@ -2,7 +2,7 @@
 
 namespace efgsim {
 
-Observables observe(const Dynamics& dyn, const State& s) {
+Observables observe(const Dynamics& dyn, const State& s, bool reactions) {
   const Model& m = dyn.model();
   Observables o;
   o.kinetic = dyn.kineticEnergy(s.q, s.qdot);
@@ -38,6 +38,29 @@ Observables observe(const Dynamics& dyn, const State& s) {
       (*out)[2] = f[2];
     }
     o.beams.push_back(bo);
+  }
+  for (const PointMass& p : m.masses) {  // at a physical node: the parameters are the values
+    const Eigen::Vector2d r = m.beams[p.beam].reference(p.at) + d.segment<2>(p.full);
+    const Eigen::Vector3d ud = v.segment<3>(p.full);
+    o.momentum += p.m * ud.head<2>();
+    o.angularMomentum += p.m * (r.x() * ud.y() - r.y() * ud.x()) + p.J * ud[2];
+  }
+  o.hasGravity = m.hasGravity;
+  if (m.hasGravity) o.gravity = dyn.gravityEnergyOf(d);
+  Reactions forces;
+  if (reactions) forces = efgsim::reactions(dyn, s);
+  o.reactions = std::move(forces.supports);
+  for (std::size_t k = 0; k < m.pins.size(); ++k) {
+    const Pin& p = m.pins[k];
+    PinObservables po;
+    if (!forces.pins.empty()) po.force = forces.pins[k];
+    const Eigen::Vector3d a = fieldAt(m.beams[p.beam[0]], d, p.at[0]);
+    const Eigen::Vector3d b = fieldAt(m.beams[p.beam[1]], d, p.at[1]);
+    po.residual = (m.beams[p.beam[0]].reference(p.at[0]) + a.head<2>() -
+                   m.beams[p.beam[1]].reference(p.at[1]) - b.head<2>())
+                      .norm();
+    if (p.kind == PinSpec::Kind::Rigid) po.residual += std::abs(a[2] - b[2]);
+    o.pins.push_back(po);
   }
   for (std::size_t k = 0; k < m.joints.size(); ++k) {
     JointObservables jo;

@@ -57,6 +57,13 @@ Snapshot makeSnapshot(const Model& model, const Eigen::VectorXd& d, double t, in
   for (const Pin& pin : model.pins)
     s.pins.push_back(
         {positionAt(model.beams[pin.beam[0]], d, pin.at[0]), pin.kind == PinSpec::Kind::Rigid});
+  for (const PointMass& p : model.masses) {
+    const Beam& b = model.beams[p.beam];
+    const double beamMass = b.rhoA * b.length;
+    s.masses.push_back({positionAt(b, d, p.at), beamMass > 0.0 ? p.m / beamMass : 1.0});
+  }
+  s.hasGravity = model.hasGravity;
+  s.gravity = model.gravity;
   for (const LoadSpec& l : model.loads) {
     const double factor = l.history.factor(t);
     const Beam& b = model.beams[l.beam];

@@ -87,6 +87,7 @@ TEST(PinJoint, StiffFourBarSatisfiesFreudensteinsEquation) {
     });
     worst.push_back(w);
   }
+  std::printf("[ measured ] Freudenstein residual x1e2 %.3g, x1e4 %.3g\n", worst[0], worst[1]);
   EXPECT_GT(turned, 1.0) << "the crank must turn through a good part of its range";
   EXPECT_LT(worst[1], 1e-4);  // measured 2.4e-5 (x 1e2: 9.2e-3)
   EXPECT_LT(worst[1], worst[0] / 100.0) << "x1e2: " << worst[0] << ", x1e4: " << worst[1];
@@ -113,6 +114,7 @@ TEST(PinJoint, StiffSliderCrankFollowsTheRigidKinematics) {
     offLine = std::max(offLine, std::abs(C.y()));
     turned = std::max(turned, std::abs(phi - std::atan2(0.8, 0.6)));
   });
+  std::printf("[ measured ] |x_C - rigid x_C(phi)| %.3g, |y_C| %.3g\n", worst, offLine);
   EXPECT_GT(turned, 1.0);
   EXPECT_LT(offLine, 1e-15);
   EXPECT_LT(worst, 1e-4 * l);
@@ -154,6 +156,7 @@ TEST(PinJoint, SkewRollerMovesAsTheTurnedScene) {
     worst = std::max(worst, (plain[i] - turned[i]).norm());
     moved = std::max(moved, (plain[i] - plain[0]).norm());
   }
+  std::printf("[ measured ] skew roller against the turned scene %.3g\n", worst);
   EXPECT_GT(moved, 0.3);
   EXPECT_LT(worst, 1e-9);
 }
@@ -332,6 +335,54 @@ TEST(PinJoint, StaticSliderCrankMatchesVirtualWork) {
   efgsim::strainEnergy(model, res.d, false, &fint, nullptr);
   const double moment = fint[2];  // psi of the crank's node 0 (no external moment there)
   const double virtualWork = P * (r * s + r * r * s * c / std::sqrt(l * l - r * r * s * s));
+  std::printf("[ measured ] clamp moment %.10g, virtual work %.10g\n", moment, virtualWork);
   EXPECT_NEAR(virtualWork, P, 1e-12 * P);
   EXPECT_NEAR(moment, virtualWork, 1e-4 * P) << "measured " << moment;
+}
+
+namespace {
+
+// The slider-crank at step dt to t = 0.6: the largest |F - m a_cm| over both links, with F the
+// sum of the forces on a link from the reactions module (A's pin and B's pin on the crank; B's
+// pin, reversed, and the roller C on the rod) and a_cm the second difference of the link's
+// centre of mass over three consecutive steps (an independent reference: Newton's second law
+// for each link, which the reactions module never evaluates); also the largest pin force.
+std::pair<double, double> newtonDefect(double dt) {
+  const double mass[2] = {1.0, std::sqrt(6.4)};  // rhoA L of crank and rod
+  std::vector<Observables> rows;
+  std::vector<double> times;
+  runScene("slider_crank.toml", {"solver.dt=" + std::to_string(dt)}, 0.6,
+           [&](const State& s, const Dynamics& dyn) {
+             rows.push_back(observe(dyn, s, true));
+             times.push_back(s.t);
+           });
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t i = 1; i + 1 < rows.size(); ++i) {
+    const Eigen::Vector2d B = rows[i].pins.at(0).force.head<2>();
+    const Eigen::Vector2d F[2] = {rows[i].reactions.at(0).value.head<2>() + B,
+                                  rows[i].reactions.at(1).value.head<2>() - B};
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d a =
+          (rows[i + 1].beams[k].centreOfMass - 2.0 * rows[i].beams[k].centreOfMass +
+           rows[i - 1].beams[k].centreOfMass) /
+          (dt * dt);
+      worst = std::max(worst, (F[k] - mass[k] * a).norm());
+    }
+    largest = std::max(largest, B.norm());
+  }
+  return {worst, largest};
+}
+
+}  // namespace
+
+// The forces the pins and supports transmit obey Newton's law for each link: the defect is the
+// second difference's truncation error, falling as dt^2 (dt 2e-4 -> 1e-4: a factor of about 4).
+TEST(PinJoint, PinForcesAndReactionsMoveEachLinksCentreOfMass) {
+  const auto [coarse, force] = newtonDefect(2e-4);
+  const auto fine = newtonDefect(1e-4).first;
+  std::printf("[ measured ] |F - m a_cm| dt 2e-4 %.3g, dt 1e-4 %.3g, largest pin force %.3g\n",
+              coarse, fine, force);
+  EXPECT_GT(force, 10.0);
+  EXPECT_LT(fine, 2e-3 * force) << "coarse " << coarse << ", fine " << fine << ", force " << force;
+  EXPECT_GT(coarse / fine, 3.0) << "coarse " << coarse << ", fine " << fine;
 }

@@ -93,6 +93,9 @@ struct DynamicRun {
 
   // Energy drift while no load acts: relative to the mechanical energy when the loads stopped.
   double eRef = NAN, maxDrift = 0.0;
+  // With gravity E_kin + E_strain + E_gravity can be 0 throughout (a pendulum released from
+  // rest): the drift is the largest deviation relative to the largest |E_gravity| of the run.
+  double maxDeviation = 0.0, energyScale = 0.0;
   std::vector<double> maxResidual = std::vector<double>(model.joints.size(), 0.0);
   long recordedStep = -1;
   std::size_t nextShape = 0;
@@ -107,15 +110,19 @@ struct DynamicRun {
   // and the energy drift since the loads stopped.
   Observables record(const State& st) {
     recordedStep = st.step;
-    const Observables o = observe(dyn, st);
+    const Observables o = observe(dyn, st, true);  // with the named supports' reactions
     for (std::size_t k = 0; k < o.joints.size(); ++k)
       maxResidual[k] = std::max(maxResidual[k], o.joints[k].residual);
     history.row(st, o);
     if (!dyn.loadsActive(st.t)) {
       const double mech = o.mechanical();
       if (std::isnan(eRef)) eRef = mech;
-      if (std::abs(eRef) > 0.0)
+      if (model.hasGravity) {
+        maxDeviation = std::max(maxDeviation, std::abs(mech - eRef));
+        energyScale = std::max({energyScale, std::abs(eRef), std::abs(o.gravity)});
+      } else if (std::abs(eRef) > 0.0) {
         maxDrift = std::max(maxDrift, std::abs(mech - eRef) / std::abs(eRef));
+      }
     } else {
       eRef = NAN;
     }
@@ -196,12 +203,14 @@ struct DynamicRun {
                   {"E_stop", last.stop},
                   {"W_ext", last.work},
                   {"E_total", last.total()}};
+    if (model.hasGravity) j["final"]["E_gravity"] = last.gravity;
     j["final"]["P"] = {last.momentum.x(), last.momentum.y()};
     j["final"]["H_z"] = last.angularMomentum;
     if (std::isnan(eRef))
       j["max_energy_drift_no_load"] = nullptr;
     else
-      j["max_energy_drift_no_load"] = maxDrift;
+      j["max_energy_drift_no_load"] =
+          model.hasGravity ? (energyScale > 0.0 ? maxDeviation / energyScale : 0.0) : maxDrift;
     j["substeps"] = sim.substeps();
     addJointsAndFailure(j);
     return j;
