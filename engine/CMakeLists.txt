@@ -8,6 +8,7 @@ add_library(efgsim_engine STATIC
   fem_shape.cpp
   load_history.cpp
   loads.cpp
+  initial_motion.cpp
   mass_matrix.cpp
   mls_shape.cpp
   model.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/initial_motion.hpp"
 #include "engine/loads.hpp"
 #include "engine/mass_matrix.hpp"
 #include "engine/shape_table.hpp"
@@ -70,6 +71,7 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
   dyn.buildWoodburyColumns();
   dyn.buildLoads();
   dyn.buildLagrange();
+  dyn.initialQdot_ = initialVelocity(model);  // [initial]: checked against the constraints
   // The paper's constant mass matrix: the Woodbury data frozen at q0 = 0.
   if (!model.joints.empty()) {
     dyn.frozen_ = dyn.workspace();
@@ -142,7 +144,7 @@ void Dynamics::buildLagrange() {
 State Dynamics::initialState() const {
   State s;
   s.q = Eigen::VectorXd::Zero(size());
-  s.qdot = Eigen::VectorXd::Zero(size());
+  s.qdot = initialQdot_;
   return s;
 }
 

@@ -125,6 +125,7 @@ void addSupports(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
 Model Model::build(const ModelSpec& spec) {
   Model m;
   m.solver = spec.solver;
+  m.initial = spec.initial;
   if (spec.beams.empty()) throw ModelError("beam", "a scene needs at least one [[beam]]");
   for (std::size_t i = 0; i < spec.beams.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)

@@ -47,6 +47,7 @@ class Model {
   std::vector<LoadSpec> loads;
   std::vector<ConstraintRow> constraints;  // penalty and Lagrange rows
   SolverSpec solver;
+  InitialSpec initial;                // the state at t = 0 (engine/initial_motion.hpp)
   int fullSize = 0;                   // number of parameters of all beams (3 per node)
   std::vector<Joint> joints;          // translational
   std::vector<Pin> pins;              // revolute and rigid (engine/pin_joint.hpp)

@@ -111,6 +111,17 @@ struct MassSpec {
   std::string key;  // scene key path, for error messages
 };
 
+// [initial]: the state at t = 0. By default at rest and undeformed; otherwise a rigid motion
+// of the whole scene, the velocity field v(X) = velocity + omega e_z x (X - about), which must
+// be consistent with the supports and joints (engine/initial_motion.hpp).
+struct InitialSpec {
+  bool given = false;
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // [length/time]
+  double angularVelocity = 0.0;                        // omega, counter-clockwise [rad/time]
+  Eigen::Vector2d about = Eigen::Vector2d::Zero();     // [length]
+  std::string key = "initial";
+};
+
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
   bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
@@ -143,6 +154,7 @@ struct ModelSpec {
   std::vector<MassSpec> masses;
   bool hasGravity = false;                            // no gravity unless the scene gives one
   Eigen::Vector2d gravity = Eigen::Vector2d::Zero();  // acceleration g [length/time^2]
+  InitialSpec initial;
   SolverSpec solver;
 };
 

@@ -15,6 +15,7 @@ add_executable(efgsim_tests
   fem_shape_test.cpp
   gl_backend_test.cpp
   inspect_session_test.cpp
+  initial_motion_test.cpp
   mls_shape_test.cpp
   number_text_test.cpp
   model_contents_test.cpp
@@ -56,7 +57,7 @@ add_dependencies(efgsim_tests efgsim)
 #            also every suite not named below, so that no test is left out of ctest.
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
-    StepLimit Extremes JointExtremes PinJoint Pendulum PointMass Gravity Reactions)
+    StepLimit Extremes JointExtremes PinJoint InitialMotion Pendulum PointMass Gravity Reactions)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes SceneMovies)
 set(efgsim_render_suites Snapshot PngRead GlBackend)

@@ -153,9 +153,19 @@ void massAndGravityLines(Report& r, const Model& model) {
   std::string named;
   for (const SupportSpec& sp : model.supports)
     if (!sp.name.empty()) named += (named.empty() ? "'" : ", '") + sp.name + "'";
-  if (!named.empty())
-    r.line("reactions in history.csv (dynamic): supports " + named +
-           ", evaluated at history rows only");
+  std::string pins;
+  for (const Pin& p : model.pins) pins += (pins.empty() ? "'" : ", '") + p.name + "'";
+  if (!named.empty() || !pins.empty())
+    r.line("reactions in history.csv (dynamic): " +
+           (named.empty() ? "" : "supports " + named + (pins.empty() ? "" : "; ")) +
+           (pins.empty() ? "" : "joint forces " + pins) + ", evaluated at history rows only");
+  if (model.initial.given) {
+    const InitialSpec& in = model.initial;
+    r.line(fmt::format(
+        "initial: a rigid motion, v = ({:g}, {:g}), omega = {:g} about ({:g}, {:g}); "
+        "checked against the supports and joints",
+        in.velocity.x(), in.velocity.y(), in.angularVelocity, in.about.x(), in.about.y()));
+  }
 }
 
 // The count of unknowns: free parameters, sliding coordinates, multipliers; penalty constraints.

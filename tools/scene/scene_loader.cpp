@@ -359,6 +359,34 @@ struct Loader {
     }
   }
 
+  // [initial]: a rigid motion of the whole scene at t = 0 (engine/initial_motion.hpp), which
+  // the engine checks against the constraints.
+  void initial(TableReader& root) {
+    const toml::table* t = root.table("initial");
+    if (!t) return;
+    TableReader r(*t, "initial", scene.ctx);
+    InitialSpec& in = scene.spec.initial;
+    in.given = true;
+    if (r.has("velocity")) {
+      const auto v = r.numbers("velocity", 2);
+      in.velocity = {v[0], v[1]};
+    }
+    in.angularVelocity = r.number("angular_velocity", 0.0);
+    if (r.has("about")) {
+      const auto a = r.numbers("about", 2);
+      in.about = {a[0], a[1]};
+    }
+    if (!in.velocity.allFinite() || !std::isfinite(in.angularVelocity) || !in.about.allFinite())
+      r.fail(r.has("velocity") ? "velocity" : "angular_velocity", "must be finite");
+    if (r.boolean("static", false))
+      r.fail("static",
+             "a start from the static equilibrium is not built yet (issue 13); "
+             "start at rest or with a rigid motion");
+    if (scene.spec.solver.kind != SolverKind::Dynamic)
+      r.fail("velocity", "an initial motion needs solver.kind = \"dynamic\"");
+    r.finish();
+  }
+
   // gravity = [gx, gy] [length/time^2]: none unless given.
   void gravity(TableReader& root) {
     if (!root.has("gravity")) return;
@@ -431,6 +459,7 @@ Scene parseScene(const std::string& text, const std::string& file,
   loader.joints(r);
   loader.masses(r);
   loader.gravity(r);
+  loader.initial(r);
   if (const toml::table* v = r.table("view")) {
     TableReader vr(*v, "view", scene.ctx);
     const auto c = vr.numbers("centre", 2);
