@@ -35,8 +35,9 @@ Eigen::VectorXd initialVelocity(const Model& m) {
   const InitialSpec& in = m.initial;
   double scale = in.velocity.norm();
   for (const Beam& b : m.beams)
-    scale = std::max(scale, std::abs(in.angularVelocity) *
-                                std::max((b.start - in.about).norm(), (b.reference(b.length) - in.about).norm()));
+    scale = std::max(
+        scale, std::abs(in.angularVelocity) * std::max((b.start - in.about).norm(),
+                                                       (b.reference(b.length) - in.about).norm()));
   const double tol = 1e-12 * std::max(scale, 1e-300);
   std::vector<char> set(m.freeSize, 0);
   for (int bi = 0; bi < static_cast<int>(m.beams.size()); ++bi) {

@@ -386,3 +386,41 @@ TEST(PinJoint, PinForcesAndReactionsMoveEachLinksCentreOfMass) {
   EXPECT_LT(fine, 2e-3 * force) << "coarse " << coarse << ", fine " << fine << ", force " << force;
   EXPECT_GT(coarse / fine, 3.0) << "coarse " << coarse << ", fine " << fine;
 }
+
+// A slider on a pinned rail: the joint scene with its rail's end D pinned to a post (a third
+// beam, pinned to the ground at its foot) instead of rolling on the ground. The pin couples the
+// rail's mass to the post's, so the Woodbury columns must solve the block of M0 holding both:
+// M(q) z = e_i for z = M(q)^-1 e_i, with M(q) = M0 + W S W' assembled densely (no block solve),
+// at a deformed state with the slider away from its start.
+TEST(PinJoint, SliderOnAPinnedRailSolvesTheExactMassMatrix) {
+  Scene scene = loadScene(test::scenepath("translational_joint.toml"));
+  BeamSpec post = scene.spec.beams[0];
+  post.name = "post";
+  post.start = {20.0, -4.0};  // beam M's length and discretization
+  post.end = {20.0, 0.0};
+  scene.spec.beams.push_back(post);
+  scene.spec.supports[1].beam = 2;  // D: now the post's foot, pinned to the ground
+  scene.spec.supports[1].at = 0.0;
+  scene.spec.supports[1].fix = {true, true, false};
+  PinSpec pin;
+  pin.name = "D2";
+  pin.beamA = 1;
+  pin.atA = 20.0;
+  pin.beamB = 2;
+  pin.atB = 4.0;
+  pin.key = "joint.D2";
+  scene.spec.pins.push_back(pin);
+  const Dynamics dyn = Dynamics::build(Model::build(scene.spec));
+  Eigen::VectorXd q(dyn.size());
+  for (int i = 0; i < q.size(); ++i) q[i] = 0.02 * std::sin(1.3 * i + 0.4);
+  q[dyn.model().joints[0].xi] = 3.0;
+  const Eigen::MatrixXd M = dyn.generalizedMass(q);
+  DynamicsWorkspace ws = dyn.workspace();
+  Eigen::VectorXd z(dyn.size());
+  double worst = 0.0;
+  for (int i = 0; i < dyn.size(); ++i) {
+    dyn.inverseMassColumn(i, q, z, ws);
+    worst = std::max(worst, (M * z - Eigen::VectorXd::Unit(dyn.size(), i)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-10);
+}
