@@ -37,6 +37,19 @@ Eigen::Vector2d xy(const Eigen::Vector3d& p) {
   return p.head<2>();
 }
 
+// A pin or weld between x = atA of beam a and x = atB of beam b.
+PinSpec joining(PinSpec::Kind kind, int a, double atA, int b, double atB, const std::string& name) {
+  PinSpec p;
+  p.kind = kind;
+  p.name = name;
+  p.beamA = a;
+  p.atA = atA;
+  p.beamB = b;
+  p.atB = atB;
+  p.key = "joint." + name;
+  return p;
+}
+
 }  // namespace
 
 // The pinned points of the four-bar are one parameter each: their positions, evaluated on
@@ -176,14 +189,7 @@ ModelSpec twoBeams(PinSpec::Kind kind, int n1, int n2) {
   clamp.fix = {true, true, true};
   clamp.key = "support.clamp";
   spec.supports.push_back(clamp);
-  PinSpec pin;
-  pin.kind = kind;
-  pin.beamA = 0;
-  pin.atA = 1.0;
-  pin.beamB = 1;
-  pin.atB = 0.0;
-  pin.key = "joint.J";
-  spec.pins.push_back(pin);
+  spec.pins.push_back(joining(kind, 0, 1.0, 1, 0.0, "J"));
   spec.solver.kind = SolverKind::Static;
   spec.solver.loadSteps = 4;
   return spec;
@@ -269,13 +275,7 @@ TEST(PinJoint, FreeMechanismConservesMomenta) {
     b.rhoA = 1.0;
     b.rhoI = 0.01;
   }
-  PinSpec pin;
-  pin.beamA = 0;
-  pin.atA = 0.5;
-  pin.beamB = 1;
-  pin.atB = 0.0;
-  pin.key = "joint.P";
-  spec.pins.push_back(pin);
+  spec.pins.push_back(joining(PinSpec::Kind::Revolute, 0, 0.5, 1, 0.0, "P"));
   LoadSpec push;
   push.beam = 1;
   push.at = 1.0;
@@ -402,14 +402,7 @@ TEST(PinJoint, SliderOnAPinnedRailSolvesTheExactMassMatrix) {
   scene.spec.supports[1].beam = 2;  // D: now the post's foot, pinned to the ground
   scene.spec.supports[1].at = 0.0;
   scene.spec.supports[1].fix = {true, true, false};
-  PinSpec pin;
-  pin.name = "D2";
-  pin.beamA = 1;
-  pin.atA = 20.0;
-  pin.beamB = 2;
-  pin.atB = 4.0;
-  pin.key = "joint.D2";
-  scene.spec.pins.push_back(pin);
+  scene.spec.pins.push_back(joining(PinSpec::Kind::Revolute, 1, 20.0, 2, 4.0, "D2"));
   const Dynamics dyn = Dynamics::build(Model::build(scene.spec));
   Eigen::VectorXd q(dyn.size());
   for (int i = 0; i < q.size(); ++i) q[i] = 0.02 * std::sin(1.3 * i + 0.4);
