@@ -42,8 +42,7 @@ void tie(const Pin& p, int c, ParameterClasses& classes) {
 }  // namespace
 
 void addPins(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
-  const int nb = static_cast<int>(m.beams.size());
-  for (const PinSpec& ps : spec.pins) {
+  for (const PinSpec& ps : spec.pins) {  // beams and points in [0, L]: checked by Model::build
     Pin p;
     p.name = ps.name;
     p.kind = ps.kind;
@@ -51,9 +50,6 @@ void addPins(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
     p.beam = {ps.beamA, ps.beamB};
     p.at = {ps.atA, ps.atB};
     const char* side[2] = {".a", ".b"};
-    for (int s = 0; s < 2; ++s)
-      if (p.beam[s] < 0 || p.beam[s] >= nb)
-        throw ModelError(ps.key + side[s] + ".beam", "refers to a beam that does not exist");
     if (p.beam[0] == p.beam[1])
       throw ModelError(ps.key + ".b.beam", "a joint connects two different beams");
     for (int s = 0; s < 2; ++s)
