@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -20,7 +21,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string tempFile(const std::string& name) {
-  return (fs::path(testing::TempDir()) / ("efgsim_checkpoint_" + name)).string();
+  // One name per test and process: ctest runs this file's tests in parallel, and two of them
+  // wrote "corrupt.json" at once (a checkpoint read back empty, seen in a fresh-clone CI run).
+  const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
+  return (fs::path(testing::TempDir()) /
+          ("efgsim_checkpoint_" + test + "_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 json readJson(const std::string& file) {
