@@ -14,13 +14,19 @@
 
 namespace efgsim {
 
-// One engagement of an end stop.
+// One engagement of an end stop. With the constant-step integrator its start, deepest point and
+// end are located inside the step to round-off (events, docs/joint-dynamics.md).
 struct Contact {
   int joint = 0;
-  int side = 0;            // +1 the rail's end, -1 its start
-  double tStart = 0.0;     // when the slider entered the gap (interpolated within the step)
-  double tEnd = -1.0;      // when it left; < 0 while still engaged
-  double peakForce = 0.0;  // largest |stop force| [force]
+  int side = 0;                  // +1 the rail's end, -1 its start
+  double tStart = 0.0;           // when the slider entered the gap [time]
+  double tEnd = -1.0;            // when it left [time]; < 0 while still engaged
+  double peakForce = 0.0;        // largest |stop force| = k peakPenetration [force]
+  double peakPenetration = 0.0;  // largest depth past the gap's boundary [length]
+  double tPeak = -1.0;           // when the depth was largest [time]; < 0 before it is reached
+  double impulse = 0.0;          // integral of |stop force| dt so far [force time]
+  long step = 0;                 // the base step it began in (the one that ends with s.step = step)
+  double omega = 0.0;            // the stop's frequency at the start: sets its sub-steps [rad/time]
 };
 
 // The engagements of all joints so far, and per joint its open one.

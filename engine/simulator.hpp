@@ -36,6 +36,15 @@ struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's ope
   double startWork = 0.0;  // W_ext of the first state advanced [energy]
 };
 
+// An event of an end stop located inside a constant step (docs/joint-dynamics.md, "Contact
+// events"): a contact's engagement (clearance 0, moving in), its deepest point (the slider's
+// speed along the rail 0) or its release (clearance 0, moving out). `contact` indexes
+// Simulator::contacts().
+struct StopEvent {
+  enum class Kind { Engage, Peak, Release } kind = Kind::Engage;
+  std::size_t contact = 0;
+};
+
 class Simulator {
  public:
   // With solver.autoDt the base step is kAutoStepSafety times the stability limit at the
@@ -71,6 +80,15 @@ class Simulator {
   const std::shared_ptr<const Dynamics>& sharedDynamics() const { return owner_; }
 
   const std::vector<Contact>& contacts() const { return memo_.contacts; }
+  // Joint k's open contact (an index into contacts()), or -1 while its stop is free.
+  int openContact(int joint) const { return memo_.open[static_cast<std::size_t>(joint)]; }
+  // Called with the state at every located stop event (constant steps only). A visitor that
+  // returns true pauses the run there: advance() returns true with s.t inside the step and
+  // s.step unchanged, and the next advance() goes on to the same grid point. The steps land on
+  // events as on landing times; a visitor of neither changes no result.
+  void setEventVisitor(std::function<bool(const StopEvent&, const State&)> visit) {
+    onEvent_ = std::move(visit);
+  }
   // Copies into / restores from `m` (reusing its storage). restore() checks the sizes.
   void save(SimulatorMemo& m) const;
   void restore(const SimulatorMemo& m);
@@ -142,6 +160,7 @@ class Simulator {
   std::vector<double> landing_;  // sorted landing times
   std::size_t nextLanding_ = 0;
   std::function<void(std::size_t, const State&)> visit_;
+  std::function<bool(const StopEvent&, const State&)> onEvent_;
   Eigen::VectorXd a_, z_, d0_, d1_, f0_, f1_;  // impulse-step buffers
   StepFailure failure_;
 };
