@@ -25,6 +25,7 @@ add_library(efgsim_engine STATIC
   runge_kutta.cpp
   shape_table.cpp
   simulator.cpp
+  stop_events.cpp
   snapshot.cpp
   step_limit.cpp
   static_solver.cpp

@@ -382,7 +382,8 @@ void Dynamics::inverseMassColumn(int i, const Eigen::VectorXd& q, Eigen::VectorX
 // Eq. 44 / J5: M(q) qdd = J' (f_ext - f_int - f_pen - M_full Jdot qdot) + f_stop.
 double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
                               const Eigen::VectorXd& qdot, Eigen::VectorXd& qdd,
-                              DynamicsWorkspace& ws, bool withStops, int* stopsActing) const {
+                              DynamicsWorkspace& ws, bool withStops, int* stopsActing,
+                              const StopHold* holds) const {
   const Model& m = *model_;
   const bool drive = driven(t, q, qdot, ws);
   const Eigen::VectorXd& Q = drive ? ws.qDriven : q;  // q, qdot with the drives' values at t
@@ -406,7 +407,9 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   int acting = 0;
   if (withStops)
     for (std::size_t k = 0; k < joints_.size(); ++k) {
-      const double f = stopForce(static_cast<int>(k), Q);
+      const double f = !stops_[k] ? 0.0
+                       : holds    ? stops_[k]->force(Q, holds[k])
+                                  : stops_[k]->force(Q);
       ws.rhs[joints_[k].xi()] += f;
       acting += f != 0.0;
     }
@@ -506,6 +509,17 @@ double Dynamics::stopFrequency(const Eigen::VectorXd& q, DynamicsWorkspace& ws) 
     omega = std::max(omega, stop->frequency(ws.rhs[stop->xi()]));
   }
   return omega;
+}
+
+double Dynamics::stopFrequency(int joint, const Eigen::VectorXd& q, DynamicsWorkspace& ws) const {
+  const auto& stop = stops_[static_cast<std::size_t>(joint)];
+  if (!stop) return 0.0;
+  expand(q, ws.full, ws);
+  prepareMass(ws);
+  ws.rhs.setZero();
+  ws.rhs[stop->xi()] = 1.0;
+  solveMass(ws.rhs, ws, !exact_);
+  return stop->frequency(ws.rhs[stop->xi()]);
 }
 
 // Power iteration on M^-1 J' K J with K the tangent of Eq. 39 and of the penalty rows (plus

@@ -61,10 +61,11 @@ class Dynamics {
   // R g'(t). The drives' coordinates of q, qdot are ignored: their values at t are used, and
   // qdd gets g''(t) / w there (engine/drive.hpp); ws.driveReaction their reactions R. `side`
   // resolves load jumps at exactly t (see LoadHistory::factor). With `stopsActing`, sets it to the
-  // number of end stops that push at q. Allocates nothing.
+  // number of end stops that push at q. `holds` (one per joint, or null: all Auto) holds the end
+  // stops in a phase (engine/end_stop.hpp). Allocates nothing.
   double acceleration(double t, int side, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                       Eigen::VectorXd& qdd, DynamicsWorkspace& ws, bool withStops = true,
-                      int* stopsActing = nullptr) const;
+                      int* stopsActing = nullptr, const StopHold* holds = nullptr) const;
 
   // Sets the drives' coordinates of s to their values at s.t (after a step: they are carried,
   // never integrated).
@@ -123,6 +124,8 @@ class Dynamics {
   // Largest angular frequency of an end-stop spring, sqrt(k (M^-1)_xixi), over the joints.
   double stopFrequency(const Eigen::VectorXd& q) const;
   double stopFrequency(const Eigen::VectorXd& q, DynamicsWorkspace& ws) const;  // no allocation
+  // The same for joint k's stop alone (0 if it has none); no allocation.
+  double stopFrequency(int joint, const Eigen::VectorXd& q, DynamicsWorkspace& ws) const;
   // |r_M(x_B^M) - r_N(x_B^N + xi)|, the constraint residual of Eq. 26 [length].
   double jointResidual(int joint, const Eigen::VectorXd& q) const;
 

@@ -5,9 +5,14 @@
 
 namespace efgsim {
 
-Contact& ContactLog::begin(int joint, int side, double t) {
+Contact& ContactLog::begin(int joint, int side, double t, long step) {
   if (open[joint] < 0) {
-    contacts.push_back({joint, side, t, -1.0, 0.0});
+    Contact c;
+    c.joint = joint;
+    c.side = side;
+    c.tStart = t;
+    c.step = step;
+    contacts.push_back(c);
     open[joint] = static_cast<int>(contacts.size()) - 1;
   }
   return contacts[open[joint]];
@@ -47,6 +52,25 @@ double EndStop::force(const Eigen::VectorXd& q) const {
   if (s < gap_) return k_ * (gap_ - s);
   if (s > L_ - gap_) return -k_ * (s - (L_ - gap_));
   return 0.0;
+}
+
+double EndStop::force(const Eigen::VectorXd& q, StopHold hold) const {
+  switch (hold) {
+    case StopHold::Auto:
+      return force(q);
+    case StopHold::Free:
+      return 0.0;
+    case StopHold::Start:
+      return k_ * penetration(q, -1);
+    case StopHold::End:
+      return -k_ * penetration(q, +1);
+  }
+  return 0.0;
+}
+
+double EndStop::penetration(const Eigen::VectorXd& q, int side) const {
+  const double s = x0_ + q[xi_];
+  return side > 0 ? s - (L_ - gap_) : gap_ - s;
 }
 
 double EndStop::energy(const Eigen::VectorXd& q) const {
@@ -93,8 +117,16 @@ bool EndStop::flow(double t0, double h, double omega, double& xi, double& u,
       const double tau = std::min(rest, tExit);
       const double endPhase = phi + omega * tau;
       double pen = std::max(std::abs(y), std::abs(A * std::sin(endPhase)));
-      if (peakPhase >= phi && peakPhase <= endPhase) pen = A;
-      ct.peakForce = std::max(ct.peakForce, k_ * pen);
+      double tPen = std::abs(y) >= pen ? t0 + t : t0 + t + tau;
+      if (peakPhase >= phi && peakPhase <= endPhase)
+        pen = A, tPen = t0 + t + (peakPhase - phi) / omega;
+      if (pen > ct.peakPenetration) {
+        ct.peakPenetration = pen;
+        ct.peakForce = k_ * pen;
+        ct.tPeak = tPen;
+      }
+      // k |int y| over the piece: y = A sin(omega tau + phi) keeps its sign while engaged.
+      ct.impulse += k_ * std::abs(A / omega * (std::cos(phi) - std::cos(endPhase)));
       xi = c + A * std::sin(endPhase);
       u = A * omega * std::cos(endPhase);
       t += tau;
@@ -129,13 +161,28 @@ void EndStop::track(double t0, const Eigen::VectorXd& q0, double t1, const Eigen
   const double crossing = sideBefore != 0 && sideAfter == sideBefore ? t0
                           : c0 != c1 ? t0 + (t1 - t0) * c0 / (c0 - c1)
                                      : t1;
-  if (sideBefore != sideAfter && log.open[index_] >= 0) log.end(index_, crossing);
-  if (sideAfter != 0) {
-    Contact& c = log.begin(index_, sideAfter, crossing);
-    c.peakForce = std::max(c.peakForce, std::abs(force(q1)));
-  } else if (log.open[index_] >= 0) {
+  // The impulse by the trapezoidal rule on the engaged part; the peak at the states seen.
+  const double f0 = std::abs(force(q0)), f1 = std::abs(force(q1));
+  auto peak = [&](Contact& c) {
+    if (f1 <= c.peakForce) return;
+    c.peakForce = f1;
+    c.peakPenetration = f1 / k_;
+    c.tPeak = t1;
+  };
+  if (log.open[index_] >= 0) {
     Contact& c = log.contacts[log.open[index_]];
-    c.peakForce = std::max(c.peakForce, std::abs(force(q1)));
+    if (sideAfter == sideBefore) {
+      c.impulse += 0.5 * (f0 + f1) * (t1 - t0);
+      peak(c);
+    } else {
+      c.impulse += 0.5 * f0 * (crossing - t0);
+      log.end(index_, crossing);
+    }
+  }
+  if (sideAfter != 0 && log.open[index_] < 0) {
+    Contact& c = log.begin(index_, sideAfter, crossing);
+    c.impulse += 0.5 * ((sideBefore == sideAfter ? f0 : 0.0) + f1) * (t1 - crossing);
+    peak(c);
   }
 }
 

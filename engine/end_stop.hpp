@@ -35,18 +35,28 @@ struct ContactLog {
   std::vector<int> open;  // per joint: index of its open contact, or -1
 
   // Opens a contact of `joint` at time t unless one is open; returns the open one.
-  Contact& begin(int joint, int side, double t);
+  Contact& begin(int joint, int side, double t, long step = 0);
   void end(int joint, double t);
   // Drops the contacts from index n on (a step that is redone) and reopens what was open.
   void truncate(std::size_t n);
 };
+
+// How a step evaluates an end stop's spring: as the slider's position says (Auto), or held in
+// one phase over the whole step, the spring continued past the gap's boundary (Start, End) or
+// left out (Free), so that the step integrates a smooth field and an event's time is a root of
+// a smooth function (docs/joint-dynamics.md, "Contact events").
+enum class StopHold : signed char { Auto, Free, Start, End };
 
 class EndStop {
  public:
   EndStop(const Joint& joint, int index, double railLength);
 
   int xi() const { return xi_; }
-  double stiffness() const { return k_; }  // k [force/length]
+  double stiffness() const { return k_; }   // k [force/length]
+  double railLength() const { return L_; }  // L_N [length]
+  // A depth this small is round-off of the slider's position s in [0, L_N]: 64 ulps of L_N
+  // [length]. Located events leave the slider within an eighth of it of the boundary.
+  double depthTolerance() const { return 64.0 * 2.220446049250313e-16 * L_; }
   // Engagement boundaries in terms of xi: engaged below first, above second.
   std::pair<double, double> bounds() const { return {gap_ - x0_, L_ - gap_ - x0_}; }
 
@@ -54,6 +64,10 @@ class EndStop {
   int side(const Eigen::VectorXd& q) const;
   // The spring's force on xi (+ pushes s up) [force].
   double force(const Eigen::VectorXd& q) const;
+  double force(const Eigen::VectorXd& q, StopHold hold) const;  // held as `hold` says
+  // Depth past the boundary of side +1 (the rail's end) or -1 (its start) [length]: > 0 inside
+  // the gap, < 0 clear of it.
+  double penetration(const Eigen::VectorXd& q, int side) const;
   double energy(const Eigen::VectorXd& q) const;  // E_stop [energy]
   // Signed distance of the slider from the nearer engagement boundary (negative: engaged).
   double clearance(const Eigen::VectorXd& q) const;

@@ -85,7 +85,7 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
     const int side = c == 0.0 ? +1 : (c == 1.0 ? -1 : 0);
     kq_[i] = vi_;
     int stops = 0;
-    kw_[i] = dyn_.acceleration(t0_ + c * h, side, qi_, vi_, kv_[i], ws_, true, &stops);
+    kw_[i] = dyn_.acceleration(t0_ + c * h, side, qi_, vi_, kv_[i], ws_, true, &stops, holds_);
     stopStages_ += stops != 0;
     ++rhsEvals_;
   }

@@ -44,6 +44,9 @@ class RungeKutta {
   // The number of stages of the last step in which an end stop pushed (an end state clear of
   // the stops does not show a stage that went into one).
   int stopStages() const { return stopStages_; }
+  // Holds the end stops in a phase in the steps that follow (one per joint; null: all Auto).
+  // The array must outlive those steps.
+  void holdStops(const StopHold* holds) { holds_ = holds; }
 
  private:
   const ButcherTable& table_;
@@ -56,6 +59,7 @@ class RungeKutta {
   DynamicsWorkspace ws_;
   long rhsEvals_ = 0;
   int stopStages_ = 0;
+  const StopHold* holds_ = nullptr;
 };
 
 }  // namespace efgsim

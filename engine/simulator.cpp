@@ -15,15 +15,6 @@ const Dynamics& shared(const std::shared_ptr<const Dynamics>& d) {
   return *d;
 }
 
-// The part of a State that a step changes and a failed or redone step restores.
-void copyState(const State& from, State& to) {
-  to.t = from.t;
-  to.q = from.q;
-  to.qdot = from.qdot;
-  to.work = from.work;
-  to.step = from.step;
-}
-
 }  // namespace
 
 Simulator::Simulator(Dynamics&& dynamics, const SolverSpec& solver)
@@ -41,7 +32,8 @@ Simulator::Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec&
   for (const Beam& b : dyn_.model().beams)
     size = std::max({size, b.length, b.start.norm(), b.reference(b.length).norm()});
   blowUp_ = 1e3 * std::max(size, 1e-300);
-  last_ = prev_ = start_ = dyn_.initialState();
+  last_ = prev_ = start_ = ev0_ = trial_ = evB_ = dyn_.initialState();
+  holds_.assign(dyn_.model().joints.size(), StopHold::Auto);
   ws_ = dyn_.workspace();
   memo_.open.assign(dyn_.model().joints.size(), -1);
   stops_ = dyn_.model().anyStop();
@@ -84,13 +76,16 @@ double Simulator::stableStep(const State& s) const {
 // integration (constant RK4 with its end-stop handling, or the adaptive pair), the checks.
 bool Simulator::advance(State& s) {
   if (!memo_.started) begin(s);
-  copyState(s, last_);
+  copy(s, last_);
+  const std::size_t contacts = memo_.contacts.size();
   if (spec_.integrator == SolverSpec::Integrator::Rk4) {
-    constantStep(s);
+    if (!constantStep(s)) return checkStep(s);  // paused at an event inside the step
   } else if (!adaptiveStep(s)) {
     return false;
   }
   ++s.step;
+  for (std::size_t c = contacts; c < memo_.contacts.size(); ++c)  // recorded without a step
+    if (memo_.contacts[c].step == 0) memo_.contacts[c].step = s.step;
   return checkStep(s);
 }
 
@@ -114,25 +109,32 @@ double Simulator::stepTarget(const State& s) const {
                   memo_.tBase + static_cast<double>(s.step + 1 - memo_.stepBase) * spec_.dt);
 }
 
-// The constant RK4 step. A load jump inside it splits it (rk4To). Where an end stop acts or
-// can act, the step is integrated by integrateNearStops (sub-steps, or the impulse split); a
-// plain step in which a stop acted after all (in a stage, at a split inside it, or at its end)
-// is undone and integrated that way (docs/joint-dynamics.md, "End stops").
-void Simulator::constantStep(State& s) {
+// The constant RK4 step. A load jump inside it splits it (rk4To). Where end stops exist, the
+// step is integrated in pieces that end at each contact event (eventStep, the default), or with
+// the impulse option by integrateNearStops where a stop acts or can act; a plain step in which
+// a stop acted after all (in a stage, at a split inside it, or at its end) is undone and
+// integrated that way (docs/joint-dynamics.md, "End stops").
+bool Simulator::constantStep(State& s) {
   const double target = stepTarget(s);
+  if (stops_ && spec_.stopIntegration == SolverSpec::StopIntegration::Substeps)
+    return eventStep(s, target);
   int joint = -1;
-  if (stops_ && stopsNear(s, target - s.t, joint) > 0) return integrateNearStops(s, target);
+  if (stops_ && stopsNear(s, target - s.t, joint) > 0) {
+    integrateNearStops(s, target);
+    return true;
+  }
   const std::size_t landingBefore = nextLanding_, contactsBefore = memo_.contacts.size();
   const bool stageInStop = rk4To(s, target, 1);
-  if (!stops_) return;
+  if (!stops_) return true;
   bool engaged = stageInStop || memo_.contacts.size() != contactsBefore;
   for (int k = 0; k < static_cast<int>(dyn_.model().joints.size()); ++k)
     engaged = engaged || dyn_.stopSide(k, s.q) != 0;
-  if (!engaged) return;
-  copyState(last_, s);
+  if (!engaged) return true;
+  copy(last_, s);
   memo_.truncate(contactsBefore);
   nextLanding_ = landingBefore;
   integrateNearStops(s, target);
+  return true;
 }
 
 // The slider can reach its stop within h if its clearance is at most twice what it travels
@@ -236,6 +238,14 @@ double Simulator::driveWorkEstimate(double t0, double t1) const {
   for (std::size_t i = 0; i < drives.size(); ++i)
     w += 0.5 * ws_.driveReaction[i] * (drives[i].profile.value(t1) - drives[i].profile.value(t0));
   return w;
+}
+
+void Simulator::copy(const State& from, State& to) {
+  to.t = from.t;
+  to.q = from.q;
+  to.qdot = from.qdot;
+  to.work = from.work;
+  to.step = from.step;
 }
 
 void Simulator::trackContacts(const State& before, const State& after) {
@@ -347,7 +357,7 @@ bool Simulator::finite(const State& s) const {
 // started: the automatic step there, or half the step that failed if that was no larger (an
 // automatic step fails where omega_max rose along the run more than kAutoStepSafety allows).
 bool Simulator::fail(State& s, const std::string& why, Hint hint) {
-  copyState(last_, s);
+  copy(last_, s);
   failure_.t = s.t;
   failure_.step = s.step;
   failure_.suggestedDt = NAN;

@@ -103,8 +103,14 @@ class Simulator {
   // Every this many steps the energy balance is checked: a run that creates more energy
   // than was put in (the initial energy plus the largest |W_ext|) is unstable.
   static constexpr long kEnergyCheckSteps = 8;
-  // Sub-steps resolve an engaged end stop: omega_stop * dt_sub <= this.
+  // The impulse option's fallback sub-steps resolve an engaged end stop: omega_stop dt_sub <=
+  // this over the whole base step.
   static constexpr double kStopStepFactor = 0.1;
+  // The sub-steps of an engaged stop between its located events (engine/stop_events.cpp):
+  // omega_stop dt_sub = this, about 21 per engagement. Measured on the joint scene at dt =
+  // 1.25e-4: the first five contact times move by at most 7e-8 against 0.1 and 0.025
+  // (docs/joint-dynamics.md), far below the base step's error.
+  static constexpr double kEngagedStepFactor = 0.15;
   // How far past a rail's end (a fraction of its length) a compressed end stop may carry the
   // slider before the run fails: beyond the end the rail is only continued linearly. The
   // softest stop tested to hold, k = 1e6 in the paper's joint, reaches 8e-5.
@@ -113,7 +119,7 @@ class Simulator {
  private:
   // The stages of advance(), in order.
   void begin(const State& s);   // the energy check's reference, at the first step
-  void constantStep(State& s);  // RK4 to the next multiple of dt
+  bool constantStep(State& s);  // RK4 to the next multiple of dt; false: paused at an event
   bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
   bool checkStep(State& s);     // after the step: finite, on the rails, no energy created
   // Parts of the constant step.
@@ -131,6 +137,20 @@ class Simulator {
   // 0.5 sum R (g(t1) - g(t0)), one end's share of the trapezoidal rule.
   double driveWorkEstimate(double t0, double t1) const;
   void trackContacts(const State& before, const State& after);
+  // The contact events of the constant step (engine/stop_events.cpp): pieces to `target`,
+  // each ending at its earliest event; false if a visitor paused the run at one.
+  struct PendingEvent;
+  bool eventStep(State& s, double target);
+  void reconcileContacts(const State& s);
+  void setHolds();
+  double pieceEnd(const State& s, double target) const;
+  bool findEvent(const State& a, const State& b, PendingEvent& ev) const;
+  double eventFunction(const PendingEvent& ev, const State& x) const;
+  bool locateEvent(const PendingEvent& ev, State& s);
+  void accumulateContacts(const State& a, const State& b);
+  bool applyEvent(const PendingEvent& ev, const State& s);
+  // The part of a State that a step changes and a failed or redone step restores.
+  static void copy(const State& from, State& to);
   // What a failure's message advises: nothing, a constant step (the step size is the likely
   // cause: the stability limit and a suggested dt), or the adaptive pair's tolerances.
   enum class Hint { None, StepSize, Tolerances };
@@ -156,6 +176,13 @@ class Simulator {
   mutable bool haveLimit0_ = false;
   State last_;                   // last good state (preallocated)
   State prev_;                   // state before the latest sub-step (preallocated)
+  State ev0_, trial_, evB_;      // a piece's start, a trial of it, the located event's state
+  std::vector<StopHold> holds_;  // per joint: the phase its stop is held in (stop_events.cpp)
+  struct {
+    double t = NAN;
+    int joint = -1;
+    StopEvent::Kind kind = StopEvent::Kind::Engage;
+  } lastEvent_;                  // the latest located event
   DynamicsWorkspace ws_;         // for stop-frequency queries during a step
   std::vector<double> landing_;  // sorted landing times
   std::size_t nextLanding_ = 0;

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(efgsim_tests
   banded_ldlt_test.cpp
   checkpoint_load_test.cpp
+  contact_events_test.cpp
   child_process.cpp
   cli_test.cpp
   compare_test.cpp

@@ -119,7 +119,10 @@ void jointLines(Report& r, const Model& model) {
                     j.xi, M.name, j.sliderX));
     if (j.stop) {
       std::string how = s.stopIntegration == SolverSpec::StopIntegration::Substeps
-                            ? "RK4 sub-steps, omega_stop dt_sub <= 0.1"
+                            ? fmt::format(
+                                  "contact events located in the step, RK4 sub-steps "
+                                  "omega_stop dt_sub = {:g} between them",
+                                  Simulator::kEngagedStepFactor)
                             : "impulse split (the stop's exact flow)";
       r.line(fmt::format("  end stops: k = {:g} within {:g} of either end of '{}'; engaged: {}",
                          j.stopStiffness, j.stopGap, N.name, how));
@@ -264,8 +267,10 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
     const double w = dyn.stopFrequency(q0);
     std::string extra;
     if (s.stopIntegration == SolverSpec::StopIntegration::Substeps)
-      extra = fmt::format(", {} RK4 sub-steps per engaged base step",
-                          static_cast<long>(std::ceil(sim.dt() * w / Simulator::kStopStepFactor)));
+      extra = fmt::format(
+          ", an engagement lasts about pi / omega_stop = {:.3g}: {} RK4 sub-steps",
+          std::acos(-1.0) / w,
+          static_cast<long>(std::ceil(std::acos(-1.0) / Simulator::kEngagedStepFactor)));
     r.line(fmt::format("  end stops: omega_stop = {:.4g} rad/time at t = 0 (the stiffest){}", w,
                        extra));
   }
