@@ -108,8 +108,9 @@ bool Simulator::eventStep(State& s, double target) {
     PendingEvent ev;
     const bool event = findEvent(ev0_, s, ev) && locateEvent(ev, s);
     accumulateContacts(ev0_, s);
-    if (event && applyEvent(ev, s)) return false;
+    const bool pause = event && applyEvent(ev, s);
     if (!landing_.empty()) visitLandings(s);
+    if (pause) return false;
   }
   return true;
 }
@@ -129,8 +130,7 @@ void Simulator::reconcileContacts(const State& s) {
       // A contact recorded without its frequency (the impulse option, the adaptive pair).
       memo_.contacts[open].omega = dyn_.stopFrequency(k, s.q, ws_);
     }
-    if (open >= 0 &&
-               stop->penetration(s.q, memo_.contacts[open].side) < -stop->depthTolerance()) {
+    if (open >= 0 && stop->penetration(s.q, memo_.contacts[open].side) < -stop->depthTolerance()) {
       memo_.end(k, s.t);
     }
   }
@@ -140,7 +140,7 @@ void Simulator::reconcileContacts(const State& s) {
 void Simulator::setHolds() {
   for (std::size_t k = 0; k < holds_.size(); ++k) {
     const int open = memo_.open[k];
-    holds_[k] = open < 0                         ? StopHold::Free
+    holds_[k] = open < 0                        ? StopHold::Free
                 : memo_.contacts[open].side > 0 ? StopHold::End
                                                 : StopHold::Start;
   }
@@ -212,9 +212,12 @@ bool Simulator::findEvent(const State& a, const State& b, PendingEvent& ev) cons
 double Simulator::eventFunction(const PendingEvent& ev, const State& x) const {
   const EndStop& stop = *dyn_.endStop(ev.joint);
   switch (ev.kind) {
-    case StopEvent::Kind::Engage: return -stop.penetration(x.q, ev.side);
-    case StopEvent::Kind::Release: return stop.penetration(x.q, ev.side);
-    case StopEvent::Kind::Peak: return ev.side * x.qdot[stop.xi()];
+    case StopEvent::Kind::Engage:
+      return -stop.penetration(x.q, ev.side);
+    case StopEvent::Kind::Release:
+      return stop.penetration(x.q, ev.side);
+    case StopEvent::Kind::Peak:
+      return ev.side * x.qdot[stop.xi()];
   }
   return 0.0;
 }
@@ -239,10 +242,10 @@ bool Simulator::locateEvent(const PendingEvent& ev, State& s) {
   double fb = b == h ? eventFunction(ev, s) : at(b);
   if (!(fa > 0.0) || fb > 0.0) return false;
   const EndStop& stop = *dyn_.endStop(ev.joint);
-  const double tol = ev.kind == StopEvent::Kind::Peak
-                         ? 1e-12 * std::max(std::abs(ev0_.qdot[stop.xi()]),
-                                            std::abs(s.qdot[stop.xi()]))
-                         : 0.125 * stop.depthTolerance();
+  const double tol =
+      ev.kind == StopEvent::Kind::Peak
+          ? 1e-12 * std::max(std::abs(ev0_.qdot[stop.xi()]), std::abs(s.qdot[stop.xi()]))
+          : 0.125 * stop.depthTolerance();
   if (std::abs(fb) <= tol) {  // at b already (an event on the piece's end)
     if (b != h) copy(trial_, s);
     return true;
@@ -290,8 +293,7 @@ bool Simulator::applyEvent(const PendingEvent& ev, const State& s) {
   const EndStop& stop = *dyn_.endStop(ev.joint);
   lastEvent_ = {s.t, ev.joint, ev.kind};
   if (ev.kind == StopEvent::Kind::Engage) {
-    memo_.begin(ev.joint, ev.side, s.t, s.step + 1).omega =
-        dyn_.stopFrequency(ev.joint, s.q, ws_);
+    memo_.begin(ev.joint, ev.side, s.t, s.step + 1).omega = dyn_.stopFrequency(ev.joint, s.q, ws_);
   }
   const auto index = static_cast<std::size_t>(memo_.open[k]);
   if (ev.kind == StopEvent::Kind::Peak) {
