@@ -54,6 +54,7 @@ class EndStop {
   int xi() const { return xi_; }
   double stiffness() const { return k_; }   // k [force/length]
   double railLength() const { return L_; }  // L_N [length]
+  double gap() const { return gap_; }       // g [length]
   // A depth this small is round-off of the slider's position s in [0, L_N]: 64 ulps of L_N
   // [length]. Located events leave the slider within an eighth of it of the boundary.
   double depthTolerance() const { return 64.0 * 2.220446049250313e-16 * L_; }

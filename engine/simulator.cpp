@@ -32,7 +32,7 @@ Simulator::Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec&
   for (const Beam& b : dyn_.model().beams)
     size = std::max({size, b.length, b.start.norm(), b.reference(b.length).norm()});
   blowUp_ = 1e3 * std::max(size, 1e-300);
-  last_ = prev_ = start_ = ev0_ = trial_ = evB_ = dyn_.initialState();
+  last_ = prev_ = start_ = ev0_ = trial_ = dyn_.initialState();
   holds_.assign(dyn_.model().joints.size(), StopHold::Auto);
   ws_ = dyn_.workspace();
   memo_.open.assign(dyn_.model().joints.size(), -1);
@@ -443,6 +443,8 @@ void Simulator::restore(const SimulatorMemo& m) {
     if (c.joint < 0 || c.joint >= static_cast<int>(joints))
       throw std::invalid_argument("simulator memo: contact of a joint the model lacks");
   memo_ = m;
+  // The log grows inside steps: room for more contacts than restored (amortized otherwise).
+  if (stops_) memo_.contacts.reserve(std::max<std::size_t>(1024, 2 * m.contacts.size()));
   rk_.setEvaluations(m.rhsEvaluations);
 }
 

@@ -107,7 +107,7 @@ class Simulator {
   // this over the whole base step.
   static constexpr double kStopStepFactor = 0.1;
   // The sub-steps of an engaged stop between its located events (engine/stop_events.cpp):
-  // omega_stop dt_sub = this, about 21 per engagement. Measured on the joint scene at dt =
+  // omega_stop dt_sub = this [rad], about 21 per engagement. Measured on the joint scene at dt =
   // 1.25e-4: the first five contact times move by at most 7e-8 against 0.1 and 0.025
   // (docs/joint-dynamics.md), far below the base step's error.
   static constexpr double kEngagedStepFactor = 0.15;
@@ -141,10 +141,11 @@ class Simulator {
   // each ending at its earliest event; false if a visitor paused the run at one.
   struct PendingEvent;
   bool eventStep(State& s, double target);
-  void reconcileContacts(const State& s);
+  bool eventAtStart(const State& s, PendingEvent& ev);
   void setHolds();
   double pieceEnd(const State& s, double target) const;
   bool findEvent(const State& a, const State& b, PendingEvent& ev) const;
+  static double peakTolerance(const State& a, const State& b, int xi);
   double eventFunction(const PendingEvent& ev, const State& x) const;
   bool locateEvent(const PendingEvent& ev, State& s);
   void accumulateContacts(const State& a, const State& b);
@@ -176,13 +177,8 @@ class Simulator {
   mutable bool haveLimit0_ = false;
   State last_;                   // last good state (preallocated)
   State prev_;                   // state before the latest sub-step (preallocated)
-  State ev0_, trial_, evB_;      // a piece's start, a trial of it, the located event's state
+  State ev0_, trial_;            // a piece's start, a trial integration of it (preallocated)
   std::vector<StopHold> holds_;  // per joint: the phase its stop is held in (stop_events.cpp)
-  struct {
-    double t = NAN;
-    int joint = -1;
-    StopEvent::Kind kind = StopEvent::Kind::Engage;
-  } lastEvent_;                  // the latest located event
   DynamicsWorkspace ws_;         // for stop-frequency queries during a step
   std::vector<double> landing_;  // sorted landing times
   std::size_t nextLanding_ = 0;

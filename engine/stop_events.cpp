@@ -5,11 +5,15 @@
 // After each piece the events in it are found on the cubic Hermite interpolant of the slider's
 // coordinate xi (values and speeds at both ends: it shows an engagement that begins and ends
 // inside the piece), and the earliest is located by integrating the piece again from its start
-// with the piece's length tau as the unknown (regula falsi, Illinois variant, inside a bracket):
+// with the piece's length tau as the unknown (secant iterations inside a bracket):
 //   engagement  g(tau) = 0 with g = -p going down   (p the depth past the boundary [length])
 //   peak        dp/dt(tau) = 0 going down           (the largest stop force k p)
 //   release     p(tau) = 0 going down
-// The piece then ends at the event and the next one starts there, in the new phase. While a
+// The piece then ends at the event and the next one starts there, in the new phase. A located
+// event leaves its function within round-off of zero, and a piece finds only events whose
+// function starts above that: the event a piece starts at is never found again. A piece that
+// starts at an event not yet applied (on a boundary moving in, the run's start inside a gap)
+// applies it first (eventAtStart). While a
 // stop is engaged the pieces are sub-steps with omega_stop h <= kEngagedStepFactor. The base step
 // always ends on its grid point T, so histories, frames and studies keep their times.
 #include <algorithm>
@@ -20,14 +24,16 @@
 
 namespace efgsim {
 
-// An event found in a piece of length h, before it is located: the earliest time it can
-// happen is in [a, b] (time from the piece's start), `guess` from the interpolant.
+// An event found in a piece of length h, before it is located: it happens in [a, b] (time
+// from the piece's start [time]), `guess` [time] from the interpolant.
 struct Simulator::PendingEvent {
   StopEvent::Kind kind = StopEvent::Kind::Engage;
   int joint = -1;
   int side = 0;
   double a = 0.0, b = 0.0, guess = 0.0;
-  double slope = 0.0;  // the interpolant's df/dtau at the guess (< 0) [per time]
+  // The interpolant's df/dtau at the guess (< 0) [length/time for a depth, length/time^2 for
+  // the peak's speed].
+  double slope = 0.0;
 };
 
 namespace {
@@ -65,8 +71,10 @@ struct Hermite {
 };
 
 // The first interval [sa, sb] of [0, 1] on which the interpolant is monotone and goes from
-// above zero to zero or below, and the crossing in it (bisection on the cubic); false if none.
-bool firstDownCrossing(const Hermite& H, double& sa, double& sb, double& root) {
+// above `above` (>= 0: the round-off of an event just located) to zero or below, and the
+// crossing in it (bisection on the cubic); false if none. f1 is the exact value at s = 1.
+bool firstDownCrossing(const Hermite& H, double f1, double above, double& sa, double& sb,
+                       double& root) {
   double turns[2];
   const int n = H.turningPoints(turns);
   double knots[4] = {0.0, 0.0, 0.0, 1.0};
@@ -74,7 +82,8 @@ bool firstDownCrossing(const Hermite& H, double& sa, double& sb, double& root) {
   knots[1 + n] = 1.0;
   for (int i = 0; i <= n; ++i) {
     const double lo = knots[i], hi = knots[i + 1];
-    if (!(H(lo) > 0.0 && H(hi) <= 0.0)) continue;
+    const double at = lo == 0.0 ? H.D : H(lo), end = hi == 1.0 ? f1 : H(hi);
+    if (!(at > above && end <= 0.0)) continue;
     double x0 = lo, x1 = hi;
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (x0 + x1);
@@ -96,45 +105,61 @@ bool Simulator::eventStep(State& s, double target) {
     ~Unhold() { rk.holdStops(nullptr); }
   } unhold{rk_};
   rk_.holdStops(holds_.data());
-  reconcileContacts(s);
-  bool firstPiece = true;
+  setHolds();
+  const double gridStart = target - spec_.dt;  // about: only to count the first piece
   while (s.t < target) {
+    PendingEvent now;
+    if (eventAtStart(s, now)) {  // no piece: the state is at an event already
+      if (applyEvent(now, s) && s.t < target) return false;
+      continue;
+    }
     const double end = pieceEnd(s, target);
     copy(s, ev0_);
     rk_.step(s, end - s.t);
     s.t = end;
-    if (!firstPiece) ++memo_.substeps;
-    firstPiece = false;
+    if (ev0_.t > gridStart + 1e-9 * spec_.dt) ++memo_.substeps;  // beyond one per base step
     PendingEvent ev;
     const bool event = findEvent(ev0_, s, ev) && locateEvent(ev, s);
     accumulateContacts(ev0_, s);
     const bool pause = event && applyEvent(ev, s);
     if (!landing_.empty()) visitLandings(s);
-    if (pause) return false;
+    // An event on the grid point ends the step: it is counted as any other.
+    if (pause && s.t < target) return false;
   }
   return true;
 }
 
-// A state whose stops disagree with the log (the run's start inside a gap, a stiffness or gap
-// changed by `set`): the log follows the position. Also sets the holds from the log.
-void Simulator::reconcileContacts(const State& s) {
+// An event the state is at, not yet in the log: a free slider on a boundary (within
+// round-off) moving in, or an engaged one moving out; or a state the log disagrees with by more
+// than round-off (the run's start inside a gap, a gap changed by `set`): the log follows the
+// position. Also gives a contact recorded without its frequency (by the impulse option or the
+// adaptive pair, before a `set` of the integrator) its frequency.
+bool Simulator::eventAtStart(const State& s, PendingEvent& ev) {
   for (int k = 0; k < static_cast<int>(holds_.size()); ++k) {
     const EndStop* stop = dyn_.endStop(k);
     if (!stop) continue;
     const int open = memo_.open[static_cast<std::size_t>(k)];
-    const int side = stop->side(s.q);
-    if (open < 0 && side != 0 && stop->penetration(s.q, side) > stop->depthTolerance()) {
-      Contact& c = memo_.begin(k, side, s.t, s.step + 1);
-      c.omega = dyn_.stopFrequency(k, s.q, ws_);
-    } else if (open >= 0 && !(memo_.contacts[open].omega > 0.0)) {
-      // A contact recorded without its frequency (the impulse option, the adaptive pair).
-      memo_.contacts[open].omega = dyn_.stopFrequency(k, s.q, ws_);
+    const double tol = 0.125 * stop->depthTolerance(), u = s.qdot[stop->xi()];
+    const double deep = std::max(4.0 * stop->depthTolerance(), 1e-6 * stop->gap());
+    if (open >= 0) {
+      Contact& c = memo_.contacts[static_cast<std::size_t>(open)];
+      if (!(c.omega > 0.0)) c.omega = dyn_.stopFrequency(k, s.q, ws_);
+      const double p = stop->penetration(s.q, c.side);
+      if ((p <= tol && c.side * u < 0.0) || p < -deep) {
+        ev = {StopEvent::Kind::Release, k, c.side};
+        return true;
+      }
+      continue;
     }
-    if (open >= 0 && stop->penetration(s.q, memo_.contacts[open].side) < -stop->depthTolerance()) {
-      memo_.end(k, s.t);
+    for (const int side : {-1, +1}) {
+      const double p = stop->penetration(s.q, side);
+      if ((p >= -tol && side * u > 0.0) || p > deep) {
+        ev = {StopEvent::Kind::Engage, k, side};
+        return true;
+      }
     }
   }
-  setHolds();
+  return false;
 }
 
 void Simulator::setHolds() {
@@ -153,21 +178,28 @@ double Simulator::pieceEnd(const State& s, double target) const {
   double end = std::min(target, nextBreakpoint(s.t));
   for (const int open : memo_.open) {
     const double omega = open < 0 ? 0.0 : memo_.contacts[static_cast<std::size_t>(open)].omega;
-    if (omega > 0.0) end = std::min(end, s.t + kEngagedStepFactor / omega);
+    // At least 1e-6 of the base step: a step that cannot be resolved so fails as unstable
+    // instead of never ending.
+    if (omega > 0.0)
+      end = std::min(end, s.t + std::max(kEngagedStepFactor / omega, 1e-6 * spec_.dt));
   }
   return end;
 }
 
 // The earliest event of the piece a -> b on the interpolants: engagement of a free stop at
 // either end, the peak or the release of an engaged one.
+// The round-off of the slider's speed at a located peak: 1e-12 of its speed at the piece's ends
+// [length/time].
+double Simulator::peakTolerance(const State& a, const State& b, int ix) {
+  return 1e-12 * std::max(std::abs(a.qdot[ix]), std::abs(b.qdot[ix]));
+}
+
 bool Simulator::findEvent(const State& a, const State& b, PendingEvent& ev) const {
   const double h = b.t - a.t;
   bool found = false;
   auto consider = [&](StopEvent::Kind kind, int k, int side, double sa, double sb, double root,
                       double slope) {
     if (found && root * h >= ev.guess) return;
-    // The event the piece starts at, located within round-off, is not found again.
-    if (a.t == lastEvent_.t && k == lastEvent_.joint && kind == lastEvent_.kind) return;
     ev = {kind, k, side, sa * h, sb * h, root * h, slope / h};
     found = true;
   };
@@ -175,22 +207,25 @@ bool Simulator::findEvent(const State& a, const State& b, PendingEvent& ev) cons
     const EndStop* stop = dyn_.endStop(k);
     if (!stop) continue;
     const int ix = stop->xi();
+    const double tol = 0.125 * stop->depthTolerance();  // a located event's round-off [length]
     const StopHold hold = holds_[static_cast<std::size_t>(k)];
     double sa = 0.0, sb = 0.0, root = 0.0;
     if (hold == StopHold::Free) {
       for (const int side : {-1, +1}) {
         // g = -p, dg/dt = -side xidot.
-        const Hermite g(-stop->penetration(a.q, side), -side * h * a.qdot[ix],
-                        -stop->penetration(b.q, side), -side * h * b.qdot[ix]);
-        if (firstDownCrossing(g, sa, sb, root))
+        const double g1 = -stop->penetration(b.q, side);
+        const Hermite g(-stop->penetration(a.q, side), -side * h * a.qdot[ix], g1,
+                        -side * h * b.qdot[ix]);
+        if (firstDownCrossing(g, g1, tol, sa, sb, root))
           consider(StopEvent::Kind::Engage, k, side, sa, sb, root, g.slope(root));
       }
       continue;
     }
     const int side = hold == StopHold::End ? +1 : -1;
     const double v0 = side * a.qdot[ix], v1 = side * b.qdot[ix];  // dp/dt at the ends
-    const Hermite p(stop->penetration(a.q, side), h * v0, stop->penetration(b.q, side), h * v1);
-    if (v0 > 0.0 && v1 <= 0.0) {
+    const double p1 = stop->penetration(b.q, side);
+    const Hermite p(stop->penetration(a.q, side), h * v0, p1, h * v1);
+    if (v0 > peakTolerance(a, b, ix) && v1 <= 0.0) {
       // dp/dt goes down through zero: the guess where the interpolant's slope does.
       double turns[2];
       const int n = p.turningPoints(turns);
@@ -202,7 +237,7 @@ bool Simulator::findEvent(const State& a, const State& b, PendingEvent& ev) cons
         }
       consider(StopEvent::Kind::Peak, k, side, 0.0, 1.0, guess, p.curvature(guess) / h);
     }
-    if (firstDownCrossing(p, sa, sb, root))
+    if (firstDownCrossing(p, p1, tol, sa, sb, root))
       consider(StopEvent::Kind::Release, k, side, sa, sb, root, p.slope(root));
   }
   return found;
@@ -228,26 +263,31 @@ double Simulator::eventFunction(const PendingEvent& ev, const State& x) const {
 // the slider's speed for the peak) or tau stops changing. On success s is the state there.
 // False if the real motion does not cross (the interpolant did, by its error): s is kept.
 bool Simulator::locateEvent(const PendingEvent& ev, State& s) {
-  const double h = s.t - ev0_.t;
-  auto at = [&](double tau) {
+  const double h = s.t - ev0_.t, end = s.t;
+  auto at = [&](double tau) {  // [time] -> f at the piece's start advanced by tau
     copy(ev0_, trial_);
     rk_.step(trial_, tau);
-    trial_.t = ev0_.t + tau;
+    trial_.t = std::min(ev0_.t + tau, end);
     ++memo_.substeps;
     return eventFunction(ev, trial_);
   };
   double a = ev.a, b = ev.b;
-  double fa = a == 0.0 ? eventFunction(ev, ev0_) : at(a);
-  if (!(fa > 0.0) && a != 0.0) a = 0.0, fa = eventFunction(ev, ev0_);
-  double fb = b == h ? eventFunction(ev, s) : at(b);
+  double fa = a == 0.0 ? eventFunction(ev, ev0_) : at(a), fb = 0.0;
+  bool trialAtB = false;
+  if (!(fa > 0.0) && a != 0.0) {  // crossed before a already: the root is in [0, a]
+    b = a, fb = fa, trialAtB = true;
+    a = 0.0, fa = eventFunction(ev, ev0_);
+  } else {
+    fb = b == h ? eventFunction(ev, s) : at(b);
+    trialAtB = b != h;
+    if (fb > 0.0 && b != h) b = h, fb = eventFunction(ev, s), trialAtB = false;
+  }
   if (!(fa > 0.0) || fb > 0.0) return false;
   const EndStop& stop = *dyn_.endStop(ev.joint);
-  const double tol =
-      ev.kind == StopEvent::Kind::Peak
-          ? 1e-12 * std::max(std::abs(ev0_.qdot[stop.xi()]), std::abs(s.qdot[stop.xi()]))
-          : 0.125 * stop.depthTolerance();
+  const double tol = ev.kind == StopEvent::Kind::Peak ? peakTolerance(ev0_, s, stop.xi())
+                                                      : 0.125 * stop.depthTolerance();
   if (std::abs(fb) <= tol) {  // at b already (an event on the piece's end)
-    if (b != h) copy(trial_, s);
+    if (trialAtB) copy(trial_, s);
     return true;
   }
   double tau = ev.guess > a && ev.guess < b ? ev.guess : 0.5 * (a + b);
@@ -256,8 +296,7 @@ bool Simulator::locateEvent(const PendingEvent& ev, State& s) {
     (f > 0.0 ? a : b) = tau;
     double next = slope < 0.0 ? tau - f / slope : 0.5 * (a + b);
     if (!(next > a && next < b)) next = 0.5 * (a + b);
-    const double t = ev0_.t + tau;
-    if (std::abs(next - tau) <= 2.0 * (std::nextafter(t, INFINITY) - t)) break;
+    if (std::abs(next - tau) <= 2.0 * (std::nextafter(tau, INFINITY) - tau)) break;
     const double fNext = at(next);
     slope = (fNext - f) / (next - tau);
     tau = next, f = fNext;
@@ -291,7 +330,6 @@ void Simulator::accumulateContacts(const State& a, const State& b) {
 bool Simulator::applyEvent(const PendingEvent& ev, const State& s) {
   const auto k = static_cast<std::size_t>(ev.joint);
   const EndStop& stop = *dyn_.endStop(ev.joint);
-  lastEvent_ = {s.t, ev.joint, ev.kind};
   if (ev.kind == StopEvent::Kind::Engage) {
     memo_.begin(ev.joint, ev.side, s.t, s.step + 1).omega = dyn_.stopFrequency(ev.joint, s.q, ws_);
   }
