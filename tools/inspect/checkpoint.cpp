@@ -1,5 +1,6 @@
 #include "tools/inspect/checkpoint.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -17,7 +18,9 @@ namespace {
 
 using nlohmann::json;
 constexpr const char* kFormat = "efgsim-checkpoint";
-constexpr int kVersion = 1;
+// Version 2: contact records with their depth, peak time, impulse, base step and frequency
+// (events, issue 14); a version 1 file lacks what continues an open contact bit for bit.
+constexpr int kVersion = 2;
 
 // A double as a C99 hex float ("0x1.8p+1"): exact, and read back exactly by strtod.
 std::string hex(double x) {
@@ -95,7 +98,12 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
                         {"side", k.side},
                         {"t_start", hex(k.tStart)},
                         {"t_end", hex(k.tEnd)},
-                        {"peak_force", hex(k.peakForce)}});
+                        {"peak_force", hex(k.peakForce)},
+                        {"peak_penetration", hex(k.peakPenetration)},
+                        {"t_peak", hex(k.tPeak)},
+                        {"impulse", hex(k.impulse)},
+                        {"step", k.step},
+                        {"omega", hex(k.omega)}});
   j["simulator"] = {{"h", hex(c.memo.h)},
                     {"t_base", hex(c.memo.tBase)},
                     {"step_base", c.memo.stepBase},
@@ -161,12 +169,24 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     for (std::size_t i = 0; i < contacts.size(); ++i) {
       const json& k = contacts[i];
       const std::string at = fmt::format("simulator.contacts[{}].", i);
+      // A missing key is named with its record: simulator.contacts[i].KEY.
+      auto field = [&](const json& rec, const char* key) -> const json& {
+        if (!rec.is_object())
+          throw CheckpointError(at.substr(0, at.size() - 1) + ": not an object");
+        if (!rec.contains(key)) throw CheckpointError(at + key + ": missing");
+        return rec.at(key);
+      };
       Contact ct;
       ct.joint = smallInteger(field(k, "joint"), at + "joint", 0, INT_MAX);
       ct.side = smallInteger(field(k, "side"), at + "side", -1, 1);
       ct.tStart = unhex(field(k, "t_start"), (at + "t_start").c_str());
       ct.tEnd = unhex(field(k, "t_end"), (at + "t_end").c_str());
       ct.peakForce = unhex(field(k, "peak_force"), (at + "peak_force").c_str());
+      ct.peakPenetration = unhex(field(k, "peak_penetration"), (at + "peak_penetration").c_str());
+      ct.tPeak = unhex(field(k, "t_peak"), (at + "t_peak").c_str());
+      ct.impulse = unhex(field(k, "impulse"), (at + "impulse").c_str());
+      ct.step = integerValue(field(k, "step"), at + "step");
+      ct.omega = unhex(field(k, "omega"), (at + "omega").c_str());
       c.memo.contacts.push_back(ct);
     }
     const json& open = field(m, "open");
@@ -231,10 +251,18 @@ void checkTime(const Checkpoint& c, const Simulator& sim, const SolverSpec& spec
   if (spec.integrator == SolverSpec::Integrator::Rk4) {
     const double dt = sim.dt();
     const double grid = m.tBase + static_cast<double>(s.step - m.stepBase) * dt;
-    if (!(s.t <= grid + 1e-9 * dt && s.t > grid - dt))
+    // Or paused inside the next step at a stop event: t is then a contact's start, deepest
+    // point or end exactly (Simulator::setEventVisitor).
+    const bool onGrid = s.t <= grid + 1e-9 * dt && s.t > grid - dt;
+    const bool atEvent = s.t > grid && s.t < grid + dt &&
+                         std::any_of(m.contacts.begin(), m.contacts.end(), [&](const Contact& k) {
+                           return k.tStart == s.t || k.tPeak == s.t || k.tEnd == s.t;
+                         });
+    if (!onGrid && !atEvent)
       bad("state.t",
           fmt::format("t = {:.17g} is not where step {} ends on the step grid "
-                      "(simulator.t_base {:.17g} + (step - step_base {}) x dt {:g} = {:.17g})",
+                      "(simulator.t_base {:.17g} + (step - step_base {}) x dt {:g} = {:.17g}) "
+                      "nor a contact event inside the step after it",
                       s.t, s.step, m.tBase, m.stepBase, dt, grid));
   }
   for (const auto& [v, name] : {std::pair{m.rejected, "simulator.rejected"},
@@ -245,7 +273,7 @@ void checkTime(const Checkpoint& c, const Simulator& sim, const SolverSpec& spec
 
 // Each record of an engagement of a joint with an end stop, within the run; per joint at most
 // one open record, the one simulator.open names.
-void checkContacts(const SimulatorMemo& m, const Model& model, double t) {
+void checkContacts(const SimulatorMemo& m, const Model& model, double t, long step) {
   const double huge = std::numeric_limits<double>::max();
   for (std::size_t i = 0; i < m.contacts.size(); ++i) {
     const Contact& k = m.contacts[i];
@@ -263,6 +291,17 @@ void checkContacts(const SimulatorMemo& m, const Model& model, double t) {
       bad(at + "t_end",
           fmt::format("{} is neither < 0 (still engaged) nor in [t_start, t]", k.tEnd));
     finiteIn(k.peakForce, at + "peak_force", 0.0, huge);
+    finiteIn(k.peakPenetration, at + "peak_penetration", 0.0, huge);
+    // Reached between the start and the end (or now, while engaged), or not yet (< 0).
+    const double last = k.tEnd < 0.0 ? t : k.tEnd;
+    if (!(std::isfinite(k.tPeak) && (k.tPeak < 0.0 || (k.tPeak >= k.tStart && k.tPeak <= last))))
+      bad(at + "t_peak", fmt::format("{} is neither < 0 (not reached) nor in [t_start, {}]",
+                                     k.tPeak, k.tEnd < 0.0 ? "t" : "t_end"));
+    finiteIn(k.impulse, at + "impulse", 0.0, huge);
+    // It began in a step taken so far, or in the one under way (a state paused at an event).
+    if (k.step < 0 || k.step > step + 1)
+      bad(at + "step", fmt::format("{} is not in [0, state.step + 1 = {}]", k.step, step + 1));
+    finiteIn(k.omega, at + "omega", 0.0, huge);
   }
   if (m.open.size() != model.joints.size())
     bad("simulator.open",
@@ -361,7 +400,7 @@ void checkCheckpoint(const Checkpoint& c, const Dynamics& dyn, const Simulator& 
   if (!std::isfinite(c.state.work))
     bad("state.work", fmt::format("{} is not a finite number", c.state.work));
   checkTime(c, sim, model.solver);
-  checkContacts(c.memo, model, c.state.t);
+  checkContacts(c.memo, model, c.state.t, c.state.step);
   checkSliders(c.state, model);
   checkEnergy(c, dyn);
   checkEnergyHistory(c);
