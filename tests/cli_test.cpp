@@ -215,6 +215,42 @@ TEST(Cli, DynamicRunWritesHistoryAndSummary) {
   fs::remove_all(out);
 }
 
+// summary.json's contact records (events, issue 14): each engagement of the joint's stop with
+// its start and end, its deepest point and when, the impulse and the base step it began in,
+// consistent with each other and with the spring: peak_force = k peak_penetration, k set here.
+TEST(Cli, SummaryRecordsEachContactsDepthPeakAndImpulse) {
+  const fs::path out = tempDir("contacts");
+  const double k = 2e9, dt = 1e-3;
+  const CommandResult r = runEfgsim(
+      "run " + efgsim::test::scenepath("translational_joint.toml") +
+      " --set solver.t_end=1.5 --set joint.B.end_stop.stiffness=2e9 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(", impulse "), std::string::npos) << r.output;
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_GE(j["contacts"].size(), 1u) << j.dump(1);
+  for (const auto& c : j["contacts"]) {
+    for (const char* key : {"joint", "end", "start_time", "end_time", "peak_force",
+                            "peak_penetration", "t_peak", "impulse", "step"})
+      ASSERT_TRUE(c.contains(key)) << key << " in " << c.dump();
+    EXPECT_EQ(c["joint"], "B");
+    if (c["end_time"].is_null()) continue;  // still engaged at t_end
+    const double start = c["start_time"], end = c["end_time"], peak = c["t_peak"];
+    const double force = c["peak_force"], depth = c["peak_penetration"];
+    EXPECT_GT(end, start) << c.dump();
+    EXPECT_GE(peak, start) << c.dump();
+    EXPECT_LE(peak, end) << c.dump();
+    EXPECT_GT(depth, 0.0) << c.dump();
+    EXPECT_NEAR(force, k * depth, 1e-12 * force) << c.dump();
+    EXPECT_GT(c["impulse"].get<double>(), 0.0) << c.dump();
+    // Began in base step n: (n - 1) dt < start <= n dt.
+    const long n = c["step"];
+    EXPECT_GT(start, static_cast<double>(n - 1) * dt - 1e-12) << c.dump();
+    EXPECT_LE(start, static_cast<double>(n) * dt + 1e-12) << c.dump();
+  }
+  fs::remove_all(out);
+}
+
 TEST(Cli, DynamicBlowUpExitsThreeAndKeepsAValidHistory) {
   const fs::path out = tempDir("blow");
   const CommandResult r = runEfgsim("run " + efgsim::test::scenepath("flying_spaghetti.toml") +

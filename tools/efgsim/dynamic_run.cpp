@@ -226,7 +226,11 @@ struct DynamicRun {
            {"end", c.side > 0 ? "end" : "start"},
            {"start_time", c.tStart},
            {"end_time", c.tEnd >= 0.0 ? nlohmann::json(c.tEnd) : nlohmann::json(nullptr)},
-           {"peak_force", c.peakForce}});
+           {"peak_force", c.peakForce},
+           {"peak_penetration", c.peakPenetration},
+           {"t_peak", c.tPeak >= 0.0 ? nlohmann::json(c.tPeak) : nlohmann::json(nullptr)},
+           {"impulse", c.impulse},
+           {"step", c.step}});
     if (!model.joints.empty()) {
       j["contacts"] = contacts;
       double worst = 0.0;
@@ -287,10 +291,12 @@ struct DynamicRun {
                scene.file, s.step, sim.table().name, s.t, wall,
                wall > 0 ? static_cast<double>(s.step) / wall : 0.0, last.total());
     for (const Contact& c : sim.contacts())
-      fmt::print("contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}\n",
-                 model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
-                 c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
-                 c.peakForce);
+      fmt::print(
+          "contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}, impulse "
+          "{:.4g}\n",
+          model.joints[c.joint].name, c.side > 0 ? "end" : "start", c.tStart,
+          c.tEnd >= 0.0 ? fmt::format("{:.4f}", c.tEnd) : std::string("(still engaged)"),
+          c.peakForce, c.impulse);
     fmt::print("wrote {} and {}\n", (out / "history.csv").string(),
                (out / "summary.json").string());
   }
