@@ -3,10 +3,14 @@
 // where the coordinates keep their meaning and restarts where they do not.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
+#include "engine/observables.hpp"
 #include "test_support.hpp"
 #include "tools/common/history_writer.hpp"
 #include "tools/inspect/session.hpp"
@@ -41,6 +45,11 @@ void expectSameContacts(const std::vector<Contact>& a, const std::vector<Contact
     EXPECT_TRUE(sameBits(a[k].tStart, b[k].tStart));
     EXPECT_TRUE(sameBits(a[k].tEnd, b[k].tEnd));
     EXPECT_TRUE(sameBits(a[k].peakForce, b[k].peakForce));
+    EXPECT_TRUE(sameBits(a[k].peakPenetration, b[k].peakPenetration));
+    EXPECT_TRUE(sameBits(a[k].tPeak, b[k].tPeak));
+    EXPECT_TRUE(sameBits(a[k].impulse, b[k].impulse));
+    EXPECT_EQ(a[k].step, b[k].step);
+    EXPECT_TRUE(sameBits(a[k].omega, b[k].omega));
   }
 }
 
@@ -181,8 +190,114 @@ TEST(InspectSession, UntilContactStopsAtTheFirstEngagement) {
   const Contact& c = s.simulator().contacts()[0];
   // The reconstructed scene's first contact (docs/results/translational_joint.md): 1.3499.
   EXPECT_NEAR(c.tStart, 1.3499, 2e-4);
-  EXPECT_LE(c.tStart, s.state().t);
-  EXPECT_GT(c.tStart, s.state().t - s.model().solver.dt);
+  // The state is the one at the engagement's instant, inside the step it began in.
+  EXPECT_TRUE(sameBits(c.tStart, s.state().t)) << c.tStart << " vs " << s.state().t;
+  EXPECT_EQ(c.step, s.state().step + 1);
+  EXPECT_NE(r.message.find("contact 1: joint 'B' engaged at the rail's start at t = " +
+                           fmt::format("{:.9f}", c.tStart)),
+            std::string::npos)
+      << r.message;
+}
+
+// The stop's clearance s - g (the slider's distance from the gap's boundary, s = x_B^N + xi on
+// the rail) and its force at the state.
+struct StopAt {
+  double clearance, force, xiDot;
+};
+StopAt stopAt(const InspectSession& s) {
+  const EndStop* stop = s.dynamics().endStop(0);
+  const Observables ob = observe(s.dynamics(), s.state());
+  return {stop->clearance(s.state().q), ob.joints[0].stopForce, ob.joints[0].xiDot};
+}
+
+std::string jointContact(const InspectSession& s) {
+  return nlohmann::json::parse(stateJson(s))["joints"][0]["contact"].get<std::string>();
+}
+
+// until contact, peak, release: the state at each event of the first engagement, located
+// inside the step (docs/inspect.md). At the engagement the slider is on the gap's boundary
+// (clearance 0 to round-off: a few ulps of the coordinates, below 1e-12 of the gap g = 1e-3)
+// and the spring k = 1e9 pushes with k |clearance|, nothing; at the deepest point the force
+// is the contact's peak force and the slider is at rest along the rail; at the release it is
+// back on the boundary, moving out.
+TEST(InspectSession, UntilContactPeakAndReleaseStopAtTheEventsInstants) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  const double gap = 1e-3, k = 1e9;
+  ASSERT_FALSE(s.untilContact().failed);
+  const StopAt in = stopAt(s);
+  EXPECT_LT(std::abs(in.clearance), 1e-12 * gap) << in.clearance;
+  EXPECT_LE(std::abs(in.force), k * 1e-12 * gap) << in.force;
+  EXPECT_LT(in.xiDot, 0.0) << "moving into the rail's start stop";
+  EXPECT_EQ(jointContact(s), "engaging");
+  EXPECT_NE(stateTable(s).find("joint B.contact        engaging"), std::string::npos)
+      << stateTable(s);
+
+  const RunResult peak = s.untilPeak();
+  ASSERT_FALSE(peak.failed);
+  ASSERT_EQ(s.simulator().contacts().size(), 1u) << "the peak of the first contact";
+  const Contact& c = s.simulator().contacts()[0];
+  EXPECT_TRUE(sameBits(c.tPeak, s.state().t)) << c.tPeak << " vs " << s.state().t;
+  const StopAt deep = stopAt(s);
+  EXPECT_NEAR(std::abs(deep.force), c.peakForce, 1e-12 * c.peakForce);
+  EXPECT_NEAR(c.peakForce, k * c.peakPenetration, 1e-12 * c.peakForce);
+  EXPECT_LT(std::abs(deep.xiDot), 1e-9 * std::abs(in.xiDot)) << deep.xiDot;
+  EXPECT_NE(peak.message.find("deepest"), std::string::npos) << peak.message;
+
+  const RunResult out = s.untilRelease();
+  ASSERT_FALSE(out.failed);
+  ASSERT_EQ(s.simulator().contacts().size(), 1u) << "the release of the first contact";
+  const Contact& e = s.simulator().contacts()[0];
+  EXPECT_TRUE(sameBits(e.tEnd, s.state().t)) << e.tEnd << " vs " << s.state().t;
+  EXPECT_GT(e.tEnd, e.tPeak);
+  EXPECT_GT(e.impulse, 0.0);
+  const StopAt gone = stopAt(s);
+  EXPECT_LT(std::abs(gone.clearance), 1e-12 * gap) << gone.clearance;
+  EXPECT_GT(gone.xiDot, 0.0) << "moving out of the rail's start stop";
+  EXPECT_EQ(jointContact(s), "releasing");
+  EXPECT_NE(out.message.find("released"), std::string::npos) << out.message;
+  // One more step: on the grid again, the contact over.
+  s.step(1);
+  EXPECT_EQ(jointContact(s), "free");
+}
+
+// A state paused at an event is a state like any other: a checkpoint of it continues the run bit
+// for bit, and `back` returns to it and replays the same steps.
+TEST(InspectSession, AStatePausedAtAnEventSavesAndStepsBackExactly) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  ASSERT_FALSE(s.untilContact().failed);
+  const State paused = s.state();
+  const std::vector<Contact> atPause = s.simulator().contacts();
+  const std::string file = tempFile("paused.json");
+  s.save(file);
+  s.step(200);
+  const State later = s.state();
+  const std::vector<Contact> contacts = s.simulator().contacts();
+  ASSERT_GT(contacts.size(), 0u);
+
+  InspectSession fresh(test::scenepath("translational_joint.toml"), {}, nullptr);
+  fresh.load(file);
+  expectSameState(fresh.state(), paused);
+  EXPECT_EQ(jointContact(fresh), "engaging");
+  fresh.step(200);
+  expectSameState(fresh.state(), later);
+  expectSameContacts(fresh.simulator().contacts(), contacts);
+
+  EXPECT_EQ(s.back(200), 200);
+  expectSameState(s.state(), paused);
+  expectSameContacts(s.simulator().contacts(), atPause);
+  s.step(200);
+  expectSameState(s.state(), later);
+  expectSameContacts(s.simulator().contacts(), contacts);
+  fs::remove(file);
+}
+
+// Without end stops there are no events to wait for.
+TEST(InspectSession, UntilAnEventNeedsAnEndStop) {
+  InspectSession s(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  EXPECT_THROW(s.untilContact(), CommandError);
+  EXPECT_THROW(s.untilPeak(), CommandError);
+  EXPECT_THROW(s.untilRelease(), CommandError);
+  EXPECT_EQ(s.state().step, 0);
 }
 
 // `back` to a state from before `set solver.dt` continues in steps of the current dt, exactly as

@@ -36,11 +36,16 @@ const Help kHelp[] = {
     {"step", "step [N]", "Advance N time steps (default 1)."},
     {"advance", "advance DT",
      "Advance by DT of simulated time (to the first step at or after t + DT)."},
-    {"until", "until T | until contact",
-     "Advance to the first step at or after time T, or until an end stop engages anew."},
+    {"until", "until T | contact | peak | release",
+     "Advance to the first step at or after time T; or to the next end-stop event, stopping "
+     "at its instant inside the step (RK4): contact, a new engagement begins (clearance 0); "
+     "peak, an engaged slider is deepest (stop force = peak force); release, the open contact "
+     "or the next one ends."},
     {"state", "state [--json]",
-     "Print t, step, energies, drift, each joint's xi, residual, stop force and contact, the beam "
-     "ends and recent contacts; --json prints one line of JSON in round-trip precision."},
+     "Print t, step, energies, drift, each joint's xi, residual, stop force and contact (free, "
+     "engaged, or engaging / releasing at a contact's first / last instant), the beam ends and "
+     "recent contacts with their peak force, depth and impulse; --json prints one line of JSON "
+     "in round-trip precision."},
     {"snap", "snap FILE.png [--size WxH]",
      "Write the current frame with the overlay panel (state table, energy history, the command) "
      "as a PNG (default 1280x720)."},
@@ -285,15 +290,26 @@ class Shell {
                    report(withProgress([&] { return s_.until(s_.state().t + dt); }), before));
   }
 
-  // until T | until contact: to the first step at or after T (after now, within t_end), or
-  // until an end stop engages anew.
+  // until T | contact | peak | release: to the first step at or after T (after now, within
+  // t_end), or to the next end-stop event of that kind.
   int untilCommand(const Command& c) {
     const long before = s_.state().step;
     arity(c.tok, 1, 1);
     finishedGuard(c.cmd);
-    if (c.tok[1] == "contact")
-      return changed(c.line, report(withProgress([&] { return s_.untilContact(); }), before));
-    const double t = number(c.cmd, c.tok[1]);
+    using Run = RunResult (InspectSession::*)();
+    const std::pair<const char*, Run> events[] = {{"contact", &InspectSession::untilContact},
+                                                  {"peak", &InspectSession::untilPeak},
+                                                  {"release", &InspectSession::untilRelease}};
+    for (const auto& [word, run] : events)
+      if (c.tok[1] == word)
+        return changed(c.line, report(withProgress([&] { return (s_.*run)(); }), before));
+    double t = 0.0;
+    try {
+      t = number(c.cmd, c.tok[1]);
+    } catch (const CommandError&) {
+      throw CommandError(fmt::format("until: '{}' is neither a time T nor contact, peak or release",
+                                     printable(c.tok[1])));
+    }
     const double tEnd = s_.model().solver.tEnd;
     if (t > tEnd)
       throw CommandError(
@@ -435,7 +451,8 @@ int runInspect(const InspectOptions& o) {
     const Model& m = session.model();
     fmt::print(
         "efgsim inspect {}{}: {} coordinates, dt = {:g}, t_end = {:g}\n"
-        "Commands: step, advance, until, state, snap, set, save, load, back, reset, help, quit.\n",
+        "Commands: step, advance, until (T, contact, peak, release), state, snap, set, save, "
+        "load, back, reset, help, quit.\n",
         o.scene, session.scene().title.empty() ? "" : " (" + session.scene().title + ")",
         session.dynamics().size(), session.simulator().dt(), m.solver.tEnd);
   }

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
 
 #include "engine/number_text.hpp"
 #include "tools/scene/run_setup.hpp"
@@ -144,18 +145,103 @@ RunResult InspectSession::until(double target) {
 }
 
 RunResult InspectSession::untilContact() {
+  return untilEvent(StopEvent::Kind::Engage, "until contact");
+}
+
+RunResult InspectSession::untilPeak() {
+  return untilEvent(StopEvent::Kind::Peak, "until peak");
+}
+
+RunResult InspectSession::untilRelease() {
+  return untilEvent(StopEvent::Kind::Release, "until release");
+}
+
+namespace {
+
+// The first contact whose record shows an event of `kind` that `before` (the records when the
+// command began) does not: a new one (Engage), a new deepest point (Peak) or an end (Release).
+// From `first` on, the first contact open in `before` (the earlier ones are over).
+std::optional<std::size_t> newEvent(StopEvent::Kind kind, const std::vector<Contact>& before,
+                                    const std::vector<Contact>& now, std::size_t first) {
+  if (kind == StopEvent::Kind::Engage)
+    return now.size() > before.size() ? std::optional(before.size()) : std::nullopt;
+  for (std::size_t i = first; i < now.size(); ++i) {
+    const bool seen = i < before.size();
+    if (kind == StopEvent::Kind::Release && now[i].tEnd >= 0.0 && (!seen || before[i].tEnd < 0.0))
+      return i;
+    if (kind == StopEvent::Kind::Peak && now[i].tPeak >= 0.0 &&
+        (!seen || now[i].tPeak != before[i].tPeak))
+      return i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// Runs until the simulator reports an event of `kind` (the visitor pauses the step there), or,
+// where no event is located (the adaptive pair), until a step's contact records show one.
+RunResult InspectSession::untilEvent(StopEvent::Kind kind, const char* command) {
   bool stops = false;
   for (const Joint& j : model().joints) stops = stops || j.stop;
-  if (!stops) throw CommandError("until contact: no joint of this scene has an end stop");
-  const std::size_t before = sim_->contacts().size();
+  if (!stops)
+    throw CommandError(fmt::format("{}: no joint of this scene has an end stop", command));
+  const bool located = model().solver.integrator == SolverSpec::Integrator::Rk4;
+  if (!located && kind == StopEvent::Kind::Peak)
+    throw CommandError(
+        "until peak: the adaptive pair (solver.integrator = \"dopri5\") locates no deepest "
+        "points inside its steps; set solver.integrator \"rk4\" to stop at them");
+  const std::vector<Contact> before = sim_->contacts();
+  std::size_t first = before.size();
+  for (std::size_t i = 0; i < before.size(); ++i)
+    if (before[i].tEnd < 0.0) first = std::min(first, i);
+  const double t0 = s_.t;
+  std::optional<std::size_t> hit;
+  // An event at the current instant (the state paused there) is the one already reached.
+  auto visit = [&](const StopEvent& e, const State& at) {
+    if (e.kind != kind || at.t <= t0) return false;
+    if (kind == StopEvent::Kind::Engage && e.contact < before.size()) return false;
+    hit = e.contact;
+    return true;
+  };
+  if (located) sim_->setEventVisitor(visit);
+  struct Unset {  // the visitor refers to this frame: never left set
+    Simulator& sim;
+    ~Unset() { sim.setEventVisitor({}); }
+  } unset{*sim_};
   return run(LONG_MAX, [&](RunResult& r) {
-    if (sim_->contacts().size() <= before) return false;
-    const Contact& c = sim_->contacts()[before];
-    r.message = fmt::format("contact {}: joint '{}' engaged at the rail's {} at t = {:.6f}",
-                            before + 1, model().joints[static_cast<std::size_t>(c.joint)].name,
-                            c.side > 0 ? "end" : "start", c.tStart);
+    bool atEvent = hit.has_value();
+    if (!hit) hit = newEvent(kind, before, sim_->contacts(), first);
+    if (!hit) return false;
+    r.message = eventText(kind, *hit, atEvent);
     return true;
   });
+}
+
+// What the state reached: the contact (numbered from 1), its joint, the rail's end and the
+// instant, with the figures of the event; `atEvent`: the state is at that instant, else at the
+// end of the step in which it happened.
+std::string InspectSession::eventText(StopEvent::Kind kind, std::size_t contact,
+                                      bool atEvent) const {
+  const Contact& c = sim_->contacts()[contact];
+  const std::string who = fmt::format("contact {}: joint '{}'", contact + 1,
+                                      model().joints[static_cast<std::size_t>(c.joint)].name);
+  const char* end = c.side > 0 ? "end" : "start";
+  std::string text;
+  if (kind == StopEvent::Kind::Engage)
+    text = fmt::format("{} engaged at the rail's {} at t = {:.9f}", who, end, c.tStart);
+  else if (kind == StopEvent::Kind::Peak)
+    text = fmt::format(
+        "{} deepest in the rail's {} stop at t = {:.9f}: penetration {:.6g}, "
+        "stop force {:.6g}",
+        who, end, c.tPeak, c.peakPenetration, c.peakForce);
+  else
+    text = fmt::format(
+        "{} released the rail's {} at t = {:.9f} after {:.6g} (peak force {:.6g}, "
+        "impulse {:.6g})",
+        who, end, c.tEnd, c.tEnd - c.tStart, c.peakForce, c.impulse);
+  if (!atEvent)
+    text += fmt::format(" (inside the step; the state is at its end, t = {:.9f})", s_.t);
+  return text;
 }
 
 long InspectSession::back(long n) {

@@ -43,8 +43,15 @@ class InspectSession {
   RunResult step(long n);
   // Runs until t >= target (the first step at or after it).
   RunResult until(double target);
-  // Runs until a new end-stop engagement begins.
+  // Runs to the next stop event (Simulator::setEventVisitor): until contact, to the start of a
+  // new engagement; until peak, to a contact's deepest point; until release, to the end of the
+  // open contact or of the next one. With constant steps the state is the one at the event's
+  // instant (inside a step: s.step is the last completed step); with the adaptive pair, which
+  // locates no events, the end of the step in which it happened. CommandError if no joint has
+  // an end stop (and for until peak with the adaptive pair).
   RunResult untilContact();
+  RunResult untilPeak();
+  RunResult untilRelease();
   // Returns to the state `n` steps back (CommandError if fewer are kept); returns the count.
   long back(long n);
   // `set PATH VALUE`: rebuilds the model; keeps the state where the discretization is the
@@ -86,6 +93,8 @@ class InspectSession {
   };
   template <class Stop>
   RunResult run(long maxSteps, Stop stop);
+  RunResult untilEvent(StopEvent::Kind kind, const char* command);
+  std::string eventText(StopEvent::Kind kind, std::size_t contact, bool located) const;
   Built build(const std::vector<std::string>& sets, const std::string& text,
               const std::string& file) const;
   void adopt(Built b);

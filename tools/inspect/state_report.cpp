@@ -19,6 +19,26 @@ const char* sideName(int side) {
   return side > 0 ? "end" : side < 0 ? "start" : "free";
 }
 
+// Joint k's contact at the state: "engaging" at the first instant of its open contact (a
+// state paused at the engagement: clearance 0, the stop force 0), "releasing" at the last
+// instant of one (tEnd == t), else the side as `side(stopSide)` names it.
+std::string contactOf(const InspectSession& session, int k, const char* (*side)(int)) {
+  const Simulator& sim = session.simulator();
+  const State& s = session.state();
+  const auto& contacts = sim.contacts();
+  const int open = sim.openContact(k);
+  if (open >= 0 && contacts[static_cast<std::size_t>(open)].tStart == s.t) return "engaging";
+  // The joint's last contact: the one that can have ended now.
+  const auto last = std::find_if(contacts.rbegin(), contacts.rend(),
+                                 [k](const Contact& c) { return c.joint == k; });
+  if (last != contacts.rend() && last->tEnd == s.t) return "releasing";
+  return side(session.dynamics().stopSide(k, s.q));
+}
+
+std::string optionalTime(double t, const char* none) {
+  return t < 0.0 ? std::string(none) : fmt::format("{:.9f}", t);
+}
+
 }  // namespace
 
 std::string stateTable(const InspectSession& session) {
@@ -48,7 +68,7 @@ std::string stateTable(const InspectSession& session) {
     row(p + "xi_dot", fmt::format("{:.10g}", j.xiDot));
     row(p + "residual", fmt::format("{:.3e}", j.residual));
     row(p + "stop_force", fmt::format("{:.10g}", j.stopForce));
-    row(p + "contact", contactText(dyn.stopSide(static_cast<int>(k), s.q)));
+    row(p + "contact", contactOf(session, static_cast<int>(k), contactText));
   }
   for (std::size_t i = 0; i < ob.beams.size(); ++i) {
     const auto& b = ob.beams[i];
@@ -62,11 +82,12 @@ std::string stateTable(const InspectSession& session) {
   for (std::size_t c = contacts.size() > 5 ? contacts.size() - 5 : 0; c < contacts.size(); ++c) {
     const Contact& k = contacts[c];
     row(fmt::format("  contact {}", c + 1),
-        fmt::format("joint {} at the rail's {}, t = {:.6f} .. {}, peak force {:.5g}",
+        fmt::format("joint {} at the rail's {}, t = {:.9f} .. {}, peak force {:.5g} at t = {} "
+                    "(penetration {:.5g}), impulse {:.5g}{}",
                     m.joints[static_cast<std::size_t>(k.joint)].name, k.side > 0 ? "end" : "start",
-                    k.tStart,
-                    k.tEnd < 0.0 ? std::string("(engaged)") : fmt::format("{:.6f}", k.tEnd),
-                    k.peakForce));
+                    k.tStart, optionalTime(k.tEnd, "(engaged)"), k.peakForce,
+                    optionalTime(k.tPeak, "(not yet)"), k.peakPenetration, k.impulse,
+                    k.tEnd < 0.0 ? " so far" : ""));
   }
   return out;
 }
@@ -95,7 +116,7 @@ std::string stateJson(const InspectSession& session) {
                            {"xi_dot", o.xiDot},
                            {"residual", o.residual},
                            {"stop_force", o.stopForce},
-                           {"contact", sideName(dyn.stopSide(static_cast<int>(k), s.q))}});
+                           {"contact", contactOf(session, static_cast<int>(k), sideName)}});
   }
   j["beams"] = json::array();
   for (std::size_t i = 0; i < ob.beams.size(); ++i) {
@@ -111,7 +132,12 @@ std::string stateJson(const InspectSession& session) {
                              {"side", k.side > 0 ? "end" : "start"},
                              {"t_start", k.tStart},
                              {"t_end", k.tEnd < 0.0 ? json(nullptr) : json(k.tEnd)},
-                             {"peak_force", k.peakForce}});
+                             {"peak_force", k.peakForce},
+                             {"peak_penetration", k.peakPenetration},
+                             {"t_peak", k.tPeak < 0.0 ? json(nullptr) : json(k.tPeak)},
+                             {"impulse", k.impulse},
+                             {"step", k.step},
+                             {"omega", k.omega}});
   // nlohmann writes doubles in the shortest form that reads back to the same bits.
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
