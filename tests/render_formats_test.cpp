@@ -4,11 +4,14 @@
 // again under ASan. ffprobe is started with an argument vector.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -495,6 +498,119 @@ TEST(RenderFormatsParaView, SeriesThatCannotBeWrittenLeavesNothing) {
       dir / "log", 8));
   EXPECT_TRUE(e.exited && e.status == 1) << e.output;
   EXPECT_NE(e.output.find("joint_vtp/joint_00000"), std::string::npos) << e.output;
+  EXPECT_EQ(filesIn(dir), std::vector<std::string>{"log"});
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// The first contacts of `efgsim run` over the same window: summary.json's start times.
+std::vector<double> contactStarts(const std::vector<std::string>& sets, const fs::path& dir) {
+  std::vector<std::string> argv{EFGSIM_BINARY, "run",
+                                efgsim::test::scenepath("translational_joint.toml")};
+  for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
+  argv.insert(argv.end(), {"--out", (dir / "run").string()});
+  const Ended e = run(argv, dir);
+  EXPECT_TRUE(e.exited && e.status == 0) << e.output;
+  std::ifstream in(dir / "run" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  std::vector<double> starts;
+  for (const auto& c : j["contacts"]) starts.push_back(c["start_time"].get<double>());
+  fs::remove_all(dir / "run");
+  return starts;
+}
+
+}  // namespace
+
+// The frames of --events (captureFrames with events): one at each engagement, at its start
+// exactly, among the frame times in time order.
+TEST(RenderFormatsEvents, CapturedEngagementFramesAreAtTheContactStartsInTimeOrder) {
+  const efgsim::Scene scene =
+      efgsim::loadScene(efgsim::test::scenepath("translational_joint.toml"), {"solver.t_end=1.45"});
+  const efgsim::Model model = efgsim::buildModel(scene);
+  const auto dyn = std::make_shared<const efgsim::Dynamics>(efgsim::Dynamics::build(model));
+  efgsim::Simulator sim(dyn, model.solver);
+  efgsim::State s = dyn->initialState();
+  std::vector<double> times;
+  for (int k = 0; k <= 29; ++k) times.push_back(k * 0.05);
+  const efgsim::Captured c = efgsim::captureFrames(*dyn, sim, s, times, {}, true);
+  ASSERT_TRUE(c.ok) << sim.failure().message;
+  const auto& contacts = sim.contacts();
+  ASSERT_GE(contacts.size(), 2u) << "the first cluster of engagements starts at 1.3499";
+  ASSERT_EQ(c.frames.size(), times.size() + contacts.size());
+  std::size_t regular = 0, event = 0;
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    const efgsim::Frame& f = c.frames[k];
+    if (k > 0) {
+      EXPECT_LE(c.frames[k - 1].data.t, f.data.t) << "frame " << k;
+    }
+    if (f.contact < 0) {
+      EXPECT_EQ(f.data.t, times[regular++]);
+      continue;
+    }
+    EXPECT_EQ(f.contact, static_cast<int>(event)) << "the engagements in order";
+    EXPECT_EQ(f.data.t, contacts[event].tStart) << "event " << event;
+    EXPECT_EQ(f.snap.t, contacts[event].tStart) << "event " << event;
+    ++event;
+  }
+  EXPECT_EQ(event, contacts.size());
+}
+
+// render --events into a PNG directory: beside the frames, one event-t<T>.png per engagement, T
+// the contact's start as summary.json gives it (to the 9 printed decimals); in an MP4 each is
+// held for 0.5 s of video (5 frames at 10 fps).
+TEST(RenderFormatsEvents, EachEngagementGetsAFrameNamedByItsStart) {
+  const fs::path dir = freshDir("events");
+  const std::vector<std::string> sets{"solver.t_end=1.4"};
+  const std::vector<double> starts = contactStarts(sets, dir);
+  ASSERT_GE(starts.size(), 1u);
+  const fs::path pngs = dir / "frames";
+  const Ended e =
+      run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.t_end=1.4", "--fps", "10", "--size", "160x96", "--events", "-o", pngs.string()},
+          dir);
+  ASSERT_TRUE(e.exited && e.status == 0) << e.output;
+  std::vector<std::string> expected;
+  for (int k = 0; k <= 14; ++k) expected.push_back(fmt::format("frame_{:06d}.png", k));
+  for (double t : starts) expected.push_back(fmt::format("event-t{:.9f}.png", t));
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(filesIn(pngs), expected);
+  EXPECT_TRUE(fs::exists(pngs / fmt::format("event-t{:.9f}.png", starts[0])))
+      << "the first contact, at " << fmt::format("{:.17g}", starts[0]);
+
+  const fs::path movie = dir / "m.mp4";
+  const Ended m =
+      run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.t_end=1.4", "--fps", "10", "--size", "160x96", "--events", "-o", movie.string()},
+          dir);
+  ASSERT_TRUE(m.exited && m.status == 0) << m.output;
+  const Ended p = run({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames",
+                       "-show_entries", "stream=nb_read_frames", "-of",
+                       "default=noprint_wrappers=1", movie.string()},
+                      dir);
+  ASSERT_TRUE(p.exited && p.status == 0) << p.output;
+  EXPECT_NE(p.output.find(fmt::format("nb_read_frames={}\n", 15 + 5 * starts.size())),
+            std::string::npos)
+      << p.output;
+  fs::remove_all(dir);
+}
+
+// --events where there can be none is refused before simulating, naming the option: a scene
+// without end stops, and the adaptive pair, which locates no events.
+TEST(RenderFormatsEvents, EventsWithoutEndStopsOrConstantStepsAreRefused) {
+  const fs::path dir = freshDir("events-refused");
+  const Ended none = run({EFGSIM_BINARY, "render", efgsim::test::scenepath("flying_spaghetti.toml"),
+                          "--events", "-o", (dir / "out").string()},
+                         dir);
+  EXPECT_TRUE(none.exited && none.status == 2) << none.output;
+  EXPECT_NE(none.output.find("--events: "), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("has no joint with an end stop"), std::string::npos) << none.output;
+  const Ended adaptive =
+      run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.integrator=dopri5", "--events", "-o", (dir / "out").string()},
+          dir);
+  EXPECT_TRUE(adaptive.exited && adaptive.status == 2) << adaptive.output;
+  EXPECT_NE(adaptive.output.find("--events: "), std::string::npos) << adaptive.output;
   EXPECT_EQ(filesIn(dir), std::vector<std::string>{"log"});
   fs::remove_all(dir);
 }

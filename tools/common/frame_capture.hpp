@@ -16,6 +16,7 @@ namespace efgsim {
 struct Frame {
   Snapshot snap;
   render::OverlayData data;  // data.t is the frame's time
+  int contact = -1;          // >= 0: not a frame time but the start of this contact (--events)
 };
 
 // What the simulation leaves for the drawing: a frame at each time reached; ok = no step
@@ -34,19 +35,28 @@ struct Landed {
   bool stopped = false;
 };
 
-// Advances s from its time until the last of `times` (sorted, within [s.t, t_end]) is reached,
-// a step fails or interrupted(), calling atFrame(k, state at times[k]) for every time in order
-// (the steps land on them) and afterStep(s) after each accepted step. The landing times are
-// cleared again before it returns. The one mechanism of render's frames, drawn or written.
-Landed landOnTimes(Simulator& sim, State& s, const std::vector<double>& times,
-                   const std::function<void(std::size_t, const State&)>& atFrame,
-                   const std::function<void(const State&)>& afterStep = {});
+// Called with the state at a contact's engagement (its instant inside a step): `contact`
+// indexes sim.contacts().
+using EngageVisit = std::function<void(std::size_t contact, const State&)>;
 
 // Advances s from its time until the last of `times` (sorted, within [s.t, t_end]) is reached,
-// a step fails or interrupted(), keeping a frame at every time. `progress(t)` is called after
+// a step fails or interrupted(), calling atFrame(k, state at times[k]) for every time in order
+// (the steps land on them) and afterStep(s) after each accepted step. With atEngage, also
+// atEngage(contact, state) at every engagement the steps locate (Simulator::setEventVisitor;
+// constant steps only), in time order with the frames (a frame at the same time first). The
+// landing times and the event visitor are cleared again before it returns. The one mechanism
+// of render's frames, drawn or written.
+Landed landOnTimes(Simulator& sim, State& s, const std::vector<double>& times,
+                   const std::function<void(std::size_t, const State&)>& atFrame,
+                   const std::function<void(const State&)>& afterStep = {},
+                   const EngageVisit& atEngage = {});
+
+// Advances s from its time until the last of `times` (sorted, within [s.t, t_end]) is reached,
+// a step fails or interrupted(), keeping a frame at every time, and with `events` one at
+// every engagement's start too (Frame::contact), in time order. `progress(t)` is called after
 // each step. The landing times are cleared again before it returns.
 Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s,
                        const std::vector<double>& times,
-                       const std::function<void(double)>& progress = {});
+                       const std::function<void(double)>& progress = {}, bool events = false);
 
 }  // namespace efgsim

@@ -85,6 +85,12 @@ CLI::App* addRender(CLI::App& app, CommandLine& c) {
       ->add_option("--at", ro.at,
                    "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the steps land on T)")
       ->delimiter(',');
+  render->add_flag("--events", ro.events,
+                   "Also a frame at each end-stop engagement's start, the state at its instant "
+                   "(RK4 locates it inside the step): DIR/event-t<T>.png beside the PNG frames "
+                   "(T the start to 9 decimals), in a movie at its place in time held for 0.5 s "
+                   "of video, in a .pvd one more time step. A scene without end stops, or with "
+                   "the adaptive integrator, is refused");
   render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
   render->add_flag("--grid", ro.grid,
                    "A light world grid behind the beams at the scale bar's spacing, with labelled "

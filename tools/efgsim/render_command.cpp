@@ -50,6 +50,26 @@ Movie outputFormat(const RenderOptions& o) {
       fmt::format("efgsim does not write {} files; it writes {}", ext, render::acceptedOutputs()));
 }
 
+// --events needs events: an end stop to engage, and the constant step, which locates them
+// (the adaptive pair does not). Refused before simulating (status 2): a render without the
+// frames asked for would look like a run without contacts.
+void checkEvents(const Scene& scene, const Model& model) {
+  if (std::none_of(model.joints.begin(), model.joints.end(), [](const Joint& j) { return j.stop; }))
+    throw InputError("--events", "",
+                     fmt::format("{} has no joint with an end stop: there are no contact events "
+                                 "to show",
+                                 scene.file));
+  if (model.solver.integrator != SolverSpec::Integrator::Rk4)
+    throw InputError("--events", "",
+                     fmt::format("{}: the adaptive pair (solver.integrator = \"dopri5\") locates "
+                                 "no contact events inside its steps; use --set "
+                                 "solver.integrator=rk4",
+                                 scene.file));
+}
+
+// An --events frame in a movie is held this long [s of video], at least one frame.
+constexpr double kEventHold = 0.5;
+
 // Refuses options that cannot render (status 2) and says which movie is written, if any.
 Movie checkOptions(const Scene& scene, const Model& model, const RenderOptions& o) {
   if (model.solver.kind != SolverKind::Dynamic)
@@ -63,6 +83,7 @@ Movie checkOptions(const Scene& scene, const Model& model, const RenderOptions& 
     throw InputError(size, "", "width and height must be 16 to 8192 pixels");
   if (movie && render::movieFormatInfo(*movie).evenSize && (o.width % 2 != 0 || o.height % 2 != 0))
     throw InputError(size, "", "an MP4 (yuv420p) needs an even width and height; or use --png");
+  if (o.events) checkEvents(scene, model);
   return movie;
 }
 
@@ -123,10 +144,11 @@ void prepareOutputs(const RenderOptions& o, const Movie& movie) {
 // view can frame the whole motion and stay fixed. Says so if a step fails or a Ctrl-C stops
 // it; the frames so far are drawn anyway.
 Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vector<double>& times,
-                  double tEnd, ProgressBar& bar) {
-  Captured c = captureFrames(dyn, sim, s, times, [&](double t) {
-    bar.update(0.5 * t / tEnd, fmt::format("simulating t = {:.3f}", t));
-  });
+                  double tEnd, bool events, ProgressBar& bar) {
+  Captured c = captureFrames(
+      dyn, sim, s, times,
+      [&](double t) { bar.update(0.5 * t / tEnd, fmt::format("simulating t = {:.3f}", t)); },
+      events);
   if (!c.ok)
     fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n",
                sim.failure().message);
@@ -158,6 +180,29 @@ render::View viewOf(const Scene& scene, const RenderOptions& o, const std::vecto
                                    static_cast<int>((o.overlay ? 0.40 : 0.12) * o.height));
 }
 
+// The file of each frame in a PNG directory: frame_NNNNNN.png numbered in the order of the frame
+// times (t_<T>.png with --at), and for an --events frame event-t<T>.png, T its contact's start
+// to 9 decimals (a second one at the same printed time gets -2, ...).
+std::vector<std::string> pngNames(const RenderOptions& o, const std::vector<double>& times,
+                                  const std::vector<Frame>& frames) {
+  std::vector<std::string> names;
+  std::size_t k = 0;
+  for (const Frame& f : frames) {
+    if (f.contact < 0) {
+      names.push_back(o.at.empty() ? fmt::format("frame_{:06d}.png", k)
+                                   : fmt::format("t_{:g}.png", times[k]));
+      ++k;
+      continue;
+    }
+    const std::string stem = fmt::format("event-t{:.9f}", f.data.t);
+    std::string name = stem + ".png";
+    for (int n = 2; std::find(names.begin(), names.end(), name) != names.end(); ++n)
+      name = fmt::format("{}-{}.png", stem, n);
+    names.push_back(name);
+  }
+  return names;
+}
+
 // The frames drawn and the drawing's wall time [s].
 struct Drawn {
   std::size_t count = 0;
@@ -177,15 +222,18 @@ Drawn drawFrames(render::OffscreenGl& gl, const Scene& scene, const RenderOption
   std::unique_ptr<render::MovieWriter> movie;
   if (format)
     movie = std::make_unique<render::MovieWriter>(o.out, o.width, o.height, o.fps, *format);
+  const std::vector<std::string> names =
+      format ? std::vector<std::string>{} : pngNames(o, times, frames);
+  // An --events frame stays on screen for kEventHold of the movie.
+  const long hold = std::max(1L, std::lround(kEventHold * o.fps));
   // Encoding (ffmpeg's pipe, or libpng) runs on a worker while the next frame is drawn.
   render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
     if (movie)
       movie->write(f);
     else
-      render::writePng(fs::path(o.out) / (o.at.empty() ? fmt::format("frame_{:06d}.png", k)
-                                                       : fmt::format("t_{:g}.png", times[k])),
-                       o.width, o.height, f);
+      render::writePng(fs::path(o.out) / names[static_cast<std::size_t>(k)], o.width, o.height, f);
   });
+  std::vector<std::uint8_t> copy;
   std::vector<std::uint8_t> rgba;
   std::size_t drawn = 0;
   render::DrawOptions draw;
@@ -200,6 +248,10 @@ Drawn drawFrames(render::OffscreenGl& gl, const Scene& scene, const RenderOption
     painter.flush(o.width, o.height);
     if (overlay) overlay->draw(frames[k].data, true);
     gl.read(rgba);
+    for (long n = 1; movie && frames[k].contact >= 0 && n < hold; ++n) {
+      copy = rgba;  // push() takes the buffer
+      writer.push(copy);
+    }
     writer.push(rgba);
     bar.update(0.5 + 0.5 * static_cast<double>(k + 1) / static_cast<double>(frames.size()),
                fmt::format("frame {}/{}", k + 1, frames.size()));
@@ -226,11 +278,14 @@ int writeParaView(const Scene& scene, const Model& model, const RenderOptions& o
   DeferInterrupts defer;
   ProgressBar bar("efgsim render");
   const auto t0 = std::chrono::steady_clock::now();
+  // With --events the state at each engagement is one more time step of the series.
   const Landed r = landOnTimes(
       *simulator, s, times, [&](std::size_t, const State& at) { series.add(*dynamics, at); },
       [&](const State& after) {
         bar.update(after.t / model.solver.tEnd, fmt::format("simulating t = {:.3f}", after.t));
-      });
+      },
+      o.events ? EngageVisit([&](std::size_t, const State& at) { series.add(*dynamics, at); })
+               : EngageVisit());
   bar.done();
   if (!r.ok)
     fmt::print(stderr, "efgsim: the run failed: {}; writing the frames so far\n",
@@ -264,13 +319,20 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   // SIGINT and SIGTERM now stop the simulation or the drawing at the next frame.
   DeferInterrupts defer;
   ProgressBar bar("efgsim render");
-  const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, bar);
+  const Captured c = simulate(*dynamics, *simulator, s, times, model.solver.tEnd, o.events, bar);
   const render::View view = viewOf(scene, o, c.frames);
   const Drawn d = drawFrames(gl, scene, o, movie, times, c.frames, view, bar, c.stopped);
+  const auto events = static_cast<std::size_t>(
+      std::count_if(c.frames.begin(), c.frames.begin() + static_cast<long>(d.count),
+                    [](const Frame& f) { return f.contact >= 0; }));
   fmt::print(
-      "{}: {} frames ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
-      scene.file, d.count, o.width, o.height, o.fps, s.t, d.wall,
-      static_cast<double>(d.count) / std::max(d.wall, 1e-9), o.out);
+      "{}: {} frames{} ({}x{}, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s ({:.1f} frames/s) -> {}\n",
+      scene.file, d.count,
+      o.events ? fmt::format(", {} of them at contact starts{}", events,
+                             movie ? fmt::format(" (each held {:g} s)", kEventHold) : "")
+               : "",
+      o.width, o.height, o.fps, s.t, d.wall, static_cast<double>(d.count) / std::max(d.wall, 1e-9),
+      o.out);
   if (interrupted() || c.stopped) return kExitInterrupted;
   return c.ok ? 0 : 3;
 }

@@ -19,6 +19,7 @@ struct RenderOptions {
   bool nodes = true;       // node markers
   bool grid = false;       // --grid: a world grid (also [view] grid = true)
   std::vector<double> at;  // render only these times, one PNG each (t_<T>.png)
+  bool events = false;     // --events: a frame at each end-stop engagement's start too
   render::GlBackend gl = render::GlBackend::Auto;  // --gl
 };
 
