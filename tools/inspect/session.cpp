@@ -229,11 +229,16 @@ std::string InspectSession::eventText(StopEvent::Kind kind, std::size_t contact,
   std::string text;
   if (kind == StopEvent::Kind::Engage)
     text = fmt::format("{} engaged at the rail's {} at t = {:.9f}", who, end, c.tStart);
+  else if (kind == StopEvent::Kind::Peak && atEvent)  // a local deepest point: the state's
+    text = fmt::format(
+        "{} deepest in the rail's {} stop at t = {:.9f}: stop force {:.6g} "
+        "(the contact's peak so far {:.6g}, penetration {:.6g})",
+        who, end, s_.t, std::abs(dyn_->stopForce(c.joint, s_.q)), c.peakForce, c.peakPenetration);
   else if (kind == StopEvent::Kind::Peak)
     text = fmt::format(
-        "{} deepest in the rail's {} stop at t = {:.9f}: penetration {:.6g}, "
-        "stop force {:.6g}",
-        who, end, c.tPeak, c.peakPenetration, c.peakForce);
+        "{} deepest in the rail's {} stop at t = {:.9f}: peak force {:.6g}, "
+        "penetration {:.6g}",
+        who, end, c.tPeak, c.peakForce, c.peakPenetration);
   else
     text = fmt::format(
         "{} released the rail's {} at t = {:.9f} after {:.6g} (peak force {:.6g}, "
