@@ -139,13 +139,17 @@ TEST(CheckpointLoad, EveryCorruptedFieldIsRefusedByName) {
       {"contact starts before t = 0", "simulator.contacts[0].t_start",
        [](json& j) { j["simulator"]["contacts"][0]["t_start"] = hex(-1.0); }},
       {"contact ends after t", "simulator.contacts[0].t_end",
-       [](json& j) { j["simulator"]["contacts"][0]["t_end"] = hex(2.9); }},
+       [](json& j) {
+         j["simulator"]["contacts"][0]["t_end"] = hex(unhex(j["state"]["t"]) + 0.01);
+       }},
       {"peak force NaN", "simulator.contacts[0].peak_force",
        [](json& j) { j["simulator"]["contacts"][0]["peak_force"] = "nan"; }},
       {"peak penetration negative", "simulator.contacts[0].peak_penetration",
        [](json& j) { j["simulator"]["contacts"][0]["peak_penetration"] = hex(-1e-6); }},
       {"peak time after t", "simulator.contacts[0].t_peak",
-       [](json& j) { j["simulator"]["contacts"][0]["t_peak"] = hex(2.9); }},
+       [](json& j) {
+         j["simulator"]["contacts"][0]["t_peak"] = hex(unhex(j["state"]["t"]) + 0.01);
+       }},
       {"peak time before the start", "simulator.contacts[0].t_peak",
        [](json& j) {
          json& k = j["simulator"]["contacts"][0];

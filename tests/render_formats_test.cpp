@@ -532,7 +532,7 @@ TEST(RenderFormatsEvents, CapturedEngagementFramesAreAtTheContactStartsInTimeOrd
   efgsim::Simulator sim(dyn, model.solver);
   efgsim::State s = dyn->initialState();
   std::vector<double> times;
-  for (int k = 0; k <= 29; ++k) times.push_back(k * 0.05);
+  for (int k = 0; k <= 29; ++k) times.push_back(std::min(k * 0.05, 1.45));  // as render's
   const efgsim::Captured c = efgsim::captureFrames(*dyn, sim, s, times, {}, true);
   ASSERT_TRUE(c.ok) << sim.failure().message;
   const auto& contacts = sim.contacts();
