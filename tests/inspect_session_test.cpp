@@ -186,6 +186,7 @@ TEST(InspectSession, UntilContactStopsAtTheFirstEngagement) {
   InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
   const RunResult r = s.untilContact();
   ASSERT_FALSE(r.failed);
+  EXPECT_TRUE(r.atEvent);
   ASSERT_EQ(s.simulator().contacts().size(), 1u);
   const Contact& c = s.simulator().contacts()[0];
   // The reconstructed scene's first contact (docs/results/translational_joint.md): 1.3499.
@@ -249,7 +250,10 @@ TEST(InspectSession, UntilContactPeakAndReleaseStopAtTheEventsInstants) {
   const Contact& e = s.simulator().contacts()[0];
   EXPECT_TRUE(sameBits(e.tEnd, s.state().t)) << e.tEnd << " vs " << s.state().t;
   EXPECT_GT(e.tEnd, e.tPeak);
-  EXPECT_GT(e.impulse, 0.0);
+  // The spring's half period: a half-sine force, its integral 2 F T / pi (cli_test's summary
+  // test measures the same to 3e-4 on every contact of the cluster).
+  const double T = e.tEnd - e.tStart;
+  EXPECT_NEAR(e.impulse, 2.0 * e.peakForce * T / std::acos(-1.0), 1e-3 * e.impulse);
   const StopAt gone = stopAt(s);
   EXPECT_LT(std::abs(gone.clearance), 1e-12 * gap) << gone.clearance;
   EXPECT_GT(gone.xiDot, 0.0) << "moving out of the rail's start stop";

@@ -204,8 +204,12 @@ class Shell {
 
   int report(const RunResult& r, long stepsBefore) {
     const State& st = s_.state();
-    fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step, st.step - stepsBefore,
-               r.wall);
+    if (r.atEvent)  // paused inside a step: st.step is the last completed one
+      fmt::print("t = {:.9f}, inside step {} (+{} whole steps, {:.3f} s)\n", st.t, st.step + 1,
+                 st.step - stepsBefore, r.wall);
+    else
+      fmt::print("t = {:.6f}, step {} (+{} steps, {:.3f} s)\n", st.t, st.step,
+                 st.step - stepsBefore, r.wall);
     if (!r.message.empty() && !r.failed) fmt::print("{}\n", r.message);
     if (r.interrupted) {
       fmt::print("interrupted\n");

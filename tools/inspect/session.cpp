@@ -213,6 +213,7 @@ RunResult InspectSession::untilEvent(StopEvent::Kind kind, const char* command) 
     if (!hit) hit = newEvent(kind, before, sim_->contacts(), first);
     if (!hit) return false;
     r.message = eventText(kind, *hit, atEvent);
+    r.atEvent = atEvent;
     return true;
   });
 }

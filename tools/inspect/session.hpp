@@ -29,6 +29,7 @@ struct RunResult {
   bool failed = false;       // the solver failed; the state is the last good one
   bool interrupted = false;  // Ctrl-C
   bool finished = false;     // reached t_end
+  bool atEvent = false;      // paused inside a step at a stop event (until contact, ...)
   std::string message;       // the failure, or the contact reached
 };
 
