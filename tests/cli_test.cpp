@@ -243,6 +243,13 @@ TEST(Cli, SummaryRecordsEachContactsDepthPeakAndImpulse) {
     EXPECT_GT(depth, 0.0) << c.dump();
     EXPECT_NEAR(force, k * depth, 1e-12 * force) << c.dump();
     EXPECT_GT(c["impulse"].get<double>(), 0.0) << c.dump();
+    // A contact of 28 us against k = 2e9 is the spring's half period: the force a half sine,
+    // F sin(pi (t - start) / T), its integral 2 F T / pi and its peak at the middle. The slow
+    // forces (torque, the rail's bending) change little over it: measured within 3e-4.
+    const double T = end - start, pi = std::acos(-1.0);
+    EXPECT_NEAR(c["impulse"].get<double>(), 2.0 * force * T / pi, 1e-3 * 2.0 * force * T / pi)
+        << c.dump();
+    EXPECT_NEAR(peak, start + 0.5 * T, 1e-3 * T) << c.dump();
     // Began in base step n: (n - 1) dt < start <= n dt.
     const long n = c["step"];
     EXPECT_GT(start, static_cast<double>(n - 1) * dt - 1e-12) << c.dump();
