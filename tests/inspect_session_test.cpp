@@ -295,6 +295,25 @@ TEST(InspectSession, AStatePausedAtAnEventSavesAndStepsBackExactly) {
   fs::remove(file);
 }
 
+// Pausing at the events changes no step: after until contact, peak and release the run goes on
+// to the same grid point, and 200 steps later it is bit for bit the run that never paused.
+TEST(InspectSession, PausingAtTheEventsChangesNoStep) {
+  InspectSession paused(test::scenepath("translational_joint.toml"), {}, nullptr);
+  InspectSession straight(test::scenepath("translational_joint.toml"), {}, nullptr);
+  ASSERT_FALSE(paused.untilContact().failed);
+  ASSERT_FALSE(paused.untilPeak().failed);
+  ASSERT_FALSE(paused.untilRelease().failed);
+  const long step = paused.state().step;
+  paused.step(1);
+  EXPECT_EQ(paused.state().step, step + 1);
+  straight.step(step + 1);
+  expectSameState(paused.state(), straight.state());
+  paused.step(200);
+  straight.step(200);
+  expectSameState(paused.state(), straight.state());
+  expectSameContacts(paused.simulator().contacts(), straight.simulator().contacts());
+}
+
 // Without end stops there are no events to wait for.
 TEST(InspectSession, UntilAnEventNeedsAnEndStop) {
   InspectSession s(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
