@@ -577,6 +577,21 @@ TEST(RenderFormatsEvents, EachEngagementGetsAFrameNamedByItsStart) {
   EXPECT_EQ(filesIn(pngs), expected);
   EXPECT_TRUE(fs::exists(pngs / fmt::format("event-t{:.9f}.png", starts[0])))
       << "the first contact, at " << fmt::format("{:.17g}", starts[0]);
+  // The frames at the frame times are those of a render without --events, byte for byte.
+  const fs::path plain = dir / "plain";
+  const Ended q =
+      run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.t_end=1.4", "--fps", "10", "--size", "160x96", "-o", plain.string()},
+          dir);
+  ASSERT_TRUE(q.exited && q.status == 0) << q.output;
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (int k = 0; k <= 14; ++k) {
+    const std::string name = fmt::format("frame_{:06d}.png", k);
+    EXPECT_TRUE(bytes(pngs / name) == bytes(plain / name)) << name;
+  }
 
   const fs::path movie = dir / "m.mp4";
   const Ended m =

@@ -119,7 +119,9 @@ Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s,
   auto keep = [&](const State& at, int contact) {
     Frame f;
     f.snap = makeSnapshot(dyn, at, 240);
-    track.sample(dyn, at, true);
+    // An event's state is not one of the plot's: the frames at the frame times stay as without
+    // --events.
+    if (contact < 0) track.sample(dyn, at, true);
     f.data = overlayData(dyn, at, track);
     f.contact = contact;
     c.frames.push_back(std::move(f));

@@ -162,11 +162,13 @@ Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vect
   return c;
 }
 
-// The view: the scene's [view], or the bounding box of the whole run (centerlines and
-// supports) with a margin, leaving the band of the overlay's panel (about 290 of 720 pixels) free.
+// The view: the scene's [view], or the bounding box of the whole run at the frame times
+// (centerlines and supports) with a margin, leaving the band of the overlay's panel (about 290 of
+// 720 pixels) free.
 render::View viewOf(const Scene& scene, const RenderOptions& o, const std::vector<Frame>& frames) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
   for (const Frame& f : frames) {
+    if (f.contact >= 0) continue;  // --events frames: the view stays that of the frame times
     lo = lo.cwiseMin(f.snap.lower());
     hi = hi.cwiseMax(f.snap.upper());
     for (const auto& sp : f.snap.supports) {
