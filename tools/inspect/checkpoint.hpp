@@ -37,7 +37,8 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c);
 Checkpoint readCheckpoint(const std::filesystem::path& path);
 // Checks a checkpoint against the model its own scene builds (dyn, and sim built on it, not yet
 // restored): every number finite and in range, q and qdot of the model's size, 0 <= t <= t_end,
-// step >= 0, constant steps on their grid, the contact records and open contacts consistent
+// step >= 0, constant steps on their grid (or paused inside the next step at a contact's start,
+// deepest point or end), the contact records and open contacts consistent
 // with the joints, sliders on their rails, the energy within the run's balance, the energy
 // history finite and sized. Throws CheckpointError("FIELD: what is wrong"); the caller adds
 // the file.
