@@ -295,6 +295,46 @@ TEST(InspectSession, AStatePausedAtAnEventSavesAndStepsBackExactly) {
   fs::remove(file);
 }
 
+// A checkpoint at each kind of event (its t a contact's start, deepest point or end, inside a
+// step) loads and continues bit for bit as the session it was saved from.
+TEST(InspectSession, ACheckpointAtEachEventLoadsAndContinues) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  int round = 0;
+  for (auto until :
+       {&InspectSession::untilContact, &InspectSession::untilPeak, &InspectSession::untilRelease}) {
+    const char* const names[] = {"contact", "peak", "release"};
+    SCOPED_TRACE(names[round++]);
+    ASSERT_TRUE((s.*until)().atEvent);
+    const std::string file = tempFile("event.json");
+    s.save(file);
+    InspectSession fresh(test::scenepath("translational_joint.toml"), {}, nullptr);
+    ASSERT_NO_THROW(fresh.load(file));
+    expectSameState(fresh.state(), s.state());
+    EXPECT_EQ(jointContact(fresh), jointContact(s));
+    fresh.step(50);
+    s.step(50);  // on to later contacts, whose next event the next round stops at
+    expectSameState(fresh.state(), s.state());
+    expectSameContacts(fresh.simulator().contacts(), s.simulator().contacts());
+    fs::remove(file);
+  }
+}
+
+// `back` to a state paused at a contact's deepest point replays the same steps.
+TEST(InspectSession, BackToAStatePausedAtAPeakReplaysExactly) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  ASSERT_FALSE(s.untilContact().failed);
+  ASSERT_TRUE(s.untilPeak().atEvent);
+  const State peak = s.state();
+  s.step(100);
+  const State later = s.state();
+  const std::vector<Contact> contacts = s.simulator().contacts();
+  ASSERT_EQ(s.back(100), 100);
+  expectSameState(s.state(), peak);
+  s.step(100);
+  expectSameState(s.state(), later);
+  expectSameContacts(s.simulator().contacts(), contacts);
+}
+
 // Pausing at the events changes no step: after until contact, peak and release the run goes on
 // to the same grid point, and 200 steps later it is bit for bit the run that never paused.
 TEST(InspectSession, PausingAtTheEventsChangesNoStep) {
