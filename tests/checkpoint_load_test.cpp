@@ -139,9 +139,33 @@ TEST(CheckpointLoad, EveryCorruptedFieldIsRefusedByName) {
       {"contact starts before t = 0", "simulator.contacts[0].t_start",
        [](json& j) { j["simulator"]["contacts"][0]["t_start"] = hex(-1.0); }},
       {"contact ends after t", "simulator.contacts[0].t_end",
-       [](json& j) { j["simulator"]["contacts"][0]["t_end"] = hex(2.9); }},
+       [](json& j) {
+         j["simulator"]["contacts"][0]["t_end"] = hex(unhex(j["state"]["t"]) + 0.01);
+       }},
       {"peak force NaN", "simulator.contacts[0].peak_force",
        [](json& j) { j["simulator"]["contacts"][0]["peak_force"] = "nan"; }},
+      {"peak penetration negative", "simulator.contacts[0].peak_penetration",
+       [](json& j) { j["simulator"]["contacts"][0]["peak_penetration"] = hex(-1e-6); }},
+      {"peak time after t", "simulator.contacts[0].t_peak",
+       [](json& j) {
+         j["simulator"]["contacts"][0]["t_peak"] = hex(unhex(j["state"]["t"]) + 0.01);
+       }},
+      {"peak time before the start", "simulator.contacts[0].t_peak",
+       [](json& j) {
+         json& k = j["simulator"]["contacts"][0];
+         k["t_peak"] = hex(0.5 * unhex(k["t_start"]));
+       }},
+      {"impulse NaN", "simulator.contacts[0].impulse",
+       [](json& j) { j["simulator"]["contacts"][0]["impulse"] = "nan"; }},
+      {"impulse missing", "simulator.contacts[0].impulse",
+       [](json& j) { j["simulator"]["contacts"][0].erase("impulse"); }},
+      {"base step after the state's next", "simulator.contacts[0].step",
+       [](json& j) { j["simulator"]["contacts"][0]["step"] = j["state"]["step"].get<long>() + 2; }},
+      {"base step a float", "simulator.contacts[0].step",
+       [](json& j) { j["simulator"]["contacts"][0]["step"] = 3.5; }},
+      {"omega infinite", "simulator.contacts[0].omega",
+       [](json& j) { j["simulator"]["contacts"][0]["omega"] = "inf"; }},
+      {"version 1 (no contact depths)", "version", [](json& j) { j["version"] = 1; }},
       {"open contact not named open", "simulator.open[0]",
        [](json& j) { j["simulator"]["open"][0] = -1; }},
       {"open index past the contacts", "simulator.open[0]",
