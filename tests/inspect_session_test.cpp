@@ -473,5 +473,20 @@ TEST(InspectSession, StateNamesTheBeamEndsAsTheHistoryColumns) {
     }
 }
 
+// A `set` of the stop's stiffness while it is engaged: its sub-steps follow the new frequency
+// (at k x 1000 the old one's sub-steps would be omega h = 4.7, beyond RK4's 2.83, and the run
+// would blow up), and the contact ends with the new spring's shorter half period.
+TEST(InspectSession, ASetOfTheStiffnessWhileEngagedResizesTheSubSteps) {
+  InspectSession s(test::scenepath("translational_joint.toml"), {}, nullptr);
+  ASSERT_FALSE(s.untilContact().failed);
+  s.set("joint.B.end_stop.stiffness", "1e12");
+  const RunResult out = s.untilRelease();
+  ASSERT_FALSE(out.failed) << out.message;
+  const Contact& c = s.simulator().contacts().at(0);
+  const double pi = std::acos(-1.0);
+  EXPECT_GT(c.omega, 1e6) << "the frequency taken again at k = 1e12";
+  EXPECT_NEAR((c.tEnd - c.tStart) * c.omega / pi, 1.0, 1e-2);
+}
+
 }  // namespace
 }  // namespace efgsim

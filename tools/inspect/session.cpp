@@ -284,6 +284,10 @@ void InspectSession::conform(SimulatorMemo& m, double wasDt, SolverSpec::Integra
     m.stepBase = s_.step;
   }
   m.started = false;
+  // An engaged stop's sub-steps come from its frequency at the engagement: the model (its
+  // stiffness, the beams' inertia) may have changed, so the simulator takes it again here.
+  for (const int open : m.open)
+    if (open >= 0) m.contacts[static_cast<std::size_t>(open)].omega = 0.0;
 }
 
 void InspectSession::reset() {
