@@ -12,6 +12,7 @@
 #include "engine/static_solver.hpp"
 #include "engine/strain_energy.hpp"
 #include "tests/test_support.hpp"
+#include "tools/scene/scene_loader.hpp"
 
 using namespace efgsim;
 
@@ -258,6 +259,22 @@ TEST(Simulator, StepAllocatesNothing) {
     gCounting = false;
     EXPECT_EQ(gAllocations.load(), 0) << "integrator " << int(integrator);
   }
+}
+
+// The same across end-stop contacts located as events (engine/stop_events.cpp): the pieces,
+// trial integrations and the contact log's records allocate nothing (the log has room).
+TEST(Simulator, StepAcrossContactEventsAllocatesNothing) {
+  const Model m = buildModel(loadScene(test::scenepath("translational_joint.toml"), {}));
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+  Simulator sim(dynamics, m.solver);
+  State s = dynamics->initialState();
+  while (s.t < 1.345) ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
+  gAllocations = 0;
+  gCounting = true;
+  for (int k = 0; k < 30; ++k) sim.advance(s);  // the first four engagements
+  gCounting = false;
+  EXPECT_EQ(gAllocations.load(), 0);
+  EXPECT_GE(sim.contacts().size(), 4u);
 }
 
 // The adaptive Dormand-Prince pair converges to the RK4 reference as its tolerance tightens.
