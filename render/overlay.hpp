@@ -19,7 +19,7 @@ struct OverlayData {
   struct JointRow {
     std::string name;
     double xi = 0, xiDot = 0, residual = 0, stopForce = 0;
-    std::string contact;  // "free", "engaged at the rail's end", ...
+    std::string contact;  // "free", "engaged: end", "engaged: start"
   };
   std::vector<JointRow> joints;
   struct DriveRow {  // a motor (engine/drive.hpp)

@@ -551,6 +551,10 @@ TEST(RenderFormatsEvents, CapturedEngagementFramesAreAtTheContactStartsInTimeOrd
     EXPECT_EQ(f.contact, static_cast<int>(event)) << "the engagements in order";
     EXPECT_EQ(f.data.t, contacts[event].tStart) << "event " << event;
     EXPECT_EQ(f.snap.t, contacts[event].tStart) << "event " << event;
+    // The stop's force is still zero there: the frame says the contact begins.
+    EXPECT_EQ(f.data.joints.at(0).contact, "engaging") << "event " << event;
+    ASSERT_EQ(f.snap.sleeves.size(), 1u);
+    EXPECT_TRUE(f.snap.sleeves[0].engaged) << "event " << event;
     ++event;
   }
   EXPECT_EQ(event, contacts.size());

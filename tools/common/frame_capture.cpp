@@ -124,6 +124,15 @@ Captured captureFrames(const Dynamics& dyn, Simulator& sim, State& s,
     if (contact < 0) track.sample(dyn, at, true);
     f.data = overlayData(dyn, at, track);
     f.contact = contact;
+    // At its start the contact is there though the stop's force is still zero (the slider on
+    // the boundary within round-off): the frame says so, as `inspect`'s state does.
+    if (contact >= 0) {
+      const auto joint =
+          static_cast<std::size_t>(sim.contacts()[static_cast<std::size_t>(contact)].joint);
+      f.data.joints.at(joint).contact = "engaging";
+      for (auto& sleeve : f.snap.sleeves)
+        if (sleeve.joint == dyn.model().joints[joint].name) sleeve.engaged = true;
+    }
     c.frames.push_back(std::move(f));
   };
   const Landed r = landOnTimes(

@@ -13,6 +13,12 @@ const char* contactText(int side) {
   return side > 0 ? "engaged at the rail's end" : side < 0 ? "engaged at the rail's start" : "free";
 }
 
+// The overlay's cell is narrower than a line of `state`: "engaged at the rail's start" was
+// cut to "engaged at the".
+const char* overlayContactText(int side) {
+  return side > 0 ? "engaged: end" : side < 0 ? "engaged: start" : "free";
+}
+
 void OverlayTrack::sample(const Dynamics& dyn, const State& s, bool force) {
   if (!force && s.step % stride_ != 0) return;
   if (!steps_.empty() && steps_.back() == s.step) return;
@@ -77,7 +83,7 @@ render::OverlayData overlayData(const Dynamics& dyn, const State& s, const Overl
   for (std::size_t k = 0; k < ob.joints.size(); ++k) {
     const auto& j = ob.joints[k];
     d.joints.push_back({model.joints[k].name, j.xi, j.xiDot, j.residual, j.stopForce,
-                        contactText(dyn.stopSide(static_cast<int>(k), s.q))});
+                        overlayContactText(dyn.stopSide(static_cast<int>(k), s.q))});
   }
   for (const Drive& dr : model.drives)
     d.drives.push_back({dr.name,

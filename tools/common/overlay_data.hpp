@@ -41,5 +41,7 @@ render::OverlayData overlayData(const Dynamics& dyn, const State& s, const Overl
 
 // "free", "engaged at the rail's end" or "engaged at the rail's start".
 const char* contactText(int side);
+// The same for the overlay's narrow cell: "free", "engaged: end" or "engaged: start".
+const char* overlayContactText(int side);
 
 }  // namespace efgsim
