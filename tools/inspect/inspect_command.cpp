@@ -304,9 +304,11 @@ class Shell {
     const std::pair<const char*, Run> events[] = {{"contact", &InspectSession::untilContact},
                                                   {"peak", &InspectSession::untilPeak},
                                                   {"release", &InspectSession::untilRelease}};
-    for (const auto& [word, run] : events)
-      if (c.tok[1] == word)
+    for (const auto& event : events)  // (clang 14 cannot capture a structured binding)
+      if (c.tok[1] == event.first) {
+        const Run run = event.second;
         return changed(c.line, report(withProgress([&] { return (s_.*run)(); }), before));
+      }
     double t = 0.0;
     try {
       t = number(c.cmd, c.tok[1]);
