@@ -8,6 +8,8 @@ add_library(efgsim_engine STATIC
   dynamics.cpp
   end_stop.cpp
   fem_shape.cpp
+  generalized_alpha.cpp
+  iteration_matrix.cpp
   load_history.cpp
   loads.cpp
   initial_motion.cpp

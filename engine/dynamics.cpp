@@ -392,7 +392,7 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   expandVelocity(V, ws.fullVel, ws);
   // f_int = dPi_s/dd (Eq. 39) plus penalty forces.
   ws.fullForce.setZero();
-  efgsim::strainEnergy(m, ws.full, false, &ws.fullForce, nullptr);
+  efgsim::strainEnergy(m, ws.full, m.solver.linear, &ws.fullForce, nullptr);
   addPenalty(m, ws.full, &ws.fullForce);
   externalForce(t, side, ws.y);
   const double power = ws.y.dot(ws.fullVel);
@@ -434,7 +434,7 @@ double Dynamics::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& 
 double Dynamics::strainEnergy(const Eigen::VectorXd& q) const {
   Eigen::VectorXd full(model_->fullSize);
   expand(q, full);
-  return efgsim::strainEnergy(*model_, full, false, nullptr, nullptr);
+  return efgsim::strainEnergy(*model_, full, model_->solver.linear, nullptr, nullptr);
 }
 
 double Dynamics::penaltyEnergy(const Eigen::VectorXd& q) const {
@@ -446,7 +446,7 @@ double Dynamics::penaltyEnergy(const Eigen::VectorXd& q) const {
 double Dynamics::potentialEnergy(const Eigen::VectorXd& q) const {
   Eigen::VectorXd full(model_->fullSize);
   expand(q, full);
-  return efgsim::strainEnergy(*model_, full, false, nullptr, nullptr) +
+  return efgsim::strainEnergy(*model_, full, model_->solver.linear, nullptr, nullptr) +
          addPenalty(*model_, full, nullptr);
 }
 
@@ -456,7 +456,7 @@ double Dynamics::mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorX
   expandVelocity(qdot, ws.fullVel, ws);
   ws.fullForce.noalias() = fullMass_ * ws.fullVel;
   const double kinetic = 0.5 * ws.fullVel.dot(ws.fullForce);
-  return kinetic + efgsim::strainEnergy(*model_, ws.full, false, nullptr, nullptr) +
+  return kinetic + efgsim::strainEnergy(*model_, ws.full, model_->solver.linear, nullptr, nullptr) +
          addPenalty(*model_, ws.full, nullptr) + stopEnergy(q);
 }
 
@@ -529,7 +529,7 @@ double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations, bool en
   expand(q, ws.full, ws);
   prepareMass(ws);
   std::vector<Eigen::Triplet<double>> trip;
-  efgsim::strainEnergy(*model_, ws.full, false, nullptr, &trip);
+  efgsim::strainEnergy(*model_, ws.full, model_->solver.linear, nullptr, &trip);
   for (const ConstraintRow& c : model_->constraints)
     if (c.method == BoundaryMethod::Penalty)
       for (auto [i, v] : c.coeffs)

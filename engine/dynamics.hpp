@@ -44,6 +44,14 @@ struct DynamicsWorkspace {
   std::vector<double> driveReaction;  // per drive, of the last acceleration() [force or moment]
 };
 
+// Scratch space of Dynamics::iterationMatrix, allocated once.
+struct TangentWorkspace {
+  Eigen::MatrixXd K;             // K_full: the beams' and penalty rows' tangent (dense)
+  Eigen::MatrixXd J, KJ;         // with joints: J = dd/dq (full x n) and K J
+  Eigen::MatrixXd W;             // with joints: a Woodbury block times S_j (n x 5)
+  Eigen::VectorXd unit, column;  // with joints: e_c and J e_c
+};
+
 class Dynamics {
  public:
   // Throws ModelError if a beam has no mass (rhoA or rhoI not positive). The Dynamics owns its
@@ -137,6 +145,24 @@ class Dynamics {
   // simulator integrates an engaged stop in sub-steps, never with the base step.
   double maxEigenvalue(const Eigen::VectorXd& q, int iterations = 300,
                        bool engagedStops = false) const;
+
+  // The iteration matrix of an implicit step, S = M(q) + cK K(q) (dense, n x n;
+  // engine/iteration_matrix.cpp): M(q) as acceleration() solves with it, K = J' (K_s + K_pen) J
+  // (the analytic tangent of Eq. 39 and of the penalty rows, through the joints' J at q) plus
+  // k on xi for each end stop engaged at q. The drives' rows and columns hold M's identity
+  // only (their coordinates are prescribed). `q` with the drives' values. No allocation after
+  // the first call with a workspace from tangentWorkspace().
+  void iterationMatrix(const Eigen::VectorXd& q, double cK, Eigen::MatrixXd& S,
+                       TangentWorkspace& tw, DynamicsWorkspace& ws) const;
+  TangentWorkspace tangentWorkspace() const;
+  // y = M(q) x, with the M acceleration() solves with; no allocation.
+  void massTimes(const Eigen::VectorXd& q, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                 DynamicsWorkspace& ws) const;
+  // Per generalized coordinate: 1 if it is a rotation [rad], 0 if a length (a sliding
+  // coordinate is a length).
+  std::vector<char> rotationCoordinates() const;
+  // The Lagrange-multiplier supports' rows (0: none).
+  int lagrangeRows() const { return static_cast<int>(g_.rows()); }
 
   // The generalized mass matrix as implemented (dense; for tests and diagnostics).
   Eigen::MatrixXd generalizedMass(const Eigen::VectorXd& q) const;

@@ -141,15 +141,24 @@ struct InitialSpec {
 
 struct SolverSpec {
   SolverKind kind = SolverKind::Static;
-  bool linear = false;      // static: linearised Timoshenko beam instead of Eq. 41
+  bool linear = false;      // the linearised Timoshenko beam instead of Eq. 41 (static and
+                            // dynamic: a linear model for tests of the integrators)
   int loadSteps = 10;       // static nonlinear: equal load increments
-  int maxIterations = 30;   // Newton iterations per load step
-  double tolerance = 1e-9;  // relative residual for Newton convergence
+  int maxIterations = 30;   // Newton iterations: per load step (static), per step (implicit)
+  double tolerance = 1e-9;  // Newton convergence: static, the relative residual; implicit, the
+                            // displacement of a correction relative to the scene's size
+                            // (engine/generalized_alpha.hpp)
   double dt = 1e-3;         // dynamic: time step [time] (initial step if adaptive)
   bool autoDt = false;      // dt = "auto": the Simulator replaces dt by a fraction of the
                             // stability limit at t = 0 (engine/step_limit.hpp)
   double tEnd = 1.0;        // dynamic: end time [time]
-  enum class Integrator { Rk4, DormandPrince54 } integrator = Integrator::Rk4;
+  enum class Integrator { Rk4, DormandPrince54, GeneralizedAlpha } integrator = Integrator::Rk4;
+  // Generalized-alpha (Chung and Hulbert 1993): the spectral radius at omega dt -> infinity,
+  // in [0, 1]; 1 is the trapezoidal rule (no numerical damping).
+  double rhoInf = 0.9;
+  // Its Newton iteration matrix M + beta' h^2 K: refreshed only when the convergence slows
+  // (modified Newton), or at every iteration (full Newton).
+  enum class NewtonUpdate { Modified, Full } newtonUpdate = NewtonUpdate::Modified;
   double rtol = 1e-6;     // adaptive: relative tolerance
   double atol = 1e-9;     // adaptive: absolute tolerance [length, rad and per time]
   double outputDt = 0.0;  // history interval [time]; 0: every step up to 2000 rows

@@ -20,7 +20,7 @@ Eigen::VectorXd fullResidual(const Dynamics& dyn, const State& s, std::vector<do
   dyn.fullInertiaForce(s.q, s.qdot, qdd, r);
   dyn.expand(s.q, d);
   Eigen::VectorXd fint = Eigen::VectorXd::Zero(m.fullSize);
-  strainEnergy(m, d, false, &fint, nullptr);  // Eq. 39, without the penalty rows
+  strainEnergy(m, d, m.solver.linear, &fint, nullptr);  // Eq. 39, without the penalty rows
   dyn.externalForce(s.t, -1, fext);
   r += fint - fext;
   if (dyn.hasGravity()) r -= dyn.gravityForce();

@@ -74,6 +74,49 @@ PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a,
   return r;
 }
 
+namespace {
+
+// K += w b_i^T H b_j for every node pair of a Gauss point (entries [b, e) of the table): node
+// block (i, j) of the integral of B^T H B, handed to add(row, col, value) in beam-local
+// numbering.
+template <class Add>
+void addPointTangent(const ShapeTable& t, int b, int e, double w, const Eigen::Matrix4d& H,
+                     Add&& add) {
+  for (int k = b; k < e; ++k) {
+    const double Ni = t.N[k], dNi = t.dN[k];
+    // rows of b_i H: (dN_i H_0., dN_i H_1., N_i H_2. + dN_i H_3.)
+    Eigen::Matrix<double, 3, 4> bH;
+    bH.row(0) = dNi * H.row(0);
+    bH.row(1) = dNi * H.row(1);
+    bH.row(2) = Ni * H.row(2) + dNi * H.row(3);
+    for (int l = b; l < e; ++l) {
+      const double Nj = t.N[l], dNj = t.dN[l];
+      const int ri = 3 * t.index[k], cj = 3 * t.index[l];
+      for (int row = 0; row < 3; ++row) {
+        add(ri + row, cj, w * bH(row, 0) * dNj);
+        add(ri + row, cj + 1, w * bH(row, 1) * dNj);
+        add(ri + row, cj + 2, w * (bH(row, 2) * Nj + bH(row, 3) * dNj));
+      }
+    }
+  }
+}
+
+// a = B d at Gauss point g: u' = sum N_i' u_i, v' = sum N_i' v_i, psi = sum N_i psi_i,
+// psi' = sum N_i' psi_i.
+LocalVars localVars(const ShapeTable& t, int g, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  LocalVars a = LocalVars::Zero();
+  for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
+    const int i = t.index[k];
+    a[0] += t.dN[k] * d[3 * i];
+    a[1] += t.dN[k] * d[3 * i + 1];
+    a[2] += t.N[k] * d[3 * i + 2];
+    a[3] += t.dN[k] * d[3 * i + 2];
+  }
+  return a;
+}
+
+}  // namespace
+
 double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
                        const Eigen::Ref<const Eigen::VectorXd>& d, bool linear, double* f,
                        const MatrixSink* K) {
@@ -82,15 +125,7 @@ double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
   const bool fast = !linear && !K;
   for (int g = 0; g < t.points(); ++g) {
     const int b = t.start[g], e = t.start[g + 1];
-    // a = B d: u' = sum N_i' u_i, v' = sum N_i' v_i, psi = sum N_i psi_i, psi' = sum N_i' psi_i.
-    LocalVars a = LocalVars::Zero();
-    for (int k = b; k < e; ++k) {
-      const int i = t.index[k];
-      a[0] += t.dN[k] * d[3 * i];
-      a[1] += t.dN[k] * d[3 * i + 1];
-      a[2] += t.N[k] * d[3 * i + 2];
-      a[3] += t.dN[k] * d[3 * i + 2];
-    }
+    const LocalVars a = localVars(t, g, d);
     const double w = t.weight[g];
     double gv[4];
     PointResponse r;
@@ -109,30 +144,22 @@ double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
         f[3 * i + 2] += w * (t.N[k] * gv[2] + t.dN[k] * gv[3]);
       }
     }
-    if (K) {  // K = integral of B^T H B, node block (i, j) = b_i H b_j^T
-      for (int k = b; k < e; ++k) {
-        const double Ni = t.N[k], dNi = t.dN[k];
-        // rows of b_i H: (dN_i H_0., dN_i H_1., N_i H_2. + dN_i H_3.)
-        Eigen::Matrix<double, 3, 4> bH;
-        bH.row(0) = dNi * r.H.row(0);
-        bH.row(1) = dNi * r.H.row(1);
-        bH.row(2) = Ni * r.H.row(2) + dNi * r.H.row(3);
-        for (int l = b; l < e; ++l) {
-          const double Nj = t.N[l], dNj = t.dN[l];
-          const int ri = 3 * t.index[k], cj = 3 * t.index[l];
-          for (int row = 0; row < 3; ++row) {
-            const double ku = w * bH(row, 0) * dNj;
-            const double kv = w * bH(row, 1) * dNj;
-            const double kp = w * (bH(row, 2) * Nj + bH(row, 3) * dNj);
-            if (ku != 0.0) (*K)(ri + row, cj, ku);
-            if (kv != 0.0) (*K)(ri + row, cj + 1, kv);
-            if (kp != 0.0) (*K)(ri + row, cj + 2, kp);
-          }
-        }
-      }
-    }
+    if (K)  // K = integral of B^T H B
+      addPointTangent(t, b, e, w, r.H, [K](int row, int col, double v) {
+        if (v != 0.0) (*K)(row, col, v);
+      });
   }
   return energy;
+}
+
+void integrateTangent(const Section& sec, double phi0, const ShapeTable& t,
+                      const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
+                      Eigen::Ref<Eigen::MatrixXd> K) {
+  for (int g = 0; g < t.points(); ++g) {
+    const PointResponse r = reissnerPoint(sec, phi0, localVars(t, g, d), linear, true);
+    addPointTangent(t, t.start[g], t.start[g + 1], t.weight[g], r.H,
+                    [&K](int row, int col, double v) { K(row, col) += v; });
+  }
 }
 
 }  // namespace efgsim

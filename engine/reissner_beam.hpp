@@ -51,5 +51,10 @@ using MatrixSink = std::function<void(int row, int col, double value)>;
 double integrateStrain(const Section& s, double phi0, const ShapeTable& table,
                        const Eigen::Ref<const Eigen::VectorXd>& d, bool linear, double* f,
                        const MatrixSink* K);
+// The tangent alone, added to the dense beam-local block K (params x params): what an
+// implicit step assembles, without a call per entry.
+void integrateTangent(const Section& s, double phi0, const ShapeTable& table,
+                      const Eigen::Ref<const Eigen::VectorXd>& d, bool linear,
+                      Eigen::Ref<Eigen::MatrixXd> K);
 
 }  // namespace efgsim

@@ -27,6 +27,13 @@ Simulator::Simulator(std::shared_ptr<const Dynamics> dynamics, const SolverSpec&
       rk_(solver.integrator == SolverSpec::Integrator::Rk4 ? classicalRk4() : dormandPrince54(),
           owner_) {
   memo_.h = solver.dt;
+  if (solver.integrator == SolverSpec::Integrator::GeneralizedAlpha) {
+    if (solver.autoDt)
+      throw ModelError("solver.dt",
+                       "dt = \"auto\" is a fraction of the explicit integrators' stability "
+                       "limit; generalized_alpha has none: give solver.dt");
+    alpha_ = std::make_unique<GeneralizedAlpha>(owner_, solver);
+  }
   // A displacement a thousand times the scene's size is a blow-up, not motion.
   double size = 0.0;
   for (const Beam& b : dyn_.model().beams)
@@ -78,7 +85,9 @@ bool Simulator::advance(State& s) {
   if (!memo_.started) begin(s);
   copy(s, last_);
   const std::size_t contacts = memo_.contacts.size();
-  if (spec_.integrator == SolverSpec::Integrator::Rk4) {
+  if (alpha_) {
+    if (!implicitStep(s)) return false;
+  } else if (spec_.integrator == SolverSpec::Integrator::Rk4) {
     if (!constantStep(s)) return checkStep(s);  // paused at an event inside the step
   } else if (!adaptiveStep(s)) {
     return false;
@@ -252,6 +261,52 @@ void Simulator::trackContacts(const State& before, const State& after) {
   for (int k = 0; k < static_cast<int>(dyn_.model().joints.size()); ++k)
     if (const EndStop* stop = dyn_.endStop(k))
       stop->track(before.t, before.q, after.t, after.q, memo_);
+}
+
+// Generalized-alpha to the next point of the step grid, split at load jumps and landing times
+// (a jump restarts nothing but the acceleration at the step's start, taken after it). End
+// stops act inside the implicit step (their springs are in its iteration matrix); their
+// contacts are recorded from the steps' ends, not located inside a step.
+bool Simulator::implicitStep(State& s) {
+  const double target = stepTarget(s);
+  // The algorithmic acceleration belongs to the state at alphaT; any other state starts
+  // afresh (a = qdd).
+  if (memo_.alphaT != s.t || memo_.alphaAcc.size() != s.q.size()) memo_.alphaAcc.resize(0);
+  const auto& bp = dyn_.breakpoints();
+  auto stepTo = [&](double end) {
+    prev_.q = s.q;
+    prev_.t = s.t;
+    const bool jump = std::binary_search(bp.begin(), bp.end(), s.t);
+    if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton)) return false;
+    memo_.alphaT = s.t;
+    if (stops_) trackContacts(prev_, s);
+    if (!landing_.empty()) visitLandings(s);
+    return true;
+  };
+  for (double next = nextBreakpoint(s.t); next < target; next = nextBreakpoint(s.t))
+    if (!stepTo(next)) return newtonFailed(s);
+  return stepTo(target) || newtonFailed(s);
+}
+
+// Where Newton gave up, what it reached, and half the step to try.
+bool Simulator::newtonFailed(State& s) {
+  const NewtonFailure& f = alpha_->failure();
+  std::ostringstream m;
+  m << "generalized-alpha: Newton " << f.reason << " in the step to t = " << std::setprecision(12)
+    << f.t << std::setprecision(6) << " (iteration " << f.iterations << ", error " << f.residual
+    << " against solver.tolerance = " << f.tolerance
+    << "; the error is the displacement of the last correction relative to the scene's size)";
+  fail(s, m.str(), Hint::None);
+  failure_.suggestedDt = 0.5 * spec_.dt;
+  m.str("");
+  m << "; try solver.dt = " << failure_.suggestedDt << " (the step was " << spec_.dt
+    << "), or raise solver.max_iterations = " << spec_.maxIterations;
+  failure_.message += m.str();
+  return false;
+}
+
+std::string Simulator::integratorName() const {
+  return alpha_ ? "generalized-alpha" : rk_.table().name;
 }
 
 // Adaptive: standard controller h_new = h * clamp(0.9 err^(-1/5), 0.2, 5).

@@ -9,6 +9,7 @@
 
 #include "engine/dynamics.hpp"
 #include "engine/end_stop.hpp"
+#include "engine/generalized_alpha.hpp"
 #include "engine/runge_kutta.hpp"
 #include "engine/step_limit.hpp"
 
@@ -34,6 +35,13 @@ struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's ope
   double maxWork = 0.0;  // largest |W_ext| (+ |E_gravity|) since the start, at the checks
 
   double startWork = 0.0;  // W_ext of the first state advanced [energy]
+
+  // Generalized-alpha (engine/generalized_alpha.hpp): the algorithmic acceleration a_n of the
+  // state at alphaT (empty before the first implicit step; a state at another time restarts
+  // it with a = qdd), and the Newton counts of the run.
+  Eigen::VectorXd alphaAcc;
+  double alphaT = 0.0;
+  NewtonCounts newton;
 };
 
 // An event of an end stop located inside a constant step (docs/joint-dynamics.md, "Contact
@@ -65,6 +73,11 @@ class Simulator {
   long rhsEvaluations() const { return rk_.rhsEvaluations(); }
   long rejectedSteps() const { return memo_.rejected; }
   const ButcherTable& table() const { return rk_.table(); }
+  // "rk4", "dopri5" or "generalized-alpha": what integrates the steps.
+  std::string integratorName() const;
+  // The implicit integrator's Newton counts so far (zero for the explicit ones).
+  const NewtonCounts& newtonCounts() const { return memo_.newton; }
+  bool implicit() const { return alpha_ != nullptr; }
   // The solver settings in use, with solver.dt = "auto" resolved: the one source of the step.
   const SolverSpec& solver() const { return spec_; }
   // The base step in use [time] (the initial step of the adaptive pair).
@@ -121,6 +134,8 @@ class Simulator {
   void begin(const State& s);   // the energy check's reference, at the first step
   bool constantStep(State& s);  // RK4 to the next multiple of dt; false: paused at an event
   bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
+  bool implicitStep(State& s);  // generalized-alpha to the next multiple of dt
+  bool newtonFailed(State& s);  // records the Newton failure (false)
   bool checkStep(State& s);     // after the step: finite, on the rails, no energy created
   // Parts of the constant step.
   double stepTarget(const State& s) const;
@@ -169,6 +184,7 @@ class Simulator {
   const Dynamics& dyn_;                    // *owner_: the step reads it through one load
   SolverSpec spec_;                        // dt resolved
   RungeKutta rk_;
+  std::unique_ptr<GeneralizedAlpha> alpha_;  // solver.integrator = "generalized_alpha"
   SimulatorMemo memo_;
   double blowUp_;       // displacement bound beyond which the run has blown up [length]
   bool stops_ = false;  // some joint has an end stop: only then is any stop evaluated

@@ -28,4 +28,19 @@ double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, E
   return energy;
 }
 
+void strainTangent(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::MatrixXd& K) {
+  for (const Beam& b : model.beams) {
+    const auto db = d.segment(b.offset, b.params());
+    auto Kb = K.block(b.offset, b.offset, b.params(), b.params());
+    if (b.membrane == b.bending) {
+      integrateTangent(b.section, b.phi0, *b.bending, db, linear, Kb);
+    } else {
+      const Section membrane{b.section.EA, b.section.GA, 0.0};
+      const Section bending{0.0, 0.0, b.section.EI};
+      integrateTangent(membrane, b.phi0, *b.membrane, db, linear, Kb);
+      integrateTangent(bending, b.phi0, *b.bending, db, linear, Kb);
+    }
+  }
+}
+
 }  // namespace efgsim

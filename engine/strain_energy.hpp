@@ -14,4 +14,7 @@ namespace efgsim {
 double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::VectorXd* f,
                     std::vector<Eigen::Triplet<double>>* K);
 
+// The tangent d2Pi/dd2 alone, added to the dense full x full K (each beam's block).
+void strainTangent(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::MatrixXd& K);
+
 }  // namespace efgsim

@@ -4,6 +4,7 @@
 //   ./build/tools/efgsim_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,6 +53,13 @@ void runModel(benchmark::State& bs, Model model, double t0, bool stableDt, long 
   bs.counters["dt"] = spec.dt;
   bs.counters["substeps_per_step"] =
       benchmark::Counter(static_cast<double>(sim.substeps()) / static_cast<double>(steps));
+  if (sim.implicit()) {  // counted over the warm-up too: per implicit step of the whole run
+    const NewtonCounts& n = sim.newtonCounts();
+    const double per = 1.0 / static_cast<double>(std::max(1L, n.steps));
+    bs.counters["newton_iterations_per_step"] = static_cast<double>(n.iterations) * per;
+    bs.counters["residuals_per_step"] = static_cast<double>(n.residuals) * per;
+    bs.counters["factorizations_per_step"] = static_cast<double>(n.factorizations) * per;
+  }
 }
 
 void runSteps(benchmark::State& bs, const std::vector<std::string>& sets, double t0, bool stableDt,
@@ -69,6 +77,13 @@ void BM_SpaghettiRk4StepFem(benchmark::State& bs) {
   runSteps(bs, {"beam.spaghetti.discretization.method=fem"}, 1.0, false);
 }
 BENCHMARK(BM_SpaghettiRk4StepFem);
+
+// Issue 16's speed target: the spaghetti with generalized-alpha at dt = 1e-2 (rho_inf 0.9),
+// at least 40,000 steps/s on one core.
+void BM_SpaghettiAlphaStep(benchmark::State& bs) {
+  runSteps(bs, {"solver.integrator=generalized_alpha", "solver.dt=1e-2"}, 1.0, false);
+}
+BENCHMARK(BM_SpaghettiAlphaStep);
 
 // The translational joint at the paper's resolution (43 generalized coordinates): steps with
 // the stop free (t = 0.2 .. 0.7), and steps across the first contacts (t = 1.345 .. 1.375), where

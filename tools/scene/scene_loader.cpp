@@ -136,9 +136,16 @@ struct Loader {
     s.tEnd = r.number("t_end", 1.0);
     if (!(s.tEnd > 0.0)) r.fail("t_end", "end time must be positive");
     if (!s.autoDt && s.tEnd / s.dt > 1e10) r.fail("dt", "more than 1e10 steps to t_end");
-    s.integrator = r.choice("integrator", {"rk4", "dopri5"}, "rk4") == "rk4"
-                       ? SolverSpec::Integrator::Rk4
-                       : SolverSpec::Integrator::DormandPrince54;
+    const std::string integrator =
+        r.choice("integrator", {"rk4", "dopri5", "generalized_alpha"}, "rk4");
+    s.integrator = integrator == "rk4"      ? SolverSpec::Integrator::Rk4
+                   : integrator == "dopri5" ? SolverSpec::Integrator::DormandPrince54
+                                            : SolverSpec::Integrator::GeneralizedAlpha;
+    s.rhoInf = r.number("rho_inf", 0.9);
+    if (!(s.rhoInf >= 0.0 && s.rhoInf <= 1.0)) r.fail("rho_inf", "must be in [0, 1]");
+    s.newtonUpdate = r.choice("newton", {"modified", "full"}, "modified") == "full"
+                         ? SolverSpec::NewtonUpdate::Full
+                         : SolverSpec::NewtonUpdate::Modified;
     s.rtol = r.number("rtol", 1e-6);
     if (!(s.rtol > 0.0 && s.rtol <= 0.1)) r.fail("rtol", "must be in (0, 0.1]");
     s.atol = r.number("atol", 1e-9);

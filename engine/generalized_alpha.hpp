@@ -1,0 +1,116 @@
+#pragma once
+// The generalized-alpha method (Chung and Hulbert, J. Appl. Mech. 60 (1993) 371-375) for the
+// equations of motion M(q) qdd = Q(t, q, qdot) of Dynamics::acceleration, in the form of
+// Arnold and Bruls (Multibody Syst. Dyn. 18 (2007) 185-202): the equations hold at t_{n+1},
+// and an algorithmic acceleration a carries the method's memory,
+//   (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) qdd_{n+1} + alpha_f qdd_n,
+//   q_{n+1} = q_n + h qdot_n + h^2 ((1/2 - beta) a_n + beta a_{n+1}),
+//   qdot_{n+1} = qdot_n + h ((1 - gamma) a_n + gamma a_{n+1}).
+// On a linear problem it is Chung and Hulbert's method (the same amplification matrix);
+// rho_inf = 1 gives alpha_m = alpha_f = 1/2, gamma = 1/2, beta = 1/4: the trapezoidal rule,
+// which conserves the energy of a linear undamped system exactly.
+//
+// The unknown is qdd_{n+1} = x. q and qdot follow from it with dq/dx = beta' h^2,
+// dqdot/dx = gamma' h (beta' = beta (1 - alpha_f) / (1 - alpha_m), gamma' likewise), and
+// Newton solves R(x) = x - A(t_{n+1}, q(x), qdot(x)) = 0 with A = M^-1 Q the acceleration of
+// the explicit integrators (one evaluation per iteration: joints with the exact M(q), drives,
+// end stops, gravity, penalty supports, all as for RK4). Its Jacobian is
+// I - beta' h^2 dA/dq - gamma' h dA/dqdot ~ M^-1 (M + beta' h^2 K): K is the analytic tangent
+// of the beams (Eq. 39, reissner_beam), the penalty rows and the springs of engaged end stops,
+// carried through the joints' J (Dynamics::iterationMatrix). A Newton correction is then
+//   (M + beta' h^2 K) dx = -M R.
+// What K leaves out (the joints' dJ/dxi' f, dM/dq x and the velocity-quadratic forces'
+// dependence on qdot, docs/joint-dynamics.md) only slows the convergence; the solution is the
+// same, as R is exact.
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+
+namespace efgsim {
+
+// Chung and Hulbert's parameters for a spectral radius rho_inf in [0, 1] at omega h -> inf:
+// alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1),
+// gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4.
+struct AlphaCoefficients {
+  double alphaM = 0.0, alphaF = 0.0, beta = 0.0, gamma = 0.0;
+};
+AlphaCoefficients alphaCoefficients(double rhoInf);
+
+// What the implicit steps did, summed over a run.
+struct NewtonCounts {
+  long steps = 0;           // implicit steps (a step split at a load jump or landing counts each)
+  long iterations = 0;      // Newton iterations
+  long residuals = 0;       // evaluations of R (each one of Dynamics::acceleration)
+  long tangents = 0;        // assemblies of M + beta' h^2 K
+  long factorizations = 0;  // LU factorizations of it
+};
+
+// Where and why Newton gave up.
+struct NewtonFailure {
+  double t = 0.0;           // the time the step was to reach [time]
+  int iterations = 0;       // iterations made
+  double residual = 0.0;    // the last error, relative to the tolerance's scale
+  double tolerance = 0.0;   // solver.tolerance
+  std::string reason;       // "did not converge", "diverged", "the iteration matrix is singular"
+};
+
+class GeneralizedAlpha {
+ public:
+  // Shares the Dynamics. spec: rhoInf, tolerance, maxIterations, newtonUpdate. Throws
+  // ModelError("solver.integrator") for what it does not integrate (Lagrange supports).
+  GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics, const SolverSpec& spec);
+
+  const AlphaCoefficients& coefficients() const { return c_; }
+
+  // One step from s to t1 in place (t = t1 exactly, q, qdot, work; s.step untouched). `alpha`
+  // is the algorithmic acceleration a_n of s (in: of s, or empty to start with a = qdd at s;
+  // out: of the new state). `afterJump`: a load jumps at s.t, the step starts after it.
+  // Returns false if Newton failed (s is then unchanged; failure() says where). Allocates
+  // nothing.
+  bool step(State& s, double t1, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
+  const NewtonFailure& failure() const { return failure_; }
+
+  // The convergence test: max_i |beta' h^2 R_i| / scale_i <= tolerance, with scale_i the
+  // scene's size L for a length (and a sliding coordinate), 1 rad for a rotation.
+  const Eigen::VectorXd& scales() const { return scale_; }
+
+ private:
+  // Stages of step(): the acceleration at the start, the predictor, the Newton loop.
+  void start(const State& s, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
+  void kinematics(double h);                 // x -> a_{n+1}, q, qdot (the drives at t1)
+  double residual(double h, NewtonCounts& counts);  // R(x), and its error
+  bool iterate(double h, NewtonCounts& counts);
+  bool needsRefresh(double h, double error, double previous) const;
+  bool refresh(double h, NewtonCounts& counts);
+  bool fails(int iterations, double error, const char* reason);
+
+  std::shared_ptr<const Dynamics> owner_;
+  const Dynamics& dyn_;
+  AlphaCoefficients c_;
+  double tolerance_;
+  int maxIterations_;
+  bool full_;
+  Eigen::VectorXd scale_;
+  DynamicsWorkspace ws_;
+  TangentWorkspace tw_;
+  Eigen::MatrixXd S_;                   // M + beta' h^2 K at the last refresh
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  double factoredH_ = 0.0;              // h of the factor in lu_ (0: none)
+  bool fresh_ = false;                  // lu_ was factored at this step's iterate
+  std::vector<int> factoredSides_;      // the stops' sides it was assembled with
+  // The step: q_n, qdot_n, qdd_n, a_n; the iterate x, its a_{n+1}, its state (t1, q, qdot),
+  // A(x), R, M R, the correction.
+  Eigen::VectorXd q0_, v0_, acc0_, a0_, x_, a1_, A_, R_, MR_, dx_;
+  State trial_;
+  double power0_ = 0.0, power1_ = 0.0;
+  // The acceleration at the start is that of the last step's end (A_, power1_) when s is
+  // that state (trial_) and no load jumps there.
+  bool cached_ = false;
+  NewtonFailure failure_;
+};
+
+}  // namespace efgsim
