@@ -24,8 +24,7 @@ AlphaCoefficients alphaCoefficients(double rho) {
   return c;
 }
 
-GeneralizedAlpha::GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics,
-                                   const SolverSpec& spec)
+GeneralizedAlpha::GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics, const SolverSpec& spec)
     : owner_(std::move(dynamics)), dyn_(*owner_) {
   if (!(spec.rhoInf >= 0.0 && spec.rhoInf <= 1.0))
     throw ModelError("solver.rho_inf", "must be in [0, 1]");
@@ -60,8 +59,8 @@ void GeneralizedAlpha::start(const State& s, bool afterJump, Eigen::VectorXd& al
                              NewtonCounts& counts) {
   q0_ = s.q;
   v0_ = s.qdot;
-  const bool same = cached_ && !afterJump && trial_.t == s.t && trial_.q == s.q &&
-                    trial_.qdot == s.qdot;
+  const bool same =
+      cached_ && !afterJump && trial_.t == s.t && trial_.q == s.q && trial_.qdot == s.qdot;
   if (same) {
     acc0_ = A_;
     power0_ = power1_;
@@ -69,7 +68,9 @@ void GeneralizedAlpha::start(const State& s, bool afterJump, Eigen::VectorXd& al
     power0_ = dyn_.acceleration(s.t, afterJump ? +1 : -1, s.q, s.qdot, acc0_, ws_);
     ++counts.residuals;
   }
-  if (alpha.size() != acc0_.size()) alpha = acc0_;  // a start: a_0 = qdd_0
+  // A start, or a load jump: the method restarts with a = qdd (after the jump; the algorithmic
+  // acceleration of the old load would carry its force across the jump).
+  if (afterJump || alpha.size() != acc0_.size()) alpha = acc0_;
   a0_ = alpha;
 }
 
@@ -127,15 +128,19 @@ bool GeneralizedAlpha::refresh(double h, NewtonCounts& counts) {
 }
 
 // Newton from the predictor x = qdd_n (the constant acceleration): corrections
-// (M + beta' h^2 K) dx = -M R until the error is within the tolerance.
+// (M + beta' h^2 K) dx = -M R until the error of the residual, or the displacement of the last
+// correction (which stays meaningful where R's round-off, growing as h^4, does not), is within
+// the tolerance.
 bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts) {
+  const double cq = c_.beta * (1.0 - c_.alphaF) / (1.0 - c_.alphaM) * h * h;
   x_ = acc0_;
   fresh_ = false;
   double first = NAN, previous = 0.0;
+  correction_ = INFINITY;
   for (int it = 0;; ++it) {
     kinematics(h);
     const double e = residual(h, counts);
-    if (e <= tolerance_) return true;
+    if (e <= tolerance_ || correction_ <= tolerance_) return true;
     if (!std::isfinite(e)) return fails(it, e, "diverged (the state is not finite)");
     if (it == 0) first = e;
     if (e > kDivergence * first) return fails(it, e, "diverged");
@@ -146,6 +151,11 @@ bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts) {
     dyn_.massTimes(trial_.q, R_, MR_, ws_);
     dx_.noalias() = lu_.solve(MR_);
     x_ -= dx_;
+    correction_ = 0.0;
+    for (int i = 0; i < dx_.size(); ++i) {
+      const double d = std::abs(cq * dx_[i]) / scale_[i];
+      if (!(d <= correction_)) correction_ = d;
+    }
     fresh_ = full_;
     ++counts.iterations;
   }
@@ -155,6 +165,7 @@ bool GeneralizedAlpha::fails(int iterations, double error, const char* reason) {
   failure_.t = trial_.t;
   failure_.iterations = iterations;
   failure_.residual = error;
+  failure_.correction = correction_;
   failure_.tolerance = tolerance_;
   failure_.reason = reason;
   cached_ = false;

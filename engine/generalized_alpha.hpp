@@ -24,6 +24,7 @@
 // same, as R is exact.
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,7 +54,8 @@ struct NewtonCounts {
 struct NewtonFailure {
   double t = 0.0;           // the time the step was to reach [time]
   int iterations = 0;       // iterations made
-  double residual = 0.0;    // the last error, relative to the tolerance's scale
+  double residual = 0.0;    // max |beta' h^2 R_i| / scale_i at the last iterate
+  double correction = 0.0;  // max |beta' h^2 dx_i| / scale_i of the last correction
   double tolerance = 0.0;   // solver.tolerance
   std::string reason;       // "did not converge", "diverged", "the iteration matrix is singular"
 };
@@ -74,14 +76,15 @@ class GeneralizedAlpha {
   bool step(State& s, double t1, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
   const NewtonFailure& failure() const { return failure_; }
 
-  // The convergence test: max_i |beta' h^2 R_i| / scale_i <= tolerance, with scale_i the
-  // scene's size L for a length (and a sliding coordinate), 1 rad for a rotation.
+  // The convergence test: max_i |beta' h^2 R_i| / scale_i <= tolerance, or the same of the last
+  // correction dx, with scale_i the scene's size L (the largest beam length) for a length
+  // (and a sliding coordinate), 1 rad for a rotation.
   const Eigen::VectorXd& scales() const { return scale_; }
 
  private:
   // Stages of step(): the acceleration at the start, the predictor, the Newton loop.
   void start(const State& s, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
-  void kinematics(double h);                 // x -> a_{n+1}, q, qdot (the drives at t1)
+  void kinematics(double h);                        // x -> a_{n+1}, q, qdot (the drives at t1)
   double residual(double h, NewtonCounts& counts);  // R(x), and its error
   bool iterate(double h, NewtonCounts& counts);
   bool needsRefresh(double h, double error, double previous) const;
@@ -97,16 +100,17 @@ class GeneralizedAlpha {
   Eigen::VectorXd scale_;
   DynamicsWorkspace ws_;
   TangentWorkspace tw_;
-  Eigen::MatrixXd S_;                   // M + beta' h^2 K at the last refresh
+  Eigen::MatrixXd S_;  // M + beta' h^2 K at the last refresh
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-  double factoredH_ = 0.0;              // h of the factor in lu_ (0: none)
-  bool fresh_ = false;                  // lu_ was factored at this step's iterate
-  std::vector<int> factoredSides_;      // the stops' sides it was assembled with
+  double factoredH_ = 0.0;          // h of the factor in lu_ (0: none)
+  bool fresh_ = false;              // lu_ was factored at this step's iterate
+  std::vector<int> factoredSides_;  // the stops' sides it was assembled with
   // The step: q_n, qdot_n, qdd_n, a_n; the iterate x, its a_{n+1}, its state (t1, q, qdot),
   // A(x), R, M R, the correction.
   Eigen::VectorXd q0_, v0_, acc0_, a0_, x_, a1_, A_, R_, MR_, dx_;
   State trial_;
   double power0_ = 0.0, power1_ = 0.0;
+  double correction_ = INFINITY;  // the last correction's error
   // The acceleration at the start is that of the last step's end (A_, power1_) when s is
   // that state (trial_) and no load jumps there.
   bool cached_ = false;

@@ -293,9 +293,9 @@ bool Simulator::newtonFailed(State& s) {
   const NewtonFailure& f = alpha_->failure();
   std::ostringstream m;
   m << "generalized-alpha: Newton " << f.reason << " in the step to t = " << std::setprecision(12)
-    << f.t << std::setprecision(6) << " (iteration " << f.iterations << ", error " << f.residual
-    << " against solver.tolerance = " << f.tolerance
-    << "; the error is the displacement of the last correction relative to the scene's size)";
+    << f.t << std::setprecision(6) << " (iteration " << f.iterations << ": residual " << f.residual
+    << ", last correction " << f.correction << ", against solver.tolerance = " << f.tolerance
+    << "; both as the displacement beta' h^2 |.| they make, relative to the scene's size)";
   fail(s, m.str(), Hint::None);
   failure_.suggestedDt = 0.5 * spec_.dt;
   m.str("");
@@ -365,7 +365,7 @@ bool Simulator::checkStep(State& s) {
     // A drive's ramp puts in energy that grows as a high power of t: in its first steps RK4's
     // truncation error exceeds it at a scale no blow-up has (1e-12 of the drives' kinetic
     // energy scale, Dynamics::driveEnergyScale), which is ignored.
-    if (created > 0.0 && created > memo_.energy0 + memo_.maxWork &&
+    if (created > 0.0 && created > energyAllowance() * (memo_.energy0 + memo_.maxWork) &&
         created > 1e-12 * dyn_.driveEnergyScale()) {
       std::ostringstream m;
       m << "energy was created: E_kin + E_strain + E_stop"
@@ -375,6 +375,17 @@ bool Simulator::checkStep(State& s) {
     }
   }
   return true;
+}
+
+// What the energy check allows beyond the energy put in, as a factor of it: 1, but for
+// generalized-alpha with rho_inf < 1, whose velocity overshoots in the first step by up to
+// O(omega h) times a stiff mode's amplitude (a mode excited at omega h >> 1 gains energy
+// ~ (omega h)^2 once, then decays at the spectral radius; docs/stability.md): 1 + (omega_max
+// dt)^2 there. A blow-up grows without bound and passes any such factor.
+double Simulator::energyAllowance() const {
+  if (!alpha_ || spec_.rhoInf >= 1.0) return 1.0;
+  const double wh = initialLimit().omegaMax * spec_.dt;
+  return std::isfinite(wh) ? 1.0 + wh * wh : 1.0;
 }
 
 // The joint (Eq. 26) holds on the rail only: a slider that passes a rail's end has left the

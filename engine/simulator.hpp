@@ -136,7 +136,8 @@ class Simulator {
   bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
   bool implicitStep(State& s);  // generalized-alpha to the next multiple of dt
   bool newtonFailed(State& s);  // records the Newton failure (false)
-  bool checkStep(State& s);     // after the step: finite, on the rails, no energy created
+  double energyAllowance() const;
+  bool checkStep(State& s);  // after the step: finite, on the rails, no energy created
   // Parts of the constant step.
   double stepTarget(const State& s) const;
   // Number of joints whose slider is at or can reach its stop within h, and the last of them.

@@ -9,6 +9,7 @@ add_executable(efgsim_tests
   compare_test.cpp
   drive_test.cpp
   dynamics_test.cpp
+  generalized_alpha_test.cpp
   engine_parts_test.cpp
   extremes_test.cpp
   flying_spaghetti_test.cpp
