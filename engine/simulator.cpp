@@ -264,28 +264,92 @@ void Simulator::trackContacts(const State& before, const State& after) {
 }
 
 // Generalized-alpha to the next point of the step grid, split at load jumps and landing times
-// (a jump restarts nothing but the acceleration at the step's start, taken after it). End
-// stops act inside the implicit step (their springs are in its iteration matrix); their
-// contacts are recorded from the steps' ends, not located inside a step.
+// (at a jump the method restarts: the acceleration at the step's start is taken after it).
+// End stops act inside the implicit step (their springs are in its iteration matrix); a step
+// in which a stop engages or releases is cut where it does (implicitPiece), so that no step
+// integrates the spring's kink.
 bool Simulator::implicitStep(State& s) {
   const double target = stepTarget(s);
   // The algorithmic acceleration belongs to the state at alphaT; any other state starts
   // afresh (a = qdd).
   if (memo_.alphaT != s.t || memo_.alphaAcc.size() != s.q.size()) memo_.alphaAcc.resize(0);
+  for (double next = nextBreakpoint(s.t); next < target; next = nextBreakpoint(s.t))
+    if (!implicitPiece(s, next)) return newtonFailed(s);
+  return implicitPiece(s, target) || newtonFailed(s);
+}
+
+// One implicit step to `end`, or, if an end stop's phase changes in it, steps to each change
+// (located on the cubic Hermite interpolant of the penetration, then refined by secant steps
+// on the step's length) and on to `end`.
+bool Simulator::implicitPiece(State& s, double end) {
   const auto& bp = dyn_.breakpoints();
-  auto stepTo = [&](double end) {
-    prev_.q = s.q;
-    prev_.t = s.t;
+  for (int cuts = 0;; ++cuts) {
+    copy(s, ev0_);
+    ev0_.t = s.t;
+    alphaSave_ = memo_.alphaAcc;
     const bool jump = std::binary_search(bp.begin(), bp.end(), s.t);
     if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton)) return false;
+    double tau = end - ev0_.t;
+    if (stops_ && cuts < kMaxImplicitCuts && !locatePhaseChange(ev0_, s, jump, tau)) return false;
     memo_.alphaT = s.t;
-    if (stops_) trackContacts(prev_, s);
+    if (stops_) trackContacts(ev0_, s);
     if (!landing_.empty()) visitLandings(s);
-    return true;
+    if (s.t >= end) return true;
+  }
+}
+
+// After a step a -> b: if a stop's phase differs between them, redoes the step from a to the
+// earliest change (b becomes the state there). false only if a redone step fails.
+bool Simulator::locatePhaseChange(const State& a, State& b, bool jump, double& tau) {
+  const double h = b.t - a.t;
+  double theta = 2.0;
+  int sd = 0, xi = 0;
+  for (int k = 0; k < static_cast<int>(dyn_.model().joints.size()); ++k) {
+    const EndStop* stop = dyn_.endStop(k);
+    if (!stop) continue;
+    const int s0 = stop->side(a.q), s1 = stop->side(b.q);
+    if (s0 == s1) continue;
+    const int side = s1 != 0 ? s1 : s0;  // the boundary crossed
+    const double g0 = stop->penetration(a.q, side), g1 = stop->penetration(b.q, side);
+    const double d0 = side * a.qdot[stop->xi()] * h, d1 = side * b.qdot[stop->xi()] * h;
+    const double th = hermiteRoot(g0, g1, d0, d1);
+    if (th < theta) theta = th, sd = side, xi = k;
+  }
+  // A change at the step's very start is the one just located: the step stands.
+  if (theta > 1.0 || theta * h <= 1e-9 * spec_.dt) return true;
+  const EndStop& stop = *dyn_.endStop(xi);
+  const double g0 = stop.penetration(a.q, sd);
+  double lo = 0.0, hi = h, glo = g0, ghi = stop.penetration(b.q, sd);
+  tau = theta * h;
+  for (int it = 0; it < 4; ++it) {
+    copy(a, b);
+    b.t = a.t;
+    memo_.alphaAcc = alphaSave_;
+    if (!alpha_->step(b, a.t + tau, jump, memo_.alphaAcc, memo_.newton)) return false;
+    const double g = stop.penetration(b.q, sd);
+    if (std::abs(g) <= stop.depthTolerance()) break;
+    ((g > 0.0) == (ghi > 0.0) ? hi : lo) = tau;
+    ((g > 0.0) == (ghi > 0.0) ? ghi : glo) = g;
+    tau = lo + (hi - lo) * glo / (glo - ghi);  // secant in the bracket
+  }
+  return true;
+}
+
+// The root in (0, 1] of the cubic Hermite interpolant with values g0, g1 and derivatives
+// d0, d1 (per unit of the interval), where g0 and g1 differ in sign; 2 if none (bisection).
+double Simulator::hermiteRoot(double g0, double g1, double d0, double d1) {
+  if ((g0 > 0.0) == (g1 > 0.0)) return 2.0;
+  auto H = [&](double x) {
+    const double x2 = x * x, x3 = x2 * x;
+    return (2 * x3 - 3 * x2 + 1) * g0 + (x3 - 2 * x2 + x) * d0 + (-2 * x3 + 3 * x2) * g1 +
+           (x3 - x2) * d1;
   };
-  for (double next = nextBreakpoint(s.t); next < target; next = nextBreakpoint(s.t))
-    if (!stepTo(next)) return newtonFailed(s);
-  return stepTo(target) || newtonFailed(s);
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    ((H(mid) > 0.0) == (g0 > 0.0) ? lo : hi) = mid;
+  }
+  return hi;
 }
 
 // Where Newton gave up, what it reached, and half the step to try.

@@ -136,6 +136,11 @@ class Simulator {
   bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
   bool implicitStep(State& s);  // generalized-alpha to the next multiple of dt
   bool newtonFailed(State& s);  // records the Newton failure (false)
+  bool implicitPiece(State& s, double end);
+  bool locatePhaseChange(const State& a, State& b, bool jump, double& tau);
+  static double hermiteRoot(double g0, double g1, double d0, double d1);
+  // At most this many stop phase changes are located inside one implicit piece.
+  static constexpr int kMaxImplicitCuts = 16;
   double energyAllowance() const;
   bool checkStep(State& s);  // after the step: finite, on the rails, no energy created
   // Parts of the constant step.
@@ -186,6 +191,7 @@ class Simulator {
   SolverSpec spec_;                        // dt resolved
   RungeKutta rk_;
   std::unique_ptr<GeneralizedAlpha> alpha_;  // solver.integrator = "generalized_alpha"
+  Eigen::VectorXd alphaSave_;                // a_n at an implicit step's start (redone steps)
   SimulatorMemo memo_;
   double blowUp_;       // displacement bound beyond which the run has blown up [length]
   bool stops_ = false;  // some joint has an end stop: only then is any stop evaluated
