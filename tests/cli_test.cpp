@@ -698,3 +698,79 @@ TEST(Cli, RenderGridAndScaleBarFollowTheOptionAndTheView) {
   EXPECT_GT(corner, 50);
   EXPECT_EQ(elsewhere, 0);
 }
+
+// Generalized-alpha: `run` names it and writes its coefficients, its Newton settings and
+// counts beside the keys every run writes (each residual is one right-hand side); `check` says
+// what each Newton iteration evaluates and what the first steps did. The coefficients are
+// Chung and Hulbert's for rho_inf = 0.9: alpha_m = 0.8 / 1.9, alpha_f = 0.9 / 1.9,
+// gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4.
+TEST(Cli, GeneralizedAlphaRunAndCheckSayWhatItDid) {
+  const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml") +
+                            " --set solver.integrator=generalized_alpha --set solver.t_end=0.04";
+  const fs::path out = tempDir("alpha");
+  const CommandResult r = runEfgsim("run " + scene + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("40 steps of generalized-alpha"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("newton: "), std::string::npos) << r.output;
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  const double am = 0.8 / 1.9, af = 0.9 / 1.9;
+  EXPECT_EQ(j["integrator"], "generalized-alpha");
+  EXPECT_EQ(j["rho_inf"], 0.9);
+  EXPECT_NEAR(j["alpha_m"].get<double>(), am, 1e-15);
+  EXPECT_NEAR(j["alpha_f"].get<double>(), af, 1e-15);
+  EXPECT_NEAR(j["gamma"].get<double>(), 0.5 - am + af, 1e-15);
+  EXPECT_NEAR(j["beta"].get<double>(), 0.25 * (1 - am + af) * (1 - am + af), 1e-15);
+  EXPECT_EQ(j["newton_tolerance"], 1e-9);
+  EXPECT_EQ(j["newton_max_iterations"], 30);
+  EXPECT_EQ(j["newton_update"], "modified");
+  EXPECT_FALSE(j.contains("rtol"));
+  EXPECT_EQ(j["steps"], 40);
+  EXPECT_EQ(j["history_rows"], 41);  // constant steps: every step up to 2000 rows
+  const auto& n = j["newton"];
+  EXPECT_EQ(n["steps"], 40);
+  EXPECT_EQ(j["rhs_evals"], n["residuals"]);
+  EXPECT_GE(n["iterations"].get<long>(), 40);  // the predictor never solves a step exactly
+  // One residual per iterate of each step, its converged one included.
+  EXPECT_GE(n["residuals"].get<long>(), n["iterations"].get<long>() + 40);
+  EXPECT_GE(n["factorizations"].get<long>(), 1);
+  EXPECT_EQ(n["tangents"], n["factorizations"]);
+  EXPECT_DOUBLE_EQ(n["iterations_per_step"].get<double>(), n["iterations"].get<double>() / 40);
+  fs::remove_all(out);
+
+  const CommandResult c = runEfgsim("check " + scene);
+  ASSERT_EQ(c.status, 0) << c.output;
+  for (const char* text :
+       {"generalized-alpha (implicit; rho_inf = 0.9: alpha_m = 0.421053, alpha_f = 0.473684, "
+        "beta = 0.277008, gamma = 0.552632)",
+        "evaluates R (one right-hand side, as one RK4 stage)", "dense 33 x 33 iteration matrix",
+        "modified Newton", "tolerance = 1e-09", "newton: measured over the first 40 steps",
+        "dt may exceed the explicit limit"})
+    EXPECT_NE(c.output.find(text), std::string::npos) << text << "\n" << c.output;
+}
+
+// Above RK4's stability limit (6.94e-3 on the spaghetti at t = 0) RK4 is warned about and blows
+// up; generalized-alpha is implicit: a note with the explicit limit for information, and the
+// run completes with its energy bounded (E_total = E_kin + E_strain - W_ext stays near 0).
+TEST(Cli, GeneralizedAlphaStepsBeyondTheExplicitLimitWithANote) {
+  const std::string scene = efgsim::test::scenepath("flying_spaghetti.toml") +
+                            " --set solver.t_end=0.05 --set solver.dt=0.01";
+  const fs::path out = tempDir("alpha-dt");
+  const CommandResult rk4 = runEfgsim("run " + scene + " --out " + out.string());
+  EXPECT_EQ(rk4.status, 3) << rk4.output;
+  EXPECT_NE(rk4.output.find("warning: solver.dt = 0.01 exceeds"), std::string::npos);
+  const CommandResult alpha = runEfgsim(
+      "run " + scene + " --set solver.integrator=generalized_alpha --out " + out.string());
+  ASSERT_EQ(alpha.status, 0) << alpha.output;
+  EXPECT_EQ(alpha.output.find("warning"), std::string::npos) << alpha.output;
+  EXPECT_NE(alpha.output.find("note: solver.dt = 0.01 exceeds the explicit RK4 stability limit "
+                              "dt = 0.00694"),
+            std::string::npos)
+      << alpha.output;
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_LT(std::abs(j["final"]["E_total"].get<double>()),
+            1e-3 * j["final"]["W_ext"].get<double>());
+  fs::remove_all(out);
+}

@@ -38,7 +38,7 @@ struct OutputSchedule {
     OutputSchedule o;
     if (s.outputDt > 0.0) {
       o.every = s.outputDt;
-    } else if (s.integrator == SolverSpec::Integrator::Rk4) {
+    } else if (s.integrator != SolverSpec::Integrator::DormandPrince54) {  // constant steps
       const long steps = static_cast<long>(std::ceil(s.tEnd / s.dt - 1e-9));
       o.stride = std::max(1L, (steps + kDefaultRows - 1) / kDefaultRows);
     } else {
@@ -176,17 +176,19 @@ struct DynamicRun {
                   : !history.ok() ? "output_failed"
                   : stopped       ? "interrupted"
                                   : "completed";
-    j["integrator"] = sim.table().name;
+    j["integrator"] = sim.integratorName();
     j["dt"] = spec.dt;  // the step used, also when solver.dt = "auto"
     j["dt_auto"] = model.solver.autoDt;
-    if (spec.integrator != SolverSpec::Integrator::Rk4) {
+    if (spec.integrator == SolverSpec::Integrator::DormandPrince54) {
       j["rtol"] = spec.rtol;
       j["atol"] = spec.atol;
       j["rejected_steps"] = sim.rejectedSteps();
     }
+    if (sim.implicit()) addNewton(j);
     j["dofs"] = dyn.size();
     j["steps"] = s.step;
-    j["rhs_evals"] = sim.rhsEvaluations();
+    // Generalized-alpha: each residual is one evaluation of the right-hand side.
+    j["rhs_evals"] = sim.implicit() ? sim.newtonCounts().residuals : sim.rhsEvaluations();
     j["t_end"] = s.t;
     j["wall_s"] = wall;
     j["steps_per_s"] = wall > 0.0 ? static_cast<double>(s.step) / wall : 0.0;
@@ -214,6 +216,29 @@ struct DynamicRun {
     j["substeps"] = sim.substeps();
     addJointsAndFailure(j);
     return j;
+  }
+
+  // summary.json's generalized-alpha settings and Newton counts (totals and per step).
+  void addNewton(nlohmann::json& j) const {
+    const AlphaCoefficients c = alphaCoefficients(spec.rhoInf);
+    j["rho_inf"] = spec.rhoInf;
+    j["alpha_m"] = c.alphaM;
+    j["alpha_f"] = c.alphaF;
+    j["beta"] = c.beta;
+    j["gamma"] = c.gamma;
+    j["newton_tolerance"] = spec.tolerance;
+    j["newton_max_iterations"] = spec.maxIterations;
+    j["newton_update"] = spec.newtonUpdate == SolverSpec::NewtonUpdate::Full ? "full" : "modified";
+    const NewtonCounts& n = sim.newtonCounts();
+    const double steps = static_cast<double>(std::max(1L, n.steps));
+    j["newton"] = {{"steps", n.steps},
+                   {"iterations", n.iterations},
+                   {"residuals", n.residuals},
+                   {"tangents", n.tangents},
+                   {"factorizations", n.factorizations},
+                   {"iterations_per_step", static_cast<double>(n.iterations) / steps},
+                   {"residuals_per_step", static_cast<double>(n.residuals) / steps},
+                   {"factorizations_per_step", static_cast<double>(n.factorizations) / steps}};
   }
 
   // summary.json's end-stop contacts and largest joint residual (with joints) and the failed
@@ -288,8 +313,17 @@ struct DynamicRun {
   // stdout after a completed run: steps, speed, final energy, the contacts and the files.
   void reportCompleted(const std::filesystem::path& out) const {
     fmt::print("{}: {} steps of {} to t = {:g} in {:.2f} s ({:.0f} steps/s); E_total = {:.6g}\n",
-               scene.file, s.step, sim.table().name, s.t, wall,
+               scene.file, s.step, sim.integratorName(), s.t, wall,
                wall > 0 ? static_cast<double>(s.step) / wall : 0.0, last.total());
+    if (sim.implicit()) {
+      const NewtonCounts& n = sim.newtonCounts();
+      const double steps = static_cast<double>(std::max(1L, n.steps));
+      fmt::print(
+          "newton: {:.3g} iterations, {:.3g} residuals and {:.3g} factorizations per step "
+          "({} implicit steps, {} factorizations in all)\n",
+          static_cast<double>(n.iterations) / steps, static_cast<double>(n.residuals) / steps,
+          static_cast<double>(n.factorizations) / steps, n.steps, n.factorizations);
+    }
     for (const Contact& c : sim.contacts())
       fmt::print(
           "contact: joint {} at the rail's {}, t = {:.4f} to {}, peak force {:.4g}, impulse "

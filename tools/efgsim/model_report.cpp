@@ -1,5 +1,6 @@
 #include "tools/efgsim/model_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -43,6 +44,17 @@ struct Report {
   void line(const std::string& s) { text += s + "\n"; }
 };
 
+// The integrator, and for generalized-alpha its coefficients (engine/generalized_alpha.hpp).
+std::string integratorText(const SolverSpec& s) {
+  if (s.integrator == SolverSpec::Integrator::Rk4) return "RK4";
+  if (s.integrator == SolverSpec::Integrator::DormandPrince54) return "Dormand-Prince 5(4)";
+  const AlphaCoefficients c = alphaCoefficients(s.rhoInf);
+  return fmt::format(
+      "generalized-alpha (implicit; rho_inf = {:g}: alpha_m = {:.6g}, alpha_f = {:.6g}, "
+      "beta = {:.6g}, gamma = {:.6g})",
+      s.rhoInf, c.alphaM, c.alphaF, c.beta, c.gamma);
+}
+
 // The scene's name and title and the solver: static (linear or Newton) or dynamic (integrator,
 // step, t_end).
 void solverLines(Report& r, const Scene& scene, const SolverSpec& s, const Simulator* sim) {
@@ -54,8 +66,7 @@ void solverLines(Report& r, const Scene& scene, const SolverSpec& s, const Simul
         s.linear ? "linear (linearised Timoshenko beam)"
                  : fmt::format("geometrically nonlinear, Newton, {} load steps", s.loadSteps)));
   else
-    r.line(fmt::format("solver: dynamic, {}, dt = {}{}, t_end = {}",
-                       s.integrator == SolverSpec::Integrator::Rk4 ? "RK4" : "Dormand-Prince 5(4)",
+    r.line(fmt::format("solver: dynamic, {}, dt = {}{}, t_end = {}", integratorText(s),
                        sim ? fmt::format("{:.6g}", sim->dt()) : std::string("?"),
                        s.autoDt ? " (auto)" : "", s.tEnd));
 }
@@ -118,12 +129,21 @@ void jointLines(Report& r, const Model& model) {
                     "eliminated (Eq. 31-32)",
                     j.xi, M.name, j.sliderX));
     if (j.stop) {
-      std::string how = s.stopIntegration == SolverSpec::StopIntegration::Substeps
-                            ? fmt::format(
-                                  "contact events located in the step, RK4 sub-steps "
-                                  "omega_stop dt_sub = {:g} between them",
-                                  Simulator::kEngagedStepFactor)
-                            : "impulse split (the stop's exact flow)";
+      std::string how =
+          s.integrator == SolverSpec::Integrator::GeneralizedAlpha
+              ? std::string(
+                    "its spring inside the implicit step (in the iteration matrix); contacts "
+                    "recorded from the steps' ends, not located inside a step")
+          : s.integrator == SolverSpec::Integrator::DormandPrince54
+              ? std::string(
+                    "the adaptive steps; contacts recorded from the steps' ends, not located "
+                    "inside a step")
+          : s.stopIntegration == SolverSpec::StopIntegration::Substeps
+              ? fmt::format(
+                    "contact events located in the step, RK4 sub-steps "
+                    "omega_stop dt_sub = {:g} between them",
+                    Simulator::kEngagedStepFactor)
+              : "impulse split (the stop's exact flow)";
       r.line(fmt::format("  end stops: k = {:g} within {:g} of either end of '{}'; engaged: {}",
                          j.stopStiffness, j.stopGap, N.name, how));
     } else {
@@ -204,6 +224,57 @@ void unknownsLine(Report& r, const Model& model) {
                  : ""));
 }
 
+// Generalized-alpha's Newton iteration per step (engine/generalized_alpha.hpp): what each
+// iteration evaluates and solves with.
+void newtonLines(Report& r, const Model& model, const Dynamics& dyn) {
+  const SolverSpec& s = model.solver;
+  const AlphaCoefficients c = alphaCoefficients(s.rhoInf);
+  const double betaPrime = c.beta * (1.0 - c.alphaF) / (1.0 - c.alphaM);
+  const int n = dyn.size();
+  std::string K = "the beams' analytic tangent (Eq. 39)";
+  if (!model.joints.empty()) K += " through the joints' J";
+  if (model.constraints.size() > 0) K += ", the penalty rows";
+  if (model.anyStop()) K += ", the engaged end stops' springs";
+  r.line(fmt::format(
+      "per implicit step: Newton on R(x) = x - M^-1 Q at t_(n+1) for x = qdd_(n+1), from "
+      "x = qdd_n; each iteration evaluates R (one right-hand side, as one RK4 stage) and "
+      "solves (M + beta' h^2 K) dx = -M R with an LU factor (partial pivoting) of the dense "
+      "{} x {} iteration matrix, beta' = beta (1 - alpha_f) / (1 - alpha_m) = {:.6g}, K = {}",
+      n, n, betaPrime, K));
+  r.line(fmt::format(
+      "  the factor is refreshed {}; converged when max_i |beta' h^2 R_i| / scale_i <= "
+      "tolerance = {:g} (scale: the largest beam length for lengths, 1 rad for rotations), "
+      "at most {} iterations",
+      s.newtonUpdate == SolverSpec::NewtonUpdate::Full
+          ? "at every iteration (full Newton)"
+          : "when an iteration reduces the error by less than a factor 4, when h or an end "
+            "stop's side changes (modified Newton; otherwise kept across steps)",
+      s.tolerance, s.maxIterations));
+}
+
+// Runs the first steps of generalized-alpha on a fresh simulator (a copy of the initial state)
+// and says what Newton did per step.
+void measuredNewtonLine(Report& r, const Simulator& sim) {
+  constexpr long kSteps = 50;
+  Simulator trial(sim.sharedDynamics(), sim.solver());
+  State st = trial.dynamics().initialState();
+  std::string failed;
+  while (st.step < kSteps && !trial.finished(st))
+    if (!trial.advance(st)) {
+      failed = "; then the step failed: " + trial.failure().message;
+      break;
+    }
+  const NewtonCounts& n = trial.newtonCounts();
+  const double steps = static_cast<double>(std::max(1L, n.steps));
+  r.line(fmt::format(
+      "newton: measured over the first {} steps (to t = {:.6g}): {:.3g} iterations, {:.3g} "
+      "residuals "
+      "and {:.3g} factorizations per step ({} iterations, {} residuals, {} factorizations){}",
+      st.step, st.t, static_cast<double>(n.iterations) / steps,
+      static_cast<double>(n.residuals) / steps, static_cast<double>(n.factorizations) / steps,
+      n.iterations, n.residuals, n.factorizations, failed));
+}
+
 // What a run evaluates (static: energy, forces, stiffness and the LU; dynamic: forces per
 // right-hand side, the mass matrix and its factor, the joints), and what it does not build.
 void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dynamic, int gauss) {
@@ -237,6 +308,7 @@ void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dyn
     for (const Joint& j : model.joints)
       r.line(fmt::format("  joint '{}': the rail's N, N', N'' at the slider point{}", j.name,
                          j.stop ? "; its end stop's force" : ""));
+    if (s.integrator == SolverSpec::Integrator::GeneralizedAlpha) newtonLines(r, model, *dyn);
   }
   if (xis == 0) notBuilt.push_back("sliding coordinates (no translational joints)");
   if (!model.anyStop())
@@ -260,13 +332,17 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
       "{} limit dt = {:.6g}; dt = {:.6g} is {:.3g} of it{}",
       l.omegaMax, l.verlet ? "impulse split (Stormer-Verlet)" : "RK4", l.limit(), sim.dt(),
       sim.dt() / l.limit(),
-      s.integrator != SolverSpec::Integrator::Rk4 ? " (adaptive: the initial step)"
+      sim.implicit() ? " (for information: generalized-alpha is implicit, dt may exceed the "
+                       "explicit limit)"
+      : s.integrator != SolverSpec::Integrator::Rk4 ? " (adaptive: the initial step)"
       : sim.dt() > l.limit() ? " -- warning: above the limit, the run will likely blow up"
                              : ""));
+  if (sim.implicit()) measuredNewtonLine(r, sim);
   if (model.anyStop()) {
     const double w = dyn.stopFrequency(q0);
     std::string extra;
-    if (s.stopIntegration == SolverSpec::StopIntegration::Substeps)
+    if (s.integrator == SolverSpec::Integrator::Rk4 &&
+        s.stopIntegration == SolverSpec::StopIntegration::Substeps)
       extra = fmt::format(
           ", an engagement lasts about pi / omega_stop = {:.3g}: {} RK4 sub-steps",
           std::acos(-1.0) / w,
