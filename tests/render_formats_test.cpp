@@ -615,7 +615,7 @@ TEST(RenderFormatsEvents, EachEngagementGetsAFrameNamedByItsStart) {
 }
 
 // --events where there can be none is refused before simulating, naming the option: a scene
-// without end stops, and the adaptive pair, which locates no events.
+// without end stops, and the adaptive pair and generalized-alpha, which locate no events.
 TEST(RenderFormatsEvents, EventsWithoutEndStopsOrConstantStepsAreRefused) {
   const fs::path dir = freshDir("events-refused");
   const Ended none = run({EFGSIM_BINARY, "render", efgsim::test::scenepath("flying_spaghetti.toml"),
@@ -630,6 +630,20 @@ TEST(RenderFormatsEvents, EventsWithoutEndStopsOrConstantStepsAreRefused) {
           dir);
   EXPECT_TRUE(adaptive.exited && adaptive.status == 2) << adaptive.output;
   EXPECT_NE(adaptive.output.find("--events: "), std::string::npos) << adaptive.output;
+  EXPECT_NE(adaptive.output.find("the adaptive pair (solver.integrator = \"dopri5\") locates no"),
+            std::string::npos)
+      << adaptive.output;
+  // Generalized-alpha records contacts from its steps' ends: it locates none either.
+  const Ended alpha =
+      run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.integrator=generalized_alpha", "--events", "-o", (dir / "out").string()},
+          dir);
+  EXPECT_TRUE(alpha.exited && alpha.status == 2) << alpha.output;
+  EXPECT_NE(alpha.output.find("--events: "), std::string::npos) << alpha.output;
+  EXPECT_NE(alpha.output.find("generalized-alpha (solver.integrator = \"generalized_alpha\") "
+                              "locates no contact events"),
+            std::string::npos)
+      << alpha.output;
   EXPECT_EQ(filesIn(dir), std::vector<std::string>{"log"});
   fs::remove_all(dir);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -173,3 +174,53 @@ TEST(StudyCli, CommandLineErrorsPrintWhereAndWhatAndExitTwo) {
 }
 
 }  // namespace
+
+// The integrator and generalized-alpha's rho_inf are settings like any other: a study varies
+// them (string and number values) and reports each case, with generalized-alpha's Newton
+// iterations and its residuals as the right-hand-side evaluations. At dt = 1e-3 over 50 steps
+// the integrators agree on the spaghetti's end to far better than 1e-4 (RK4's error is
+// O(h^4), generalized-alpha's O(h^2) with (omega h)^2 ~ 1e-4 for the lowest modes).
+TEST(StudyCli, TheIntegratorAndRhoInfAreVariedLikeAnySetting) {
+  const std::string spaghetti = efgsim::test::scenepath("flying_spaghetti.toml");
+  const std::string metric = "spaghetti.end.x@0.05";
+  struct Variation {
+    std::string vary, integrator;
+    std::vector<std::string> values;
+  };
+  for (const Variation& v :
+       {Variation{"solver.integrator=rk4,generalized_alpha", "", {"rk4", "generalized_alpha"}},
+        Variation{"solver.rho_inf=0.5,1", "generalized_alpha", {"0.5", "1"}}}) {
+    SCOPED_TRACE(v.vary);
+    const fs::path out = scratch("integrator");
+    std::vector<std::string> args{spaghetti,  "--vary", v.vary, "--set",      "solver.t_end=0.05",
+                                  "--metric", metric,   "-o",   out.string(), "--no-plots"};
+    if (!v.integrator.empty())
+      args.insert(args.end(), {"--set", "solver.integrator=" + v.integrator});
+    const Outcome r = study(args);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto rows = csvRows(out / "study.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    const std::vector<std::string>& h = rows[0];
+    auto col = [&](const std::string& name) {
+      return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    };
+    ASSERT_LT(col("newton_iterations"), h.size());
+    for (std::size_t k = 1; k <= 2; ++k) {
+      EXPECT_EQ(rows[k][1], v.values[k - 1]);
+      EXPECT_EQ(rows[k][col("status")], "ok");
+      EXPECT_EQ(rows[k][col("steps")], "50");
+      EXPECT_LT(std::stod(rows[k][col(metric + ":relative_error")]), 1e-4);
+      const bool alpha = rows[k][1] != "rk4";
+      const long iterations = std::stol(rows[k][col("newton_iterations")]);
+      const long rhs = std::stol(rows[k][col("rhs_evaluations")]);
+      if (alpha) {
+        EXPECT_GE(iterations, 50);
+        EXPECT_GE(rhs, iterations + 50);  // one residual per iterate, the converged one too
+      } else {
+        EXPECT_EQ(iterations, 0);
+        EXPECT_EQ(rhs, 200);  // 4 stages a step
+      }
+    }
+    fs::remove_all(out);
+  }
+}

@@ -90,7 +90,7 @@ CLI::App* addRender(CLI::App& app, CommandLine& c) {
                    "(RK4 locates it inside the step): DIR/event-t<T>.png beside the PNG frames "
                    "(T the start to 9 decimals), in a movie at its place in time held for 0.5 s "
                    "of video, in a .pvd one more time step. A scene without end stops, or with "
-                   "the adaptive integrator, is refused");
+                   "dopri5 or generalized_alpha (which locate no events), is refused");
   render->add_flag("--no-nodes", c.noNodes, "No node markers on the beams");
   render->add_flag("--grid", ro.grid,
                    "A light world grid behind the beams at the scale bar's spacing, with labelled "

@@ -50,9 +50,9 @@ Movie outputFormat(const RenderOptions& o) {
       fmt::format("efgsim does not write {} files; it writes {}", ext, render::acceptedOutputs()));
 }
 
-// --events needs events: an end stop to engage, and the constant step, which locates them
-// (the adaptive pair does not). Refused before simulating (status 2): a render without the
-// frames asked for would look like a run without contacts.
+// --events needs events: an end stop to engage, and RK4, which locates them inside its steps
+// (the adaptive pair and generalized-alpha do not). Refused before simulating (status 2): a render
+// without the frames asked for would look like a run without contacts.
 void checkEvents(const Scene& scene, const Model& model) {
   if (std::none_of(model.joints.begin(), model.joints.end(), [](const Joint& j) { return j.stop; }))
     throw InputError("--events", "",
@@ -61,10 +61,9 @@ void checkEvents(const Scene& scene, const Model& model) {
                                  scene.file));
   if (model.solver.integrator != SolverSpec::Integrator::Rk4)
     throw InputError("--events", "",
-                     fmt::format("{}: the adaptive pair (solver.integrator = \"dopri5\") locates "
-                                 "no contact events inside its steps; use --set "
+                     fmt::format("{}: {} locates no contact events inside its steps; use --set "
                                  "solver.integrator=rk4",
-                                 scene.file));
+                                 scene.file, locatesNoEvents(model.solver.integrator)));
 }
 
 // An --events frame in a movie is held this long [s of video], at least one frame.

@@ -19,4 +19,16 @@ std::unique_ptr<Simulator> buildSimulator(const Scene& scene, std::shared_ptr<co
   }
 }
 
+const char* locatesNoEvents(SolverSpec::Integrator integrator) {
+  switch (integrator) {
+    case SolverSpec::Integrator::DormandPrince54:
+      return "the adaptive pair (solver.integrator = \"dopri5\")";
+    case SolverSpec::Integrator::GeneralizedAlpha:
+      return "generalized-alpha (solver.integrator = \"generalized_alpha\")";
+    case SolverSpec::Integrator::Rk4:
+      break;
+  }
+  return "RK4";
+}
+
 }  // namespace efgsim

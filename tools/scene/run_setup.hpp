@@ -14,4 +14,9 @@ namespace efgsim {
 std::shared_ptr<const Dynamics> buildDynamics(const Scene& scene, Model model);
 std::unique_ptr<Simulator> buildSimulator(const Scene& scene, std::shared_ptr<const Dynamics> dyn);
 
+// The integrators that locate no stop events inside their steps, named for a message: "the
+// adaptive pair (solver.integrator = \"dopri5\")", "generalized-alpha (solver.integrator =
+// \"generalized_alpha\")"; "RK4" for RK4 (which does).
+const char* locatesNoEvents(SolverSpec::Integrator integrator);
+
 }  // namespace efgsim

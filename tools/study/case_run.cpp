@@ -177,7 +177,11 @@ CaseResult runCase(const Scene& scene, const std::vector<Metric>& metrics) {
   const std::vector<Slot> slots = planSlots(scene, model, metrics, r);
   const State s = integrateCase(*dynamics, *simulator, slots, r);
   r.steps = s.step;
-  r.rhsEvaluations = simulator->rhsEvaluations();
+  // Generalized-alpha: each Newton residual is one right-hand side, and its iterations are
+  // the study's newton_iterations (as the static solver's).
+  r.rhsEvaluations =
+      simulator->implicit() ? simulator->newtonCounts().residuals : simulator->rhsEvaluations();
+  if (simulator->implicit()) r.iterations = simulator->newtonCounts().iterations;
   contactMetrics(*simulator, metrics, r);
   return r;
 }
