@@ -190,6 +190,73 @@ TEST(CheckpointLoad, EveryCorruptedFieldIsRefusedByName) {
   expectEachRefused(target, good, table);
 }
 
+// Generalized-alpha's memory (version 3): its algorithmic acceleration has one entry per
+// coordinate (or none) and belongs to a state at or before t; its Newton counts are counts;
+// its steps are on the constant grid as RK4's.
+TEST(CheckpointLoad, AGeneralizedAlphaMemoryOfAnotherRunIsRefusedByName) {
+  const std::vector<std::string> sets = {"solver.integrator=generalized_alpha"};
+  InspectSession s(test::scenepath("flying_spaghetti.toml"), sets, nullptr);
+  s.step(5);
+  const std::string saved = tempFile("alpha.json");
+  s.save(saved);
+  const json good = readJson(saved);
+  fs::remove(saved);
+  ASSERT_EQ(good["version"].get<int>(), 3);
+  ASSERT_EQ(good["simulator"]["alpha_acc"].size(), static_cast<std::size_t>(s.dynamics().size()));
+  const double dt = s.simulator().dt();
+  InspectSession target(test::scenepath("flying_spaghetti.toml"), sets, nullptr);
+  expectEachRefused(
+      target, good,
+      {{"alpha_acc one short", "simulator.alpha_acc",
+        [](json& j) { j["simulator"]["alpha_acc"].erase(0); }},
+       {"alpha_acc NaN", "simulator.alpha_acc[3]",
+        [](json& j) { j["simulator"]["alpha_acc"][3] = "nan"; }},
+       {"alpha_acc not an array", "simulator.alpha_acc",
+        [](json& j) { j["simulator"]["alpha_acc"] = hex(1.0); }},
+       {"alpha_t after t", "simulator.alpha_t",
+        [](json& j) { j["simulator"]["alpha_t"] = hex(unhex(j["state"]["t"]) + 1.0); }},
+       {"alpha_t missing", "alpha_t", [](json& j) { j["simulator"].erase("alpha_t"); }},
+       {"newton iterations negative", "simulator.newton.iterations",
+        [](json& j) { j["simulator"]["newton"]["iterations"] = -1; }},
+       {"newton factorizations missing", "simulator.newton.factorizations",
+        [](json& j) { j["simulator"]["newton"].erase("factorizations"); }},
+       {"t off the step grid", "state.t",
+        [dt](json& j) { j["state"]["t"] = hex(unhex(j["state"]["t"]) + 0.5 * dt); }},
+       {"version 4", "version", [](json& j) { j["version"] = 4; }}});
+  // No acceleration yet (a checkpoint before the first implicit step) is one of a run.
+  json none = good;
+  none["simulator"]["alpha_acc"] = json::array();
+  const std::string file = tempFile("none.json");
+  writeJson(file, none);
+  EXPECT_NO_THROW(target.load(file));
+  fs::remove(file);
+}
+
+// A version 2 checkpoint (written before generalized-alpha: no alpha_acc, alpha_t, newton)
+// still loads, and continues as the version 3 one of the same state.
+TEST(CheckpointLoad, AVersionTwoCheckpointStillLoads) {
+  InspectSession s(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  s.step(5);
+  const std::string saved = tempFile("v3.json");
+  s.save(saved);
+  json old = readJson(saved);
+  old["version"] = 2;
+  for (const char* key : {"alpha_acc", "alpha_t", "newton"}) old["simulator"].erase(key);
+  const std::string file = tempFile("v2.json");
+  writeJson(file, old);
+  InspectSession a(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  InspectSession b(test::scenepath("flying_spaghetti.toml"), {}, nullptr);
+  ASSERT_NO_THROW(a.load(file));
+  b.load(saved);
+  a.step(3);
+  b.step(3);
+  EXPECT_EQ(std::memcmp(a.state().q.data(), b.state().q.data(),
+                        sizeof(double) * static_cast<std::size_t>(a.state().q.size())),
+            0);
+  fs::remove(saved);
+  fs::remove(file);
+}
+
 // A joint without an end stop holds only on its rail: a slider beyond the rail's end is refused.
 TEST(CheckpointLoad, ASliderOffARailWithoutStopsIsRefused) {
   const std::vector<std::string> sets = {"joint.B.end_stop.enabled=false"};

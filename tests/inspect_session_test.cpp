@@ -490,3 +490,101 @@ TEST(InspectSession, ASetOfTheStiffnessWhileEngagedResizesTheSubSteps) {
 
 }  // namespace
 }  // namespace efgsim
+
+namespace efgsim {
+namespace {
+
+const std::vector<std::string> kAlpha = {"solver.integrator=generalized_alpha"};
+
+// Generalized-alpha carries an algorithmic acceleration from step to step (and its Newton
+// counts): a checkpoint with an engaged stop loads into a fresh session and continues bit for
+// bit as the uninterrupted run. `until contact` works from the steps' contact records (the
+// state is at the end of the step in which the stop engaged). (Modified Newton's factor is not
+// in the checkpoint, see below; on this scene it is refreshed at nearly every step's first
+// iteration, 59 of the 60 here, as h = t1 - t differs from the last factor's in its last bits.)
+TEST(InspectSession, AGeneralizedAlphaCheckpointLoadsAndContinuesBitForBit) {
+  InspectSession s(test::scenepath("translational_joint.toml"), kAlpha, nullptr);
+  ASSERT_EQ(s.simulator().integratorName(), "generalized-alpha");
+  const RunResult r = s.untilContact();
+  ASSERT_FALSE(r.failed) << r.message;
+  EXPECT_FALSE(r.atEvent);
+  EXPECT_NE(r.message.find("inside the step"), std::string::npos) << r.message;
+  ASSERT_EQ(s.simulator().contacts().size(), 1u);
+  EXPECT_GT(s.simulator().newtonCounts().steps, 0);
+  const std::string file = tempFile("alpha.json");
+  s.save(file);
+  const State saved = s.state();
+  const NewtonCounts atSave = s.simulator().newtonCounts();
+  s.step(60);  // through the engagement (about 21 ms) and beyond
+  const State later = s.state();
+  const std::vector<Contact> contacts = s.simulator().contacts();
+
+  InspectSession fresh(test::scenepath("translational_joint.toml"), kAlpha, nullptr);
+  fresh.load(file);
+  expectSameState(fresh.state(), saved);
+  EXPECT_EQ(fresh.simulator().newtonCounts().iterations, atSave.iterations);
+  fresh.step(60);
+  expectSameState(fresh.state(), later);
+  expectSameContacts(fresh.simulator().contacts(), contacts);
+  EXPECT_EQ(fresh.simulator().newtonCounts().steps, s.simulator().newtonCounts().steps);
+  fs::remove(file);
+}
+
+// Generalized-alpha locates no deepest point inside its steps: until peak is refused, naming it.
+TEST(InspectSession, UntilPeakIsRefusedForGeneralizedAlpha) {
+  InspectSession s(test::scenepath("translational_joint.toml"), kAlpha, nullptr);
+  try {
+    s.untilPeak();
+    ADD_FAILURE() << "until peak ran";
+  } catch (const CommandError& e) {
+    EXPECT_NE(std::string(e.what()).find("generalized-alpha (solver.integrator = "
+                                         "\"generalized_alpha\") locates no deepest points"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(s.state().step, 0);
+}
+
+}  // namespace
+}  // namespace efgsim
+
+namespace efgsim {
+namespace {
+
+// Away from contacts too (the flying spaghetti under its load ramp): a checkpoint loads and
+// continues bit for bit, and `back` replays the same steps.
+void expectAlphaContinuesAfterLoadAndBack(const std::string& newton) {
+  const std::vector<std::string> sets = {"solver.integrator=generalized_alpha", "solver.t_end=1",
+                                         "solver.newton=" + newton};
+  InspectSession s(test::scenepath("flying_spaghetti.toml"), sets, nullptr);
+  s.step(17);
+  const State saved = s.state();
+  const std::string file = tempFile("alpha-free-" + newton + ".json");
+  s.save(file);
+  s.step(40);
+  const State later = s.state();
+  InspectSession fresh(test::scenepath("flying_spaghetti.toml"), sets, nullptr);
+  fresh.load(file);
+  fresh.step(40);
+  expectSameState(fresh.state(), later);
+  EXPECT_EQ(s.back(40), 40);
+  expectSameState(s.state(), saved);
+  s.step(40);
+  expectSameState(s.state(), later);
+  fs::remove(file);
+}
+
+TEST(InspectSession, AFullNewtonAlphaRunContinuesBitForBitAfterLoadAndBack) {
+  expectAlphaContinuesAfterLoadAndBack("full");
+}
+
+// Modified Newton keeps its LU factor of M + beta' h^2 K across steps inside GeneralizedAlpha,
+// and neither SimulatorMemo nor a checkpoint carries it: after a load (no factor) or a back (the
+// factor of a later step) the first step solves with another matrix and its converged q differs
+// in the last bits. Enabled once the engine restores the factor (reported to the engine owner).
+TEST(InspectSession, DISABLED_AModifiedNewtonAlphaRunContinuesBitForBitAfterLoadAndBack) {
+  expectAlphaContinuesAfterLoadAndBack("modified");
+}
+
+}  // namespace
+}  // namespace efgsim

@@ -20,7 +20,11 @@ using nlohmann::json;
 constexpr const char* kFormat = "efgsim-checkpoint";
 // Version 2: contact records with their depth, peak time, impulse, base step and frequency
 // (events, issue 14); a version 1 file lacks what continues an open contact bit for bit.
-constexpr int kVersion = 2;
+// Version 3: generalized-alpha's algorithmic acceleration (alpha_acc, of the state at alpha_t)
+// and Newton counts. A version 2 file (of RK4 or dopri5: written before generalized-alpha) is
+// still read, with neither.
+constexpr int kVersion = 3;
+constexpr int kOldestVersion = 2;
 
 // A double as a C99 hex float ("0x1.8p+1"): exact, and read back exactly by strtod.
 std::string hex(double x) {
@@ -78,6 +82,23 @@ int smallInteger(const json& v, const std::string& what, long lo, long hi) {
   return static_cast<int>(x);
 }
 
+// Version 3: generalized-alpha's memory (empty alpha_acc: none yet, or another integrator).
+void readAlpha(const json& m, SimulatorMemo& memo) {
+  memo.alphaAcc = unvec(field(m, "alpha_acc"), "simulator.alpha_acc");
+  memo.alphaT = unhex(field(m, "alpha_t"), "simulator.alpha_t");
+  const json& n = field(m, "newton");
+  auto count = [&](const char* key) {
+    if (!n.is_object() || !n.contains(key))
+      throw CheckpointError(std::string("simulator.newton.") + key + ": missing");
+    return integerValue(n.at(key), std::string("simulator.newton.") + key);
+  };
+  memo.newton.steps = count("steps");
+  memo.newton.iterations = count("iterations");
+  memo.newton.residuals = count("residuals");
+  memo.newton.tangents = count("tangents");
+  memo.newton.factorizations = count("factorizations");
+}
+
 }  // namespace
 
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
@@ -115,7 +136,15 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
                     {"max_work", hex(c.memo.maxWork)},
                     {"start_work", hex(c.memo.startWork)},
                     {"contacts", contacts},
-                    {"open", c.memo.open}};
+                    {"open", c.memo.open},
+                    {"alpha_acc", vec(c.memo.alphaAcc)},
+                    {"alpha_t", hex(c.memo.alphaT)},
+                    {"newton",
+                     {{"steps", c.memo.newton.steps},
+                      {"iterations", c.memo.newton.iterations},
+                      {"residuals", c.memo.newton.residuals},
+                      {"tangents", c.memo.newton.tangents},
+                      {"factorizations", c.memo.newton.factorizations}}}};
   j["energy_history"] = {{"stride", c.energyStride},
                          {"scale", hex(c.energyScale)},
                          {"energy", c.energy},
@@ -136,9 +165,10 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     const json j = json::parse(text.str());
     if (!j.is_object() || j.value("format", "") != kFormat)
       throw CheckpointError("not an efgsim checkpoint (no \"format\": \"efgsim-checkpoint\")");
-    if (integer(j, "version") != kVersion)
-      throw CheckpointError(fmt::format("version {} (this efgsim reads version {})",
-                                        integer(j, "version"), kVersion));
+    const long version = integer(j, "version");
+    if (version < kOldestVersion || version > kVersion)
+      throw CheckpointError(fmt::format("version {} (this efgsim reads versions {} to {})", version,
+                                        kOldestVersion, kVersion));
     Checkpoint c;
     c.sceneFile = field(j, "scene_file").get<std::string>();
     c.sceneText = field(j, "scene_text").get<std::string>();
@@ -194,6 +224,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     for (std::size_t i = 0; i < open.size(); ++i)
       c.memo.open.push_back(
           smallInteger(open[i], fmt::format("simulator.open[{}]", i), -1, INT_MAX));
+    if (version >= 3) readAlpha(m, c.memo);
     const json& e = field(j, "energy_history");
     c.energyStride = integer(e, "stride");
     c.energyScale = unhex(field(e, "scale"), "energy_history.scale");
@@ -248,7 +279,8 @@ void checkTime(const Checkpoint& c, const Simulator& sim, const SolverSpec& spec
         fmt::format("{} is not in [0, state.step = {}]", m.stepBase, s.step));
   if (!(std::isfinite(m.h) && m.h > 0.0))
     bad("simulator.h", fmt::format("{} is not a positive step", m.h));
-  if (spec.integrator == SolverSpec::Integrator::Rk4) {
+  // RK4 and generalized-alpha step on the constant grid (the adaptive pair does not).
+  if (spec.integrator != SolverSpec::Integrator::DormandPrince54) {
     const double dt = sim.dt();
     const double grid = m.tBase + static_cast<double>(s.step - m.stepBase) * dt;
     // Or paused inside the next step at a stop event: t is then a contact's start, deepest
@@ -268,6 +300,21 @@ void checkTime(const Checkpoint& c, const Simulator& sim, const SolverSpec& spec
   for (const auto& [v, name] : {std::pair{m.rejected, "simulator.rejected"},
                                 {m.substeps, "simulator.substeps"},
                                 {m.rhsEvaluations, "simulator.rhs_evaluations"}})
+    if (v < 0) bad(name, fmt::format("{} is negative", v));
+}
+
+// Generalized-alpha's memory: an algorithmic acceleration of every coordinate (or none), of a
+// state at or before t; Newton counts that are counts.
+void checkAlpha(const Checkpoint& c, const Dynamics& dyn) {
+  const SimulatorMemo& m = c.memo;
+  if (m.alphaAcc.size() != 0) checkVector(m.alphaAcc, "simulator.alpha_acc", dyn.size());
+  finiteIn(m.alphaT, "simulator.alpha_t", 0.0, c.state.t);
+  const NewtonCounts& n = m.newton;
+  for (const auto& [v, name] : {std::pair{n.steps, "simulator.newton.steps"},
+                                {n.iterations, "simulator.newton.iterations"},
+                                {n.residuals, "simulator.newton.residuals"},
+                                {n.tangents, "simulator.newton.tangents"},
+                                {n.factorizations, "simulator.newton.factorizations"}})
     if (v < 0) bad(name, fmt::format("{} is negative", v));
 }
 
@@ -400,6 +447,7 @@ void checkCheckpoint(const Checkpoint& c, const Dynamics& dyn, const Simulator& 
   if (!std::isfinite(c.state.work))
     bad("state.work", fmt::format("{} is not a finite number", c.state.work));
   checkTime(c, sim, model.solver);
+  checkAlpha(c, dyn);
   checkContacts(c.memo, model, c.state.t, c.state.step);
   checkSliders(c.state, model);
   checkEnergy(c, dyn);

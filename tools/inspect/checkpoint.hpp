@@ -1,7 +1,8 @@
 #pragma once
 // Checkpoints of an inspect session: the scene (its text and overrides, so that a checkpoint
 // rebuilds its own model), the state t, step, q, qdot, W_ext, and the simulator's memo (contact
-// records, step bookkeeping) with every double written as a C99 hex float, so that loading
+// records, step bookkeeping, generalized-alpha's algorithmic acceleration and Newton counts)
+// with every double written as a C99 hex float, so that loading
 // restores the run bit for bit. One JSON document per file, written atomically.
 #include <filesystem>
 #include <stdexcept>
@@ -37,8 +38,9 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c);
 Checkpoint readCheckpoint(const std::filesystem::path& path);
 // Checks a checkpoint against the model its own scene builds (dyn, and sim built on it, not yet
 // restored): every number finite and in range, q and qdot of the model's size, 0 <= t <= t_end,
-// step >= 0, constant steps on their grid (or paused inside the next step at a contact's start,
-// deepest point or end), the contact records and open contacts consistent
+// step >= 0, constant steps (RK4, generalized-alpha) on their grid (or paused inside the next
+// step at a contact's start, deepest point or end), generalized-alpha's acceleration empty or
+// of the model's size and its time in [0, t], the contact records and open contacts consistent
 // with the joints, sliders on their rails, the energy within the run's balance, the energy
 // history finite and sized. Throws CheckpointError("FIELD: what is wrong"); the caller adds
 // the file.

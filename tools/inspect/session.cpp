@@ -179,7 +179,8 @@ std::optional<std::size_t> newEvent(StopEvent::Kind kind, const std::vector<Cont
 }  // namespace
 
 // Runs until the simulator reports an event of `kind` (the visitor pauses the step there), or,
-// where no event is located (the adaptive pair), until a step's contact records show one.
+// where no event is located (the adaptive pair, generalized-alpha), until a step's contact
+// records show one.
 RunResult InspectSession::untilEvent(StopEvent::Kind kind, const char* command) {
   bool stops = false;
   for (const Joint& j : model().joints) stops = stops || j.stop;
@@ -187,9 +188,10 @@ RunResult InspectSession::untilEvent(StopEvent::Kind kind, const char* command) 
     throw CommandError(fmt::format("{}: no joint of this scene has an end stop", command));
   const bool located = model().solver.integrator == SolverSpec::Integrator::Rk4;
   if (!located && kind == StopEvent::Kind::Peak)
-    throw CommandError(
-        "until peak: the adaptive pair (solver.integrator = \"dopri5\") locates no deepest "
-        "points inside its steps; set solver.integrator \"rk4\" to stop at them");
+    throw CommandError(fmt::format(
+        "until peak: {} locates no deepest points inside its steps; set solver.integrator "
+        "\"rk4\" to stop at them",
+        locatesNoEvents(model().solver.integrator)));
   const std::vector<Contact> before = sim_->contacts();
   std::size_t first = before.size();
   for (std::size_t i = 0; i < before.size(); ++i)
@@ -283,6 +285,9 @@ void InspectSession::conform(SimulatorMemo& m, double wasDt, SolverSpec::Integra
     m.tBase = s_.t;
     m.stepBase = s_.step;
   }
+  // Generalized-alpha's algorithmic acceleration approximates qdd a fraction of the step
+  // (alpha_m - alpha_f) h away from t: of another dt it is not this run's; it restarts at qdd.
+  if (sim_->dt() != wasDt) m.alphaAcc.resize(0);
   m.started = false;
   // An engaged stop's sub-steps come from its frequency at the engagement: the model (its
   // stiffness, the beams' inertia) may have changed, so the simulator takes it again here.

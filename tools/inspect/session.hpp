@@ -46,10 +46,10 @@ class InspectSession {
   RunResult until(double target);
   // Runs to the next stop event (Simulator::setEventVisitor): until contact, to the start of a
   // new engagement; until peak, to a contact's deepest point; until release, to the end of the
-  // open contact or of the next one. With constant steps the state is the one at the event's
-  // instant (inside a step: s.step is the last completed step); with the adaptive pair, which
-  // locates no events, the end of the step in which it happened. CommandError if no joint has
-  // an end stop (and for until peak with the adaptive pair).
+  // open contact or of the next one. With RK4 the state is the one at the event's instant
+  // (inside a step: s.step is the last completed step); with the adaptive pair or
+  // generalized-alpha, which locate no events, the end of the step in which it happened.
+  // CommandError if no joint has an end stop (and for until peak with those two).
   RunResult untilContact();
   RunResult untilPeak();
   RunResult untilRelease();
