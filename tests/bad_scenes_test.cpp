@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/dynamics.hpp"
+#include "tools/scene/run_setup.hpp"
 #include "tools/scene/scene_loader.hpp"
 
 // The largest single allocation while watching. (GCC cannot see that this operator new and
@@ -98,17 +99,12 @@ bool locationMatches(const std::string& location, const BadScene& b) {
   return want.back() == ':' ? location.rfind(want, 0) == 0 : location == want;
 }
 
-// What efgsim does with a scene before it solves: load, build, and for motion the dynamics.
+// What efgsim does with a scene before it solves: load, build, and for motion the dynamics
+// and the simulator (generalized-alpha refuses dt = "auto" and Lagrange supports there).
 void loadAndBuild(const BadScene& b) {
   const Scene scene = loadScene(b.file.string(), b.sets);
   const Model model = buildModel(scene);
-  if (model.solver.kind == SolverKind::Dynamic) {
-    try {
-      Dynamics::build(model);
-    } catch (const ModelError& e) {
-      throw locate(scene, e);
-    }
-  }
+  if (model.solver.kind == SolverKind::Dynamic) buildSimulator(scene, buildDynamics(scene, model));
 }
 
 std::string shellQuote(const std::string& s) {
