@@ -337,7 +337,6 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
       : s.integrator != SolverSpec::Integrator::Rk4 ? " (adaptive: the initial step)"
       : sim.dt() > l.limit() ? " -- warning: above the limit, the run will likely blow up"
                              : ""));
-  if (sim.implicit()) measuredNewtonLine(r, sim);
   if (model.anyStop()) {
     const double w = dyn.stopFrequency(q0);
     std::string extra;
@@ -360,6 +359,7 @@ void stabilityLines(Report& r, const Model& model, const Dynamics& dyn, const Si
                       j.name, std::abs(f) / j.stopStiffness, std::abs(f), dyn.stopEnergy(q0)));
     }
   }
+  if (sim.implicit()) measuredNewtonLine(r, sim);
 }
 
 }  // namespace

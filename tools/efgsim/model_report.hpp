@@ -1,7 +1,9 @@
 #pragma once
 // `efgsim check`: the model a scene builds. Its unknowns by beam and joint, what a run
 // evaluates (Gauss points, loads, the mass matrix and its factor, joints, end stops) and what
-// it does not build, and for a dynamic scene the base step against its stability limit.
+// it does not build, and for a dynamic scene the base step against its stability limit; with
+// generalized-alpha its coefficients, what each Newton iteration evaluates and solves with, and
+// what Newton did over the first 50 steps (run on a simulator of its own from t = 0).
 #include <string>
 
 #include "engine/dynamics.hpp"

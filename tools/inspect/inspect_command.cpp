@@ -40,7 +40,8 @@ const Help kHelp[] = {
      "Advance to the first step at or after time T; or to the next end-stop event, stopping "
      "at its instant inside the step (RK4): contact, a new engagement begins (clearance 0); "
      "peak, an engaged slider is deepest (stop force = peak force); release, the open contact "
-     "or the next one ends."},
+     "or the next one ends. dopri5 and generalized_alpha locate no events: they stop at the end "
+     "of the step in which it happened, and refuse peak."},
     {"state", "state [--json]",
      "Print t, step, energies, drift, each joint's xi, residual, stop force and contact (free, "
      "engaged, or engaging / releasing at a contact's first / last instant), the beam ends and "
