@@ -98,25 +98,25 @@ double GeneralizedAlpha::residual(double h, NewtonCounts& counts) {
   return e;
 }
 
+// A factor for another step (beyond round-off of h: t1 - t_n differs in its last bits from
+// step to step), or for other stop phases, is refreshed; modified Newton also refreshes when an
+// iteration contracted the error by less than kSlowContraction.
 bool GeneralizedAlpha::needsRefresh(double h, double error, double previous) const {
-  if (full_ || factoredH_ != h) return true;
+  if (full_ || !(std::abs(factoredH_ - h) <= 1e-9 * h)) return true;
   for (std::size_t k = 0; k < factoredSides_.size(); ++k)
     if (dyn_.stopSide(static_cast<int>(k), trial_.q) != factoredSides_[k]) return true;
   return !fresh_ && previous > 0.0 && error > kSlowContraction * previous;
 }
 
-// S = M(q) + beta' h^2 K(q) at the iterate, factored (LU with partial pivoting: K need not be
-// definite, a compressed beam's is not). false if S is singular.
-bool GeneralizedAlpha::refresh(double h, NewtonCounts& counts) {
+// S = M(q) + beta' h^2 K(q), factored (LU with partial pivoting: K need not be definite, a
+// compressed beam's is not). false if S is singular.
+bool GeneralizedAlpha::factorAt(const Eigen::VectorXd& q, double h) {
   const double cK = c_.beta * (1.0 - c_.alphaF) / (1.0 - c_.alphaM) * h * h;
-  dyn_.iterationMatrix(trial_.q, cK, S_, tw_, ws_);
+  dyn_.iterationMatrix(q, cK, S_, tw_, ws_);
   lu_.compute(S_);
-  ++counts.tangents;
-  ++counts.factorizations;
   factoredH_ = h;
-  fresh_ = true;
   for (std::size_t k = 0; k < factoredSides_.size(); ++k)
-    factoredSides_[k] = dyn_.stopSide(static_cast<int>(k), trial_.q);
+    factoredSides_[k] = dyn_.stopSide(static_cast<int>(k), q);
   const auto u = lu_.matrixLU().diagonal();
   const double big = u.cwiseAbs().maxCoeff();
   for (int i = 0; i < u.size(); ++i)
@@ -127,11 +127,26 @@ bool GeneralizedAlpha::refresh(double h, NewtonCounts& counts) {
   return true;
 }
 
+bool GeneralizedAlpha::refresh(double h, NewtonCounts& counts, TangentPoint& tangent) {
+  ++counts.tangents;
+  ++counts.factorizations;
+  fresh_ = true;
+  tangent.q = trial_.q;
+  tangent.h = h;
+  return factorAt(trial_.q, h);
+}
+
+void GeneralizedAlpha::restoreTangent(const TangentPoint& tangent) {
+  factoredH_ = 0.0;
+  cached_ = false;
+  if (tangent.q.size() == dyn_.size() && tangent.h > 0.0) factorAt(tangent.q, tangent.h);
+}
+
 // Newton from the predictor x = qdd_n (the constant acceleration): corrections
 // (M + beta' h^2 K) dx = -M R until the error of the residual, or the displacement of the last
 // correction (which stays meaningful where R's round-off, growing as h^4, does not), is within
 // the tolerance.
-bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts) {
+bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts, TangentPoint& tangent) {
   const double cq = c_.beta * (1.0 - c_.alphaF) / (1.0 - c_.alphaM) * h * h;
   x_ = acc0_;
   fresh_ = false;
@@ -145,7 +160,7 @@ bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts) {
     if (it == 0) first = e;
     if (e > kDivergence * first) return fails(it, e, "diverged");
     if (it == maxIterations_) return fails(it, e, "did not converge");
-    if (needsRefresh(h, e, previous) && !refresh(h, counts))
+    if (needsRefresh(h, e, previous) && !refresh(h, counts, tangent))
       return fails(it, e, "the iteration matrix M + beta' h^2 K is singular");
     previous = e;
     dyn_.massTimes(trial_.q, R_, MR_, ws_);
@@ -173,11 +188,11 @@ bool GeneralizedAlpha::fails(int iterations, double error, const char* reason) {
 }
 
 bool GeneralizedAlpha::step(State& s, double t1, bool afterJump, Eigen::VectorXd& alpha,
-                            NewtonCounts& counts) {
+                            NewtonCounts& counts, TangentPoint& tangent) {
   const double h = t1 - s.t;
   start(s, afterJump, alpha, counts);
   trial_.t = t1;
-  if (!iterate(h, counts)) return false;
+  if (!iterate(h, counts, tangent)) return false;
   alpha = a1_;
   s.q = trial_.q;
   s.qdot = trial_.qdot;

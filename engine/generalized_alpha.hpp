@@ -50,6 +50,14 @@ struct NewtonCounts {
   long factorizations = 0;  // LU factorizations of it
 };
 
+// Where the iteration matrix in use was assembled: the iterate q and the step h (empty q:
+// none). Modified Newton keeps a factor across steps; a run restored from this point
+// assembles the same one (GeneralizedAlpha::restoreTangent), so it continues bit for bit.
+struct TangentPoint {
+  Eigen::VectorXd q;
+  double h = 0.0;  // [time]
+};
+
 // Where and why Newton gave up.
 struct NewtonFailure {
   double t = 0.0;           // the time the step was to reach [time]
@@ -73,7 +81,10 @@ class GeneralizedAlpha {
   // out: of the new state). `afterJump`: a load jumps at s.t, the step starts after it.
   // Returns false if Newton failed (s is then unchanged; failure() says where). Allocates
   // nothing.
-  bool step(State& s, double t1, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
+  bool step(State& s, double t1, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts,
+            TangentPoint& tangent);
+  // Assembles and factors the iteration matrix at `tangent` (none if its q is empty).
+  void restoreTangent(const TangentPoint& tangent);
   const NewtonFailure& failure() const { return failure_; }
 
   // The convergence test: max_i |beta' h^2 R_i| / scale_i <= tolerance, or the same of the last
@@ -86,9 +97,10 @@ class GeneralizedAlpha {
   void start(const State& s, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
   void kinematics(double h);                        // x -> a_{n+1}, q, qdot (the drives at t1)
   double residual(double h, NewtonCounts& counts);  // R(x), and its error
-  bool iterate(double h, NewtonCounts& counts);
+  bool iterate(double h, NewtonCounts& counts, TangentPoint& tangent);
   bool needsRefresh(double h, double error, double previous) const;
-  bool refresh(double h, NewtonCounts& counts);
+  bool refresh(double h, NewtonCounts& counts, TangentPoint& tangent);
+  bool factorAt(const Eigen::VectorXd& q, double h);
   bool fails(int iterations, double error, const char* reason);
 
   std::shared_ptr<const Dynamics> owner_;

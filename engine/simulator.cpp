@@ -288,7 +288,7 @@ bool Simulator::implicitPiece(State& s, double end) {
     ev0_.t = s.t;
     alphaSave_ = memo_.alphaAcc;
     const bool jump = std::binary_search(bp.begin(), bp.end(), s.t);
-    if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton)) return false;
+    if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton, memo_.alphaTangent)) return false;
     double tau = end - ev0_.t;
     if (stops_ && cuts < kMaxImplicitCuts && !locatePhaseChange(ev0_, s, jump, tau)) return false;
     memo_.alphaT = s.t;
@@ -325,7 +325,8 @@ bool Simulator::locatePhaseChange(const State& a, State& b, bool jump, double& t
     copy(a, b);
     b.t = a.t;
     memo_.alphaAcc = alphaSave_;
-    if (!alpha_->step(b, a.t + tau, jump, memo_.alphaAcc, memo_.newton)) return false;
+    if (!alpha_->step(b, a.t + tau, jump, memo_.alphaAcc, memo_.newton, memo_.alphaTangent))
+      return false;
     const double g = stop.penetration(b.q, sd);
     if (std::abs(g) <= stop.depthTolerance()) break;
     ((g > 0.0) == (ghi > 0.0) ? hi : lo) = tau;
@@ -576,6 +577,7 @@ void Simulator::restore(const SimulatorMemo& m) {
   // The log grows inside steps: room for more contacts than restored (amortized otherwise).
   if (stops_) memo_.contacts.reserve(std::max<std::size_t>(1024, 2 * m.contacts.size()));
   rk_.setEvaluations(m.rhsEvaluations);
+  if (alpha_) alpha_->restoreTangent(memo_.alphaTangent);
 }
 
 }  // namespace efgsim

@@ -41,6 +41,7 @@ struct SimulatorMemo : ContactLog {  // the contacts so far and each joint's ope
   // it with a = qdd), and the Newton counts of the run.
   Eigen::VectorXd alphaAcc;
   double alphaT = 0.0;
+  TangentPoint alphaTangent;  // where its iteration matrix in use was assembled
   NewtonCounts newton;
 };
 

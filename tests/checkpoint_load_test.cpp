@@ -216,6 +216,10 @@ TEST(CheckpointLoad, AGeneralizedAlphaMemoryOfAnotherRunIsRefusedByName) {
        {"alpha_t after t", "simulator.alpha_t",
         [](json& j) { j["simulator"]["alpha_t"] = hex(unhex(j["state"]["t"]) + 1.0); }},
        {"alpha_t missing", "alpha_t", [](json& j) { j["simulator"].erase("alpha_t"); }},
+       {"alpha_tangent_q one short", "simulator.alpha_tangent_q",
+        [](json& j) { j["simulator"]["alpha_tangent_q"].erase(0); }},
+       {"alpha_tangent_h zero", "simulator.alpha_tangent_h",
+        [](json& j) { j["simulator"]["alpha_tangent_h"] = hex(0.0); }},
        {"newton iterations negative", "simulator.newton.iterations",
         [](json& j) { j["simulator"]["newton"]["iterations"] = -1; }},
        {"newton factorizations missing", "simulator.newton.factorizations",
@@ -241,7 +245,8 @@ TEST(CheckpointLoad, AVersionTwoCheckpointStillLoads) {
   s.save(saved);
   json old = readJson(saved);
   old["version"] = 2;
-  for (const char* key : {"alpha_acc", "alpha_t", "newton"}) old["simulator"].erase(key);
+  for (const char* key : {"alpha_acc", "alpha_t", "alpha_tangent_q", "alpha_tangent_h", "newton"})
+    old["simulator"].erase(key);
   const std::string file = tempFile("v2.json");
   writeJson(file, old);
   InspectSession a(test::scenepath("flying_spaghetti.toml"), {}, nullptr);

@@ -31,7 +31,7 @@ Eigen::Matrix3d amplificationMatrix(double rhoInf, double wh) {
   // Rows: the three equations in (x, h v, h^2 a) at n+1 (left) and at n (right).
   Eigen::Matrix3d L, R;
   L << W * (1.0 - af), 0.0, 1.0 - am,  //
-      1.0, 0.0, -b,                     //
+      1.0, 0.0, -b,                    //
       0.0, 1.0, -g;
   R << -W * af, 0.0, -am,  //
       1.0, 1.0, 0.5 - b,   //
@@ -211,7 +211,8 @@ std::vector<Eigen::Vector2d> rampedSpaghetti(const std::vector<std::string>& set
   return points;
 }
 
-double largestDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+double largestDistance(const std::vector<Eigen::Vector2d>& a,
+                       const std::vector<Eigen::Vector2d>& b) {
   double d = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
   return d;
@@ -228,10 +229,10 @@ TEST(GeneralizedAlpha, ConvergesAtSecondOrderInDt) {
     std::vector<double> err;
     for (const char* dt : {"4e-3", "2e-3", "1e-3"})
       err.push_back(largestDistance(
-          rampedSpaghetti({"solver.integrator=generalized_alpha",
-                           std::string("solver.rho_inf=") + rho, std::string("solver.dt=") + dt,
-                           "solver.tolerance=1e-12"},
-                          2.0),
+          rampedSpaghetti(
+              {"solver.integrator=generalized_alpha", std::string("solver.rho_inf=") + rho,
+               std::string("solver.dt=") + dt, "solver.tolerance=1e-12"},
+              2.0),
           ref));
     for (int k = 0; k + 1 < 3; ++k) {
       const double order = std::log2(err[k] / err[k + 1]);
@@ -267,8 +268,8 @@ TEST(GeneralizedAlpha, SpaghettiCentreOfMassAndMomentaFollowTheClosedForm) {
                                 : 3.0 + F * tau * tau / (2 * mass) + F * tau / mass * (t - tau);
       comErr = std::max({comErr, std::abs(o.beams[0].centreOfMass.x() - x),
                          std::abs(o.beams[0].centreOfMass.y() - 4.0)});
-      pErr = std::max({pErr, std::abs(o.momentum.x() - F * std::min(t, tau)),
-                       std::abs(o.momentum.y())});
+      pErr = std::max(
+          {pErr, std::abs(o.momentum.x() - F * std::min(t, tau)), std::abs(o.momentum.y())});
       if (t < tau) continue;
       if (std::isnan(H0)) H0 = o.angularMomentum;
       hMax = std::max(hMax, std::abs(o.angularMomentum - H0) / std::abs(H0));
@@ -305,9 +306,9 @@ TEST(GeneralizedAlpha, TheJointResidualStaysAtRoundOff) {
 // happened: the time the step was to reach, the iteration, the errors, half the step to try;
 // the state is the last good one.
 TEST(GeneralizedAlpha, ANewtonFailureIsReportedWithItsLocation) {
-  const Model m = buildModel(
-      loadScene(test::scenepath("flying_spaghetti.toml"),
-                {"solver.integrator=generalized_alpha", "solver.dt=1e-2", "solver.max_iterations=1"}));
+  const Model m = buildModel(loadScene(
+      test::scenepath("flying_spaghetti.toml"),
+      {"solver.integrator=generalized_alpha", "solver.dt=1e-2", "solver.max_iterations=1"}));
   const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
   Simulator sim(dyn, m.solver);
   State s = dyn->initialState();

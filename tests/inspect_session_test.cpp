@@ -582,7 +582,7 @@ TEST(InspectSession, AFullNewtonAlphaRunContinuesBitForBitAfterLoadAndBack) {
 // and neither SimulatorMemo nor a checkpoint carries it: after a load (no factor) or a back (the
 // factor of a later step) the first step solves with another matrix and its converged q differs
 // in the last bits. Enabled once the engine restores the factor (reported to the engine owner).
-TEST(InspectSession, DISABLED_AModifiedNewtonAlphaRunContinuesBitForBitAfterLoadAndBack) {
+TEST(InspectSession, AModifiedNewtonAlphaRunContinuesBitForBitAfterLoadAndBack) {
   expectAlphaContinuesAfterLoadAndBack("modified");
 }
 

@@ -20,9 +20,9 @@ using nlohmann::json;
 constexpr const char* kFormat = "efgsim-checkpoint";
 // Version 2: contact records with their depth, peak time, impulse, base step and frequency
 // (events, issue 14); a version 1 file lacks what continues an open contact bit for bit.
-// Version 3: generalized-alpha's algorithmic acceleration (alpha_acc, of the state at alpha_t)
-// and Newton counts. A version 2 file (of RK4 or dopri5: written before generalized-alpha) is
-// still read, with neither.
+// Version 3: generalized-alpha's algorithmic acceleration (alpha_acc, of the state at alpha_t),
+// where its iteration matrix was assembled (alpha_tangent_q, alpha_tangent_h) and Newton counts. A
+// version 2 file (of RK4 or dopri5: written before generalized-alpha) is still read, with neither.
 constexpr int kVersion = 3;
 constexpr int kOldestVersion = 2;
 
@@ -86,6 +86,8 @@ int smallInteger(const json& v, const std::string& what, long lo, long hi) {
 void readAlpha(const json& m, SimulatorMemo& memo) {
   memo.alphaAcc = unvec(field(m, "alpha_acc"), "simulator.alpha_acc");
   memo.alphaT = unhex(field(m, "alpha_t"), "simulator.alpha_t");
+  memo.alphaTangent.q = unvec(field(m, "alpha_tangent_q"), "simulator.alpha_tangent_q");
+  memo.alphaTangent.h = unhex(field(m, "alpha_tangent_h"), "simulator.alpha_tangent_h");
   const json& n = field(m, "newton");
   auto count = [&](const char* key) {
     if (!n.is_object() || !n.contains(key))
@@ -139,6 +141,8 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
                     {"open", c.memo.open},
                     {"alpha_acc", vec(c.memo.alphaAcc)},
                     {"alpha_t", hex(c.memo.alphaT)},
+                    {"alpha_tangent_q", vec(c.memo.alphaTangent.q)},
+                    {"alpha_tangent_h", hex(c.memo.alphaTangent.h)},
                     {"newton",
                      {{"steps", c.memo.newton.steps},
                       {"iterations", c.memo.newton.iterations},
@@ -309,6 +313,12 @@ void checkAlpha(const Checkpoint& c, const Dynamics& dyn) {
   const SimulatorMemo& m = c.memo;
   if (m.alphaAcc.size() != 0) checkVector(m.alphaAcc, "simulator.alpha_acc", dyn.size());
   finiteIn(m.alphaT, "simulator.alpha_t", 0.0, c.state.t);
+  // Where modified Newton's iteration matrix was assembled: a state of the run, a step > 0.
+  if (m.alphaTangent.q.size() != 0) {
+    checkVector(m.alphaTangent.q, "simulator.alpha_tangent_q", dyn.size());
+    finiteIn(m.alphaTangent.h, "simulator.alpha_tangent_h", 1e-300,
+             std::numeric_limits<double>::max());
+  }
   const NewtonCounts& n = m.newton;
   for (const auto& [v, name] : {std::pair{n.steps, "simulator.newton.steps"},
                                 {n.iterations, "simulator.newton.iterations"},
