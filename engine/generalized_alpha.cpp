@@ -8,11 +8,6 @@ namespace {
 
 // A correction that raises the error this much over the first is divergence, not a slow start.
 constexpr double kDivergence = 1e6;
-// Modified Newton refreshes the iteration matrix when an iteration reduced the error by less
-// than this factor. Measured on the spaghetti at dt = 1e-2: 0.25 gives 5.3 iterations and 0.04
-// factorizations per step (46.9k steps/s), 0.1 gives 4.4 and 0.075 (51.1k), 0.05 gives 3.9 and
-// 0.12 (41.6k).
-constexpr double kSlowContraction = 0.1;
 
 }  // namespace
 

@@ -48,6 +48,7 @@ struct NewtonCounts {
   long residuals = 0;       // evaluations of R (each one of Dynamics::acceleration)
   long tangents = 0;        // assemblies of M + beta' h^2 K
   long factorizations = 0;  // LU factorizations of it
+  long halvings = 0;        // steps redone as two halves after a Newton failure
 };
 
 // Where the iteration matrix in use was assembled: the iterate q and the step h (empty q:
@@ -75,6 +76,11 @@ class GeneralizedAlpha {
   GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics, const SolverSpec& spec);
 
   const AlphaCoefficients& coefficients() const { return c_; }
+  // Modified Newton refreshes the iteration matrix when an iteration reduced the error by less
+  // than this factor. Measured on the spaghetti at dt = 1e-2: 0.25 gives 5.3 iterations and 0.04
+  // factorizations per step (46.9k steps/s), 0.1 gives 4.4 and 0.075 (51.1k), 0.05 gives 3.9 and
+  // 0.12 (41.6k).
+  static constexpr double kSlowContraction = 0.1;
 
   // One step from s to t1 in place (t = t1 exactly, q, qdot, work; s.step untouched). `alpha`
   // is the algorithmic acceleration a_n of s (in: of s, or empty to start with a = qdd at s;

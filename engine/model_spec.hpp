@@ -159,6 +159,9 @@ struct SolverSpec {
   // Its Newton iteration matrix M + beta' h^2 K: refreshed only when the convergence slows
   // (modified Newton), or at every iteration (full Newton).
   enum class NewtonUpdate { Modified, Full } newtonUpdate = NewtonUpdate::Modified;
+  // A step whose Newton fails is redone as two halves, down to dt / 2^stepHalvings, before
+  // the run fails (the steps stay on the dt grid).
+  int stepHalvings = 6;
   double rtol = 1e-6;     // adaptive: relative tolerance
   double atol = 1e-9;     // adaptive: absolute tolerance [length, rad and per time]
   double outputDt = 0.0;  // history interval [time]; 0: every step up to 2000 rows

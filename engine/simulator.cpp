@@ -110,6 +110,7 @@ void Simulator::begin(const State& s) {
   memo_.energy0 = dyn_.mechanicalEnergy(s.q, s.qdot, ws_);
   if (dyn_.hasGravity()) memo_.energy0 += dyn_.gravityEnergyOf(ws_.full);
   memo_.maxWork = 0.0;
+  allowance_ = energyAllowance();  // here, once: a step allocates nothing
 }
 
 // Step n ends at (n + 1) dt exactly (no accumulated round-off in t).
@@ -281,14 +282,20 @@ bool Simulator::implicitStep(State& s) {
 // One implicit step to `end`, or, if an end stop's phase changes in it, steps to each change
 // (located on the cubic Hermite interpolant of the penetration, then refined by secant steps
 // on the step's length) and on to `end`.
-bool Simulator::implicitPiece(State& s, double end) {
+bool Simulator::implicitPiece(State& s, double end, int depth) {
   const auto& bp = dyn_.breakpoints();
   for (int cuts = 0;; ++cuts) {
     copy(s, ev0_);
-    ev0_.t = s.t;
     alphaSave_ = memo_.alphaAcc;
     const bool jump = std::binary_search(bp.begin(), bp.end(), s.t);
-    if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton, memo_.alphaTangent)) return false;
+    if (!alpha_->step(s, end, jump, memo_.alphaAcc, memo_.newton, memo_.alphaTangent)) {
+      // Newton failed (s is the step's start): two halves, down to dt / 2^step_halvings.
+      if (depth >= spec_.stepHalvings) return false;
+      memo_.alphaAcc = alphaSave_;
+      ++memo_.newton.halvings;
+      const double mid = s.t + 0.5 * (end - s.t);
+      return implicitPiece(s, mid, depth + 1) && implicitPiece(s, end, depth + 1);
+    }
     double tau = end - ev0_.t;
     if (stops_ && cuts < kMaxImplicitCuts && !locatePhaseChange(ev0_, s, jump, tau)) return false;
     memo_.alphaT = s.t;
@@ -361,6 +368,8 @@ bool Simulator::newtonFailed(State& s) {
     << f.t << std::setprecision(6) << " (iteration " << f.iterations << ": residual " << f.residual
     << ", last correction " << f.correction << ", against solver.tolerance = " << f.tolerance
     << "; both as the displacement beta' h^2 |.| they make, relative to the scene's size)";
+  if (spec_.stepHalvings > 0)
+    m << "; the step was halved " << spec_.stepHalvings << " times (solver.step_halvings)";
   fail(s, m.str(), Hint::None);
   failure_.suggestedDt = 0.5 * spec_.dt;
   m.str("");
@@ -430,7 +439,7 @@ bool Simulator::checkStep(State& s) {
     // A drive's ramp puts in energy that grows as a high power of t: in its first steps RK4's
     // truncation error exceeds it at a scale no blow-up has (1e-12 of the drives' kinetic
     // energy scale, Dynamics::driveEnergyScale), which is ignored.
-    if (created > 0.0 && created > energyAllowance() * (memo_.energy0 + memo_.maxWork) &&
+    if (created > 0.0 && created > allowance_ * (memo_.energy0 + memo_.maxWork) &&
         created > 1e-12 * dyn_.driveEnergyScale()) {
       std::ostringstream m;
       m << "energy was created: E_kin + E_strain + E_stop"
@@ -578,6 +587,7 @@ void Simulator::restore(const SimulatorMemo& m) {
   if (stops_) memo_.contacts.reserve(std::max<std::size_t>(1024, 2 * m.contacts.size()));
   rk_.setEvaluations(m.rhsEvaluations);
   if (alpha_) alpha_->restoreTangent(memo_.alphaTangent);
+  if (memo_.started) allowance_ = energyAllowance();  // begin() is not run again
 }
 
 }  // namespace efgsim

@@ -137,7 +137,7 @@ class Simulator {
   bool adaptiveStep(State& s);  // one accepted Dormand-Prince step
   bool implicitStep(State& s);  // generalized-alpha to the next multiple of dt
   bool newtonFailed(State& s);  // records the Newton failure (false)
-  bool implicitPiece(State& s, double end);
+  bool implicitPiece(State& s, double end, int depth = 0);
   bool locatePhaseChange(const State& a, State& b, bool jump, double& tau);
   static double hermiteRoot(double g0, double g1, double d0, double d1);
   // At most this many stop phase changes are located inside one implicit piece.
@@ -193,6 +193,7 @@ class Simulator {
   RungeKutta rk_;
   std::unique_ptr<GeneralizedAlpha> alpha_;  // solver.integrator = "generalized_alpha"
   Eigen::VectorXd alphaSave_;                // a_n at an implicit step's start (redone steps)
+  double allowance_ = 1.0;                   // energyAllowance() of the run
   SimulatorMemo memo_;
   double blowUp_;       // displacement bound beyond which the run has blown up [length]
   bool stops_ = false;  // some joint has an end stop: only then is any stop evaluated

@@ -222,6 +222,8 @@ TEST(CheckpointLoad, AGeneralizedAlphaMemoryOfAnotherRunIsRefusedByName) {
         [](json& j) { j["simulator"]["alpha_tangent_h"] = hex(0.0); }},
        {"newton iterations negative", "simulator.newton.iterations",
         [](json& j) { j["simulator"]["newton"]["iterations"] = -1; }},
+       {"newton halvings negative", "simulator.newton.halvings",
+        [](json& j) { j["simulator"]["newton"]["halvings"] = -1; }},
        {"newton factorizations missing", "simulator.newton.factorizations",
         [](json& j) { j["simulator"]["newton"].erase("factorizations"); }},
        {"t off the step grid", "state.t",

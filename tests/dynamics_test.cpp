@@ -236,7 +236,8 @@ TEST(Simulator, BlowUpIsDetectedWithASuggestedStep) {
 }
 
 TEST(Simulator, StepAllocatesNothing) {
-  for (auto integrator : {SolverSpec::Integrator::Rk4, SolverSpec::Integrator::DormandPrince54}) {
+  for (auto integrator : {SolverSpec::Integrator::Rk4, SolverSpec::Integrator::DormandPrince54,
+                          SolverSpec::Integrator::GeneralizedAlpha}) {
     const SimplySupported p;
     ModelSpec spec = p.spec(ShapeMethod::Efg, 21, 1e-3);
     spec.solver.integrator = integrator;
@@ -262,19 +263,24 @@ TEST(Simulator, StepAllocatesNothing) {
 }
 
 // The same across end-stop contacts located as events (engine/stop_events.cpp): the pieces,
-// trial integrations and the contact log's records allocate nothing (the log has room).
+// trial integrations and the contact log's records allocate nothing (the log has room); and
+// generalized-alpha's steps cut where a stop engages or releases, with their Newton
+// iterations and refactorizations.
 TEST(Simulator, StepAcrossContactEventsAllocatesNothing) {
-  const Model m = buildModel(loadScene(test::scenepath("translational_joint.toml"), {}));
-  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
-  Simulator sim(dynamics, m.solver);
-  State s = dynamics->initialState();
-  while (s.t < 1.345) ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
-  gAllocations = 0;
-  gCounting = true;
-  for (int k = 0; k < 30; ++k) sim.advance(s);  // the first four engagements
-  gCounting = false;
-  EXPECT_EQ(gAllocations.load(), 0);
-  EXPECT_GE(sim.contacts().size(), 4u);
+  for (const char* integrator : {"rk4", "generalized_alpha"}) {
+    const Model m = buildModel(loadScene(test::scenepath("translational_joint.toml"),
+                                         {std::string("solver.integrator=") + integrator}));
+    const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(m));
+    Simulator sim(dynamics, m.solver);
+    State s = dynamics->initialState();
+    while (s.t < 1.345) ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
+    gAllocations = 0;
+    gCounting = true;
+    for (int k = 0; k < 30; ++k) sim.advance(s);  // the first four engagements
+    gCounting = false;
+    EXPECT_EQ(gAllocations.load(), 0) << integrator;
+    EXPECT_GE(sim.contacts().size(), 4u) << integrator;
+  }
 }
 
 // The adaptive Dormand-Prince pair converges to the RK4 reference as its tolerance tightens.

@@ -302,13 +302,13 @@ TEST(GeneralizedAlpha, TheJointResidualStaysAtRoundOff) {
   EXPECT_GE(sim.contacts().size(), 2u);
 }
 
-// A Newton that does not converge within solver.max_iterations fails the run where it
-// happened: the time the step was to reach, the iteration, the errors, half the step to try;
-// the state is the last good one.
+// A Newton that does not converge within solver.max_iterations (and no halving allowed) fails
+// the run where it happened: the time the step was to reach, the iteration, the errors, half
+// the step to try; the state is the last good one.
 TEST(GeneralizedAlpha, ANewtonFailureIsReportedWithItsLocation) {
-  const Model m = buildModel(loadScene(
-      test::scenepath("flying_spaghetti.toml"),
-      {"solver.integrator=generalized_alpha", "solver.dt=1e-2", "solver.max_iterations=1"}));
+  const Model m = buildModel(loadScene(test::scenepath("flying_spaghetti.toml"),
+                                       {"solver.integrator=generalized_alpha", "solver.dt=1e-2",
+                                        "solver.max_iterations=1", "solver.step_halvings=0"}));
   const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
   Simulator sim(dyn, m.solver);
   State s = dyn->initialState();
@@ -323,4 +323,22 @@ TEST(GeneralizedAlpha, ANewtonFailureIsReportedWithItsLocation) {
   EXPECT_NE(msg.find("(iteration 1: residual "), std::string::npos) << msg;
   EXPECT_NE(msg.find("try solver.dt = 0.005"), std::string::npos) << msg;
   EXPECT_NE(msg.find("solver.max_iterations = 1"), std::string::npos) << msg;
+}
+
+// The same Newton, allowed to halve a failing step: the run completes, the steps that needed
+// it are counted, and every step still ends on the dt grid.
+TEST(GeneralizedAlpha, AFailingStepIsHalvedAndTheRunGoesOn) {
+  const Model m = buildModel(
+      loadScene(test::scenepath("flying_spaghetti.toml"),
+                {"solver.integrator=generalized_alpha", "solver.dt=1e-2", "solver.max_iterations=1",
+                 "solver.step_halvings=8", "solver.t_end=1"}));
+  const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
+  Simulator sim(dyn, m.solver);
+  State s = dyn->initialState();
+  while (!sim.finished(s)) {
+    ASSERT_TRUE(sim.advance(s)) << sim.failure().message;
+    EXPECT_NEAR(s.t, 1e-2 * static_cast<double>(s.step), 1e-12);
+  }
+  EXPECT_GT(sim.newtonCounts().halvings, 0);
+  EXPECT_EQ(s.step, 100);
 }

@@ -48,6 +48,10 @@ find_package(benchmark REQUIRED)
 add_executable(efgsim_bench bench/bench_step.cpp)
 target_link_libraries(efgsim_bench PRIVATE efgsim_scene benchmark::benchmark efgsim_warnings)
 target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 16's accuracy-vs-speed and dissipation tables (docs/results/accuracy-vs-speed.md).
+add_executable(efgsim_accuracy bench/accuracy_vs_speed.cpp)
+target_link_libraries(efgsim_accuracy PRIVATE efgsim_scene efgsim_warnings)
+target_compile_definitions(efgsim_accuracy PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(efgsim_bench_render bench/bench_render.cpp)
 target_link_libraries(efgsim_bench_render PRIVATE efgsim_tool_common efgsim_scene efgsim_render
                                                   fmt::fmt efgsim_warnings)

@@ -236,6 +236,7 @@ struct DynamicRun {
                    {"residuals", n.residuals},
                    {"tangents", n.tangents},
                    {"factorizations", n.factorizations},
+                   {"halvings", n.halvings},
                    {"iterations_per_step", static_cast<double>(n.iterations) / steps},
                    {"residuals_per_step", static_cast<double>(n.residuals) / steps},
                    {"factorizations_per_step", static_cast<double>(n.factorizations) / steps}};

@@ -241,15 +241,19 @@ void newtonLines(Report& r, const Model& model, const Dynamics& dyn) {
       "solves (M + beta' h^2 K) dx = -M R with an LU factor (partial pivoting) of the dense "
       "{} x {} iteration matrix, beta' = beta (1 - alpha_f) / (1 - alpha_m) = {:.6g}, K = {}",
       n, n, betaPrime, K));
-  r.line(fmt::format(
-      "  the factor is refreshed {}; converged when max_i |beta' h^2 R_i| / scale_i <= "
-      "tolerance = {:g} (scale: the largest beam length for lengths, 1 rad for rotations), "
-      "at most {} iterations",
+  const std::string refresh =
       s.newtonUpdate == SolverSpec::NewtonUpdate::Full
-          ? "at every iteration (full Newton)"
-          : "when an iteration reduces the error by less than a factor 4, when h or an end "
-            "stop's side changes (modified Newton; otherwise kept across steps)",
-      s.tolerance, s.maxIterations));
+          ? std::string("at every iteration (full Newton)")
+          : fmt::format(
+                "when an iteration reduces the error by less than a factor {:g}, when h "
+                "or an end stop's side changes (modified Newton; otherwise kept across "
+                "steps)",
+                1.0 / GeneralizedAlpha::kSlowContraction);
+  r.line(fmt::format(
+      "  the factor is refreshed {}; converged when max_i |beta' h^2 R_i| / scale_i, or the same "
+      "of the last correction, <= tolerance = {:g} (scale: the largest beam length for lengths, "
+      "1 rad for rotations), at most {} iterations",
+      refresh, s.tolerance, s.maxIterations));
 }
 
 // Runs the first steps of generalized-alpha on a fresh simulator (a copy of the initial state)

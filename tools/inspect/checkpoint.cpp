@@ -99,6 +99,7 @@ void readAlpha(const json& m, SimulatorMemo& memo) {
   memo.newton.residuals = count("residuals");
   memo.newton.tangents = count("tangents");
   memo.newton.factorizations = count("factorizations");
+  memo.newton.halvings = count("halvings");
 }
 
 }  // namespace
@@ -148,7 +149,8 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
                       {"iterations", c.memo.newton.iterations},
                       {"residuals", c.memo.newton.residuals},
                       {"tangents", c.memo.newton.tangents},
-                      {"factorizations", c.memo.newton.factorizations}}}};
+                      {"factorizations", c.memo.newton.factorizations},
+                      {"halvings", c.memo.newton.halvings}}}};
   j["energy_history"] = {{"stride", c.energyStride},
                          {"scale", hex(c.energyScale)},
                          {"energy", c.energy},
@@ -324,7 +326,8 @@ void checkAlpha(const Checkpoint& c, const Dynamics& dyn) {
                                 {n.iterations, "simulator.newton.iterations"},
                                 {n.residuals, "simulator.newton.residuals"},
                                 {n.tangents, "simulator.newton.tangents"},
-                                {n.factorizations, "simulator.newton.factorizations"}})
+                                {n.factorizations, "simulator.newton.factorizations"},
+                                {n.halvings, "simulator.newton.halvings"}})
     if (v < 0) bad(name, fmt::format("{} is negative", v));
 }
 

@@ -146,6 +146,7 @@ struct Loader {
     s.newtonUpdate = r.choice("newton", {"modified", "full"}, "modified") == "full"
                          ? SolverSpec::NewtonUpdate::Full
                          : SolverSpec::NewtonUpdate::Modified;
+    s.stepHalvings = static_cast<int>(r.integer("step_halvings", 0, 30, 6));
     s.rtol = r.number("rtol", 1e-6);
     if (!(s.rtol > 0.0 && s.rtol <= 0.1)) r.fail("rtol", "must be in (0, 0.1]");
     s.atol = r.number("atol", 1e-9);
