@@ -286,8 +286,9 @@ TEST(GeneralizedAlpha, SpaghettiCentreOfMassAndMomentaFollowTheClosedForm) {
 // The translational joint is eliminated (Eq. 26 holds by construction of d(q)): its residual
 // stays at round-off through the implicit steps, contacts with the end stop included.
 TEST(GeneralizedAlpha, TheJointResidualStaysAtRoundOff) {
-  const Model m = buildModel(loadScene(test::scenepath("translational_joint.toml"),
-                                       {"solver.integrator=generalized_alpha", "solver.dt=1e-4"}));
+  const Model m =
+      buildModel(loadScene(test::scenepath("translational_joint.toml"),
+                           {"solver.integrator=generalized_alpha", "solver.dt=2.5e-4"}));
   const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
   SolverSpec spec = m.solver;
   spec.tEnd = 1.5;  // the first contacts are at 1.35 to 1.47

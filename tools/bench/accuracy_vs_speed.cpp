@@ -39,6 +39,7 @@ struct Case {
   // The error's scale from the reference history.
   std::function<double(const std::vector<Eigen::VectorXd>&)> scale;
   std::string errorName;
+  bool reference = false;  // set for the reference run: no wall-time cap
 };
 
 struct Run {
@@ -52,7 +53,8 @@ struct Run {
 };
 
 Run simulate(const Case& c, const std::string& integrator, double rho, double dt) {
-  std::vector<std::string> sets{"solver.integrator=" + integrator, "solver.dt=" + std::to_string(dt),
+  std::vector<std::string> sets{"solver.integrator=" + integrator,
+                                "solver.dt=" + std::to_string(dt),
                                 "solver.t_end=" + std::to_string(c.tEnd)};
   char buf[64];
   std::snprintf(buf, sizeof buf, "solver.dt=%.17g", dt);
@@ -68,22 +70,34 @@ Run simulate(const Case& c, const std::string& integrator, double rho, double dt
   r.rho = rho;
   r.dt = dt;
   r.history.assign(times.size(), Eigen::VectorXd());
-  sim.setLandingTimes(times, [&](std::size_t k, const State& s) { r.history[k] = c.observe(*dyn, s); });
+  sim.setLandingTimes(times,
+                      [&](std::size_t k, const State& s) { r.history[k] = c.observe(*dyn, s); });
   State s = dyn->initialState();
   const auto t0 = std::chrono::steady_clock::now();
   r.ok = true;
-  while (!sim.finished(s))
+  // A run is given kMaxWall seconds (a generalized-alpha run halving its steps at every
+  // contact can take minutes): one that needs more is reported as stopped.
+  constexpr double kMaxWall = 30.0;
+  while (!sim.finished(s)) {
     if (!sim.advance(s)) {
       r.ok = false;
       r.failure = sim.failure().message.substr(0, 80);
       break;
     }
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kMaxWall &&
+        !c.reference) {
+      r.ok = false;
+      r.failure = "stopped after 30 s at t = " + std::to_string(s.t);
+      break;
+    }
+  }
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.steps = s.step;
   if (sim.implicit()) {
     const NewtonCounts& n = sim.newtonCounts();
     r.iterations = static_cast<double>(n.iterations) / static_cast<double>(std::max(1L, n.steps));
-    r.factorizations = static_cast<double>(n.factorizations) / static_cast<double>(std::max(1L, n.steps));
+    r.factorizations =
+        static_cast<double>(n.factorizations) / static_cast<double>(std::max(1L, n.steps));
   }
   return r;
 }
@@ -116,24 +130,27 @@ void measure(const Case& c, double refFactor, const std::vector<double>& rk4Fact
   const double limit = rk4Limit(c);
   std::printf("\n### %s\n\nRK4 limit dt = %.4g (at t = 0, end stops excluded); error: %s\n\n",
               c.title.c_str(), limit, c.errorName.c_str());
-  const Run ref = simulate(c, "rk4", 0.0, refFactor * limit);
+  Case rc = c;
+  rc.reference = true;
+  const Run ref = simulate(rc, "rk4", 0.0, refFactor * limit);
   if (!ref.ok) {
     std::printf("reference failed: %s\n", ref.failure.c_str());
     return;
   }
   const double scale = c.scale(ref.history);
-  std::printf("reference: RK4 at dt = %.4g (%.3g x the limit), %ld steps, %.2f s\n\n",
-              ref.dt, refFactor, ref.steps, ref.wall);
-  std::printf("| integrator | dt / RK4 limit | dt | steps | wall [s] | error | Newton it./step | "
-              "factorizations/step |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("reference: RK4 at dt = %.4g (%.3g x the limit), %ld steps, %.2f s\n\n", ref.dt,
+              refFactor, ref.steps, ref.wall);
+  std::printf(
+      "| integrator | dt / RK4 limit | dt | steps | wall [s] | error | Newton it./step | "
+      "factorizations/step |\n|---|---|---|---|---|---|---|---|\n");
   std::vector<Run> runs;
   for (double f : rk4Factors) runs.push_back(simulate(c, "rk4", 0.0, f * limit));
   for (double rho : {1.0, 0.9, 0.5})
     for (double f : gaFactors) runs.push_back(simulate(c, "generalized_alpha", rho, f * limit));
   for (Run& r : runs) {
     r.error = r.ok ? errorOf(r, ref, scale) : NAN;
-    std::printf("| %s | %g | %.4g | %ld | %.3f | %s | %s | %s |\n", label(r).c_str(),
-                r.dt / limit, r.dt, r.steps, r.wall,
+    std::printf("| %s | %g | %.4g | %ld | %.3f | %s | %s | %s |\n", label(r).c_str(), r.dt / limit,
+                r.dt, r.steps, r.wall,
                 r.ok ? (std::to_string(r.error).c_str()) : ("failed: " + r.failure).c_str(),
                 r.integrator == "rk4" ? "" : std::to_string(r.iterations).substr(0, 4).c_str(),
                 r.integrator == "rk4" ? "" : std::to_string(r.factorizations).substr(0, 5).c_str());
@@ -174,10 +191,13 @@ Eigen::Matrix3d amplification(double rho, double wh) {
 // A linear clamped cantilever (21 EFG nodes) vibrating in one mode from rest: the decay per
 // step, from a least-squares fit of ln E over the steps after the first 20.
 void dissipation() {
-  std::printf("\n### Numerical dissipation\n\nlinear cantilever, one mode excited from rest; "
-              "measured: exp(slope / 2) of a least-squares line through ln E_n over the steps "
-              "fitted (from step 20 to 220 or to where E < 1e-20 E_0); closed form: spectral radius of the amplification "
-              "matrix\n\n| rho_inf | omega h | measured | closed form | steps fitted |\n|---|---|---|---|---|\n");
+  std::printf(
+      "\n### Numerical dissipation\n\nlinear cantilever, one mode excited from rest; "
+      "measured: exp(slope / 2) of a least-squares line through ln E_n over the steps "
+      "fitted (from step 20 to 220 or to where E < 1e-20 E_0); closed form: spectral radius of the "
+      "amplification "
+      "matrix\n\n| rho_inf | omega h | measured | closed form | steps fitted "
+      "|\n|---|---|---|---|---|\n");
   ModelSpec s;
   s.solver.kind = SolverKind::Dynamic;
   s.solver.linear = true;
@@ -250,7 +270,8 @@ void dissipation() {
 int main(int argc, char** argv) {
   std::vector<std::string> what(argv + 1, argv + argc);
   if (what.empty()) what = {"dissipation", "spaghetti", "joint", "slender"};
-  const std::vector<double> rk4F{0.9, 0.45, 0.225, 0.1125}, gaF{0.25, 0.5, 1, 2, 5, 10, 20, 50, 100};
+  const std::vector<double> rk4F{0.9, 0.45, 0.225, 0.1125},
+      gaF{0.25, 0.5, 1, 2, 5, 10, 20, 50, 100};
   for (const std::string& w : what) {
     if (w == "dissipation") dissipation();
     if (w == "spaghetti")

@@ -85,6 +85,19 @@ void BM_SpaghettiAlphaStep(benchmark::State& bs) {
 }
 BENCHMARK(BM_SpaghettiAlphaStep);
 
+// Generalized-alpha on the joint across the first contacts (dt = 1e-3: the steps are cut where
+// the stop engages and releases) and on the slender cantilever at 100 times the RK4 limit.
+void BM_JointAlphaStepAcrossContact(benchmark::State& bs) {
+  runSteps(bs, {"solver.integrator=generalized_alpha"}, 1.345, false, "translational_joint.toml",
+           30);
+}
+BENCHMARK(BM_JointAlphaStepAcrossContact);
+
+void BM_SlenderCantileverAlphaStep(benchmark::State& bs) {
+  runSteps(bs, {"solver.dt=2.784e-5"}, 0.05, false, "slender_cantilever.toml", 1000);
+}
+BENCHMARK(BM_SlenderCantileverAlphaStep);
+
 // The translational joint at the paper's resolution (43 generalized coordinates): steps with
 // the stop free (t = 0.2 .. 0.7), and steps across the first contacts (t = 1.345 .. 1.375), where
 // the engaged stop is sub-stepped.
