@@ -40,6 +40,7 @@ GeneralizedAlpha::GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics, con
   const std::vector<char> rotation = dyn_.rotationCoordinates();
   scale_.resize(n);
   for (int i = 0; i < n; ++i) scale_[i] = rotation[static_cast<std::size_t>(i)] ? 1.0 : L;
+  floor_ = 1.0 / (spec.tEnd * spec.tEnd);
   ws_ = dyn_.workspace();
   tw_ = dyn_.tangentWorkspace();
   S_ = Eigen::MatrixXd::Zero(n, n);
@@ -81,18 +82,30 @@ void GeneralizedAlpha::kinematics(double h) {
   dyn_.imposeDrives(trial_);
 }
 
-// R = x - A(t1, q, qdot); the error max |beta' h^2 R_i| / scale_i (NaN-safe: NaN is returned).
-double GeneralizedAlpha::residual(double h, NewtonCounts& counts) {
+// The acceleration scale the errors are relative to: max_i |x_i| / scale_i + 1 / t_end^2
+// (the floor: a run at rest or quasi-static still needs its accelerations to 1 / t_end^2).
+double GeneralizedAlpha::accelerationScale() const {
+  double a = 0.0;
+  for (int i = 0; i < x_.size(); ++i) a = std::max(a, std::abs(x_[i]) / scale_[i]);
+  return a + floor_;
+}
+
+// R = x - A(t1, q, qdot); the error max_i |R_i| / scale_i relative to the acceleration scale
+// (NaN-safe: a NaN is returned).
+double GeneralizedAlpha::residual(NewtonCounts& counts) {
   power1_ = dyn_.acceleration(trial_.t, -1, trial_.q, trial_.qdot, A_, ws_);
   ++counts.residuals;
   R_ = x_ - A_;
-  const double cq = c_.beta * (1.0 - c_.alphaF) / (1.0 - c_.alphaM) * h * h;
+  return relativeError(R_);
+}
+
+double GeneralizedAlpha::relativeError(const Eigen::VectorXd& v) const {
   double e = 0.0;
-  for (int i = 0; i < R_.size(); ++i) {
-    const double r = std::abs(cq * R_[i]) / scale_[i];
+  for (int i = 0; i < v.size(); ++i) {
+    const double r = std::abs(v[i]) / scale_[i];
     if (!(r <= e)) e = r;  // keeps a NaN
   }
-  return e;
+  return e / accelerationScale();
 }
 
 // A factor for another step (beyond round-off of h: t1 - t_n differs in its last bits from
@@ -140,19 +153,20 @@ void GeneralizedAlpha::restoreTangent(const TangentPoint& tangent) {
 }
 
 // Newton from the predictor x = qdd_n (the constant acceleration): corrections
-// (M + beta' h^2 K) dx = -M R until the error of the residual, or the displacement of the last
-// correction (which stays meaningful where R's round-off, growing as h^4, does not), is within
-// the tolerance.
+// (M + beta' h^2 K) dx = -M R until the residual's error is within the tolerance, or the last
+// correction's, if it was made with a matrix assembled at that iterate (then the error left is
+// of the order of its square; a stale factor's small correction says nothing). The second
+// stays meaningful where R's round-off (growing as (omega h)^2) does not.
 bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts, TangentPoint& tangent) {
-  const double cq = c_.beta * (1.0 - c_.alphaF) / (1.0 - c_.alphaM) * h * h;
   x_ = acc0_;
   fresh_ = false;
   double first = NAN, previous = 0.0;
   correction_ = INFINITY;
+  bool freshCorrection = false;
   for (int it = 0;; ++it) {
     kinematics(h);
-    const double e = residual(h, counts);
-    if (e <= tolerance_ || correction_ <= tolerance_) return true;
+    const double e = residual(counts);
+    if (e <= tolerance_ || (freshCorrection && correction_ <= tolerance_)) return true;
     if (!std::isfinite(e)) return fails(it, e, "diverged (the state is not finite)");
     if (it == 0) first = e;
     if (e > kDivergence * first) return fails(it, e, "diverged");
@@ -163,11 +177,8 @@ bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts, TangentPoint& tan
     dyn_.massTimes(trial_.q, R_, MR_, ws_);
     dx_.noalias() = lu_.solve(MR_);
     x_ -= dx_;
-    correction_ = 0.0;
-    for (int i = 0; i < dx_.size(); ++i) {
-      const double d = std::abs(cq * dx_[i]) / scale_[i];
-      if (!(d <= correction_)) correction_ = d;
-    }
+    correction_ = relativeError(dx_);
+    freshCorrection = fresh_;
     fresh_ = full_;
     ++counts.iterations;
   }

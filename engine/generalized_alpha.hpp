@@ -63,8 +63,8 @@ struct TangentPoint {
 struct NewtonFailure {
   double t = 0.0;           // the time the step was to reach [time]
   int iterations = 0;       // iterations made
-  double residual = 0.0;    // max |beta' h^2 R_i| / scale_i at the last iterate
-  double correction = 0.0;  // max |beta' h^2 dx_i| / scale_i of the last correction
+  double residual = 0.0;    // the residual's error at the last iterate (see scales())
+  double correction = 0.0;  // the last correction's
   double tolerance = 0.0;   // solver.tolerance
   std::string reason;       // "did not converge", "diverged", "the iteration matrix is singular"
 };
@@ -93,16 +93,21 @@ class GeneralizedAlpha {
   void restoreTangent(const TangentPoint& tangent);
   const NewtonFailure& failure() const { return failure_; }
 
-  // The convergence test: max_i |beta' h^2 R_i| / scale_i <= tolerance, or the same of the last
-  // correction dx, with scale_i the scene's size L (the largest beam length) for a length
-  // (and a sliding coordinate), 1 rad for a rotation.
+  // The convergence test: max_i |R_i| / scale_i <= tolerance x (max_i |x_i| / scale_i +
+  // 1 / t_end^2), or the same of the last correction dx made with a fresh matrix, with scale_i
+  // the scene's size L (the largest beam length) for a length (and a sliding coordinate),
+  // 1 rad for a rotation: the accelerations to a relative tolerance. (A displacement
+  // tolerance, |beta' h^2 R|, let the velocity error h R grow as 1 / h: measured on the
+  // slider-crank, E_kin at t = 3 went from 147 to 128 as dt fell from 4e-4 to 2.5e-5, RK4 138.)
   const Eigen::VectorXd& scales() const { return scale_; }
 
  private:
   // Stages of step(): the acceleration at the start, the predictor, the Newton loop.
   void start(const State& s, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
   void kinematics(double h);                        // x -> a_{n+1}, q, qdot (the drives at t1)
-  double residual(double h, NewtonCounts& counts);  // R(x), and its error
+  double residual(NewtonCounts& counts);  // R(x), and its error
+  double relativeError(const Eigen::VectorXd& v) const;
+  double accelerationScale() const;
   bool iterate(double h, NewtonCounts& counts, TangentPoint& tangent);
   bool needsRefresh(double h, double error, double previous) const;
   bool refresh(double h, NewtonCounts& counts, TangentPoint& tangent);
@@ -129,6 +134,7 @@ class GeneralizedAlpha {
   State trial_;
   double power0_ = 0.0, power1_ = 0.0;
   double correction_ = INFINITY;  // the last correction's error
+  double floor_ = 0.0;            // 1 / t_end^2 [1/time^2]
   // The acceleration at the start is that of the last step's end (A_, power1_) when s is
   // that state (trial_) and no load jumps there.
   bool cached_ = false;

@@ -367,7 +367,7 @@ bool Simulator::newtonFailed(State& s) {
   m << "generalized-alpha: Newton " << f.reason << " in the step to t = " << std::setprecision(12)
     << f.t << std::setprecision(6) << " (iteration " << f.iterations << ": residual " << f.residual
     << ", last correction " << f.correction << ", against solver.tolerance = " << f.tolerance
-    << "; both as the displacement beta' h^2 |.| they make, relative to the scene's size)";
+    << "; both relative to the accelerations)";
   if (spec_.stepHalvings > 0)
     m << "; the step was halved " << spec_.stepHalvings << " times (solver.step_halvings)";
   fail(s, m.str(), Hint::None);

@@ -222,23 +222,24 @@ double largestDistance(const std::vector<Eigen::Vector2d>& a,
 
 // Second order in dt for rho_inf < 1 on the nonlinear spaghetti (large rotations): the beam at
 // t = 2 against RK4 at dt = 1e-4 (fourth order: its error is ~1e-12 here, RK4 at 1e-3 is
-// within 4e-8).
+// within 4e-8), at dt = 1e-3, 5e-4, 2.5e-4.
 TEST(GeneralizedAlpha, ConvergesAtSecondOrderInDt) {
   const auto ref = rampedSpaghetti({"solver.dt=1e-4"}, 2.0);
   for (const char* rho : {"0.5", "0.9"}) {
     std::vector<double> err;
-    for (const char* dt : {"4e-3", "2e-3", "1e-3"})
+    for (const char* dt : {"1e-3", "5e-4", "2.5e-4"})
       err.push_back(largestDistance(
           rampedSpaghetti(
               {"solver.integrator=generalized_alpha", std::string("solver.rho_inf=") + rho,
                std::string("solver.dt=") + dt, "solver.tolerance=1e-12"},
               2.0),
           ref));
-    for (int k = 0; k + 1 < 3; ++k) {
-      const double order = std::log2(err[k] / err[k + 1]);
-      EXPECT_GT(order, 1.8) << "rho_inf " << rho << ": errors " << err[k] << ", " << err[k + 1];
-      EXPECT_LT(order, 2.2) << "rho_inf " << rho << ": errors " << err[k] << ", " << err[k + 1];
-    }
+    // The finest pair is the asymptotic order; the coarser is still approaching it (rho_inf
+    // 0.9: 1.78 from 1e-3 to 5e-4, 2.01 from 5e-4 to 2.5e-4).
+    const double coarse = std::log2(err[0] / err[1]), fine = std::log2(err[1] / err[2]);
+    EXPECT_GT(coarse, 1.7) << "rho_inf " << rho << ": errors " << err[0] << ", " << err[1];
+    EXPECT_GT(fine, 1.9) << "rho_inf " << rho << ": errors " << err[1] << ", " << err[2];
+    EXPECT_LT(fine, 2.1) << "rho_inf " << rho << ": errors " << err[1] << ", " << err[2];
   }
 }
 

@@ -250,9 +250,10 @@ void newtonLines(Report& r, const Model& model, const Dynamics& dyn) {
                 "steps)",
                 1.0 / GeneralizedAlpha::kSlowContraction);
   r.line(fmt::format(
-      "  the factor is refreshed {}; converged when max_i |beta' h^2 R_i| / scale_i, or the same "
-      "of the last correction, <= tolerance = {:g} (scale: the largest beam length for lengths, "
-      "1 rad for rotations), at most {} iterations",
+      "  the factor is refreshed {}; converged when max_i |R_i| / scale_i, or the same of the "
+      "last correction made with a fresh matrix, <= tolerance = {:g} x (max_i |x_i| / scale_i + "
+      "1 / t_end^2) (scale: the largest beam length for lengths, 1 rad for rotations), at most "
+      "{} iterations",
       refresh, s.tolerance, s.maxIterations));
 }
 
