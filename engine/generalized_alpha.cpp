@@ -40,7 +40,7 @@ GeneralizedAlpha::GeneralizedAlpha(std::shared_ptr<const Dynamics> dynamics, con
   const std::vector<char> rotation = dyn_.rotationCoordinates();
   scale_.resize(n);
   for (int i = 0; i < n; ++i) scale_[i] = rotation[static_cast<std::size_t>(i)] ? 1.0 : L;
-  floor_ = 1.0 / (spec.tEnd * spec.tEnd);
+  floor_ = 1.0 / spec.tEnd;
   ws_ = dyn_.workspace();
   tw_ = dyn_.tangentWorkspace();
   S_ = Eigen::MatrixXd::Zero(n, n);
@@ -82,16 +82,7 @@ void GeneralizedAlpha::kinematics(double h) {
   dyn_.imposeDrives(trial_);
 }
 
-// The acceleration scale the errors are relative to: max_i |x_i| / scale_i + 1 / t_end^2
-// (the floor: a run at rest or quasi-static still needs its accelerations to 1 / t_end^2).
-double GeneralizedAlpha::accelerationScale() const {
-  double a = 0.0;
-  for (int i = 0; i < x_.size(); ++i) a = std::max(a, std::abs(x_[i]) / scale_[i]);
-  return a + floor_;
-}
-
-// R = x - A(t1, q, qdot); the error max_i |R_i| / scale_i relative to the acceleration scale
-// (NaN-safe: a NaN is returned).
+// R = x - A(t1, q, qdot) and its error.
 double GeneralizedAlpha::residual(NewtonCounts& counts) {
   power1_ = dyn_.acceleration(trial_.t, -1, trial_.q, trial_.qdot, A_, ws_);
   ++counts.residuals;
@@ -99,13 +90,19 @@ double GeneralizedAlpha::residual(NewtonCounts& counts) {
   return relativeError(R_);
 }
 
+// What an acceleration error v does to the step's end: the displacement beta' h^2 v against
+// the scene's size, and the velocity gamma' h v against the velocities (max_i |qdot_i| /
+// scale_i + 1 / t_end, per unit of scale); the larger (NaN-safe: a NaN is returned). Both
+// matter: a displacement tolerance alone let the velocity error h v grow as 1 / h.
 double GeneralizedAlpha::relativeError(const Eigen::VectorXd& v) const {
-  double e = 0.0;
+  double vmax = 0.0, e = 0.0;
+  for (int i = 0; i < v.size(); ++i) vmax = std::max(vmax, std::abs(trial_.qdot[i]) / scale_[i]);
+  const double cd = cq_, cv = cv_ / (vmax + floor_);
   for (int i = 0; i < v.size(); ++i) {
-    const double r = std::abs(v[i]) / scale_[i];
+    const double r = std::abs(v[i]) / scale_[i] * std::max(cd, cv);
     if (!(r <= e)) e = r;  // keeps a NaN
   }
-  return e / accelerationScale();
+  return e;
 }
 
 // A factor for another step (beyond round-off of h: t1 - t_n differs in its last bits from
@@ -154,10 +151,13 @@ void GeneralizedAlpha::restoreTangent(const TangentPoint& tangent) {
 
 // Newton from the predictor x = qdd_n (the constant acceleration): corrections
 // (M + beta' h^2 K) dx = -M R until the residual's error is within the tolerance, or the last
-// correction's, if it was made with a matrix assembled at that iterate (then the error left is
-// of the order of its square; a stale factor's small correction says nothing). The second
-// stays meaningful where R's round-off (growing as (omega h)^2) does not.
+// correction's, if it was made with a matrix assembled at that iterate or the iteration is
+// contracting (a stale factor's small correction alone says nothing). The second stays
+// meaningful where R's round-off (growing as (omega h)^2) does not.
 bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts, TangentPoint& tangent) {
+  const double d = 1.0 - c_.alphaM;
+  cq_ = c_.beta * (1.0 - c_.alphaF) / d * h * h;
+  cv_ = c_.gamma * (1.0 - c_.alphaF) / d * h;
   x_ = acc0_;
   fresh_ = false;
   double first = NAN, previous = 0.0;
@@ -166,7 +166,9 @@ bool GeneralizedAlpha::iterate(double h, NewtonCounts& counts, TangentPoint& tan
   for (int it = 0;; ++it) {
     kinematics(h);
     const double e = residual(counts);
-    if (e <= tolerance_ || (freshCorrection && correction_ <= tolerance_)) return true;
+    // A stale matrix's correction counts once the iteration contracts (below half).
+    const bool contracting = freshCorrection || (previous > 0.0 && e <= 0.5 * previous);
+    if (e <= tolerance_ || (contracting && correction_ <= tolerance_)) return true;
     if (!std::isfinite(e)) return fails(it, e, "diverged (the state is not finite)");
     if (it == 0) first = e;
     if (e > kDivergence * first) return fails(it, e, "diverged");

@@ -93,21 +93,22 @@ class GeneralizedAlpha {
   void restoreTangent(const TangentPoint& tangent);
   const NewtonFailure& failure() const { return failure_; }
 
-  // The convergence test: max_i |R_i| / scale_i <= tolerance x (max_i |x_i| / scale_i +
-  // 1 / t_end^2), or the same of the last correction dx made with a fresh matrix, with scale_i
-  // the scene's size L (the largest beam length) for a length (and a sliding coordinate),
-  // 1 rad for a rotation: the accelerations to a relative tolerance. (A displacement
-  // tolerance, |beta' h^2 R|, let the velocity error h R grow as 1 / h: measured on the
-  // slider-crank, E_kin at t = 3 went from 147 to 128 as dt fell from 4e-4 to 2.5e-5, RK4 138.)
+  // The convergence test, on R and on the last correction dx: what the error does to the
+  // step's end, max_i |v_i| / scale_i x max(beta' h^2, gamma' h / (max_j |qdot_j| / scale_j +
+  // 1 / t_end)) <= tolerance, with scale_i the scene's size L (the largest beam length) for a
+  // length (and a sliding coordinate), 1 rad for a rotation: the displacement relative to L
+  // and the velocity relative to the velocities. (The displacement alone let the velocity
+  // error h R grow as 1 / h: on the slider-crank E_kin at t = 3 went from 147 to 128 as dt
+  // fell from 4e-4 to 2.5e-5, RK4 138; accelerations to a relative tolerance failed at stiff
+  // omega h, where R's round-off grows as (omega h)^2.)
   const Eigen::VectorXd& scales() const { return scale_; }
 
  private:
   // Stages of step(): the acceleration at the start, the predictor, the Newton loop.
   void start(const State& s, bool afterJump, Eigen::VectorXd& alpha, NewtonCounts& counts);
-  void kinematics(double h);                        // x -> a_{n+1}, q, qdot (the drives at t1)
+  void kinematics(double h);              // x -> a_{n+1}, q, qdot (the drives at t1)
   double residual(NewtonCounts& counts);  // R(x), and its error
   double relativeError(const Eigen::VectorXd& v) const;
-  double accelerationScale() const;
   bool iterate(double h, NewtonCounts& counts, TangentPoint& tangent);
   bool needsRefresh(double h, double error, double previous) const;
   bool refresh(double h, NewtonCounts& counts, TangentPoint& tangent);
@@ -134,7 +135,8 @@ class GeneralizedAlpha {
   State trial_;
   double power0_ = 0.0, power1_ = 0.0;
   double correction_ = INFINITY;  // the last correction's error
-  double floor_ = 0.0;            // 1 / t_end^2 [1/time^2]
+  double floor_ = 0.0;            // 1 / t_end [1/time]
+  double cq_ = 0.0, cv_ = 0.0;    // beta' h^2, gamma' h of the step
   // The acceleration at the start is that of the last step's end (A_, power1_) when s is
   // that state (trial_) and no load jumps there.
   bool cached_ = false;

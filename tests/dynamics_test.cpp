@@ -280,8 +280,8 @@ TEST(Simulator, StepAcrossContactEventsAllocatesNothing) {
     gCounting = false;
     EXPECT_EQ(gAllocations.load(), 0) << integrator;
     // The window crosses contacts (four with RK4's located events; generalized-alpha at dt =
-  // 1e-3 does not resolve the stop's oscillation and bounces differently: three).
-  EXPECT_GE(sim.contacts().size(), std::string(integrator) == "rk4" ? 4u : 3u) << integrator;
+    // 1e-3 does not resolve the stop's oscillation and bounces differently: three).
+    EXPECT_GE(sim.contacts().size(), std::string(integrator) == "rk4" ? 4u : 3u) << integrator;
   }
 }
 

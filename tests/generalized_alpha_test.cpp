@@ -55,8 +55,9 @@ struct LinearCantilever {
     s.solver.rhoInf = rhoInf;
     s.solver.dt = dt;
     s.solver.tEnd = 1e9;
-    // Newton to near round-off (the tolerance is absolute, relative to the beam's length).
-    s.solver.tolerance = 1e-11;
+    // Newton to near round-off, and one step is one step (no halving).
+    s.solver.tolerance = 1e-10;
+    s.solver.stepHalvings = 0;
     BeamSpec b = test::straightBeam("b", L, 0.0, nodes, ShapeMethod::Efg, 2.5, {EA, GA, EI});
     b.rhoA = rhoA;
     b.rhoI = rhoI;
