@@ -367,7 +367,8 @@ bool Simulator::newtonFailed(State& s) {
   m << "generalized-alpha: Newton " << f.reason << " in the step to t = " << std::setprecision(12)
     << f.t << std::setprecision(6) << " (iteration " << f.iterations << ": residual " << f.residual
     << ", last correction " << f.correction << ", against solver.tolerance = " << f.tolerance
-    << "; both relative to the accelerations)";
+    << "; both as the displacement against the scene's size or the velocity against the "
+       "velocities they make at the step's end)";
   if (spec_.stepHalvings > 0)
     m << "; the step was halved " << spec_.stepHalvings << " times (solver.step_halvings)";
   fail(s, m.str(), Hint::None);

@@ -250,10 +250,10 @@ void newtonLines(Report& r, const Model& model, const Dynamics& dyn) {
                 "steps)",
                 1.0 / GeneralizedAlpha::kSlowContraction);
   r.line(fmt::format(
-      "  the factor is refreshed {}; converged when max_i |R_i| / scale_i, or the same of the "
-      "last correction made with a fresh matrix, <= tolerance = {:g} x (max_i |x_i| / scale_i + "
-      "1 / t_end^2) (scale: the largest beam length for lengths, 1 rad for rotations), at most "
-      "{} iterations",
+      "  the factor is refreshed {}; converged when what R (or the last correction, made with a "
+      "fresh matrix or while contracting) does to the step's end, max_i |R_i| / scale_i x "
+      "max(beta' h^2, gamma' h / (max_j |qdot_j| / scale_j + 1 / t_end)), is <= tolerance = {:g} "
+      "(scale: the largest beam length for lengths, 1 rad for rotations), at most {} iterations",
       refresh, s.tolerance, s.maxIterations));
 }
 
