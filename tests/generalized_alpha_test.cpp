@@ -345,3 +345,37 @@ TEST(GeneralizedAlpha, AFailingStepIsHalvedAndTheRunGoesOn) {
   EXPECT_GT(sim.newtonCounts().halvings, 0);
   EXPECT_EQ(s.step, 100);
 }
+
+namespace {
+
+double sliderCrankKinetic(const std::vector<std::string>& sets, double t) {
+  const Model m = buildModel(loadScene(test::scenepath("slider_crank.toml"), sets));
+  const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
+  SolverSpec spec = m.solver;
+  spec.tEnd = t;
+  Simulator sim(dyn, spec);
+  State s = dyn->initialState();
+  while (!sim.finished(s)) EXPECT_TRUE(sim.advance(s)) << sim.failure().message;
+  return dyn->kineticEnergy(s.q, s.qdot);
+}
+
+}  // namespace
+
+// A driven mechanism (the slider-crank: a drive, a pin, a translational joint) converges to
+// RK4's answer as dt falls, at second order. A Newton tolerance on the displacement alone made
+// it diverge from it (the velocity error per step ~ tol L / h): E_kin at t = 3 went 147, 140,
+// 128 at dt = 4e-4, 1e-4, 2.5e-5 against RK4's 137.8.
+TEST(GeneralizedAlpha, ADrivenMechanismConvergesToRk4) {
+  const double t = 0.5;                          // in the drive's ramp and beyond it
+  const double ref = sliderCrankKinetic({}, t);  // RK4 at the scene's dt = 4e-4
+  std::vector<double> err;
+  for (const char* dt : {"2e-4", "1e-4"})
+    err.push_back(
+        std::abs(sliderCrankKinetic(
+                     {"solver.integrator=generalized_alpha", std::string("solver.dt=") + dt}, t) -
+                 ref) /
+        ref);
+  EXPECT_GT(std::log2(err[0] / err[1]), 1.7) << err[0] << ", " << err[1];
+  EXPECT_LT(std::log2(err[0] / err[1]), 2.3) << err[0] << ", " << err[1];
+  EXPECT_LT(err[1], 1e-3);
+}
