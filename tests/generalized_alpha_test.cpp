@@ -207,9 +207,8 @@ std::vector<Eigen::Vector2d> rampedSpaghetti(const std::vector<std::string>& set
   Simulator sim(dyn, spec);
   State s = dyn->initialState();
   while (!sim.finished(s)) EXPECT_TRUE(sim.advance(s)) << sim.failure().message;
-  std::vector<Eigen::Vector2d> points;
-  for (const auto& p : makeSnapshot(*dyn, s, 50).beams.at(0).centerline) points.push_back(p);
-  return points;
+  const Snapshot snap = makeSnapshot(*dyn, s, 50);  // kept: the loop reads into it
+  return snap.beams.at(0).centerline;
 }
 
 double largestDistance(const std::vector<Eigen::Vector2d>& a,
