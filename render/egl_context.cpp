@@ -5,6 +5,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <cstring>
+#include <mutex>
 #include <fmt/format.h>
 
 #include "render/gl_api.hpp"
@@ -76,9 +77,27 @@ EGLDisplay surfacelessDisplay() {
   return d;
 }
 
+// The surfaceless display is one per process (EGL returns the same handle) and eglTerminate is
+// not counted: contexts alive at the same time (an efgsim view frame and a snapshot of another
+// size) count their uses here, and the last one terminates it.
+std::mutex displayMutex;
+int displayUsers = 0;
+
+EGLDisplay acquireDisplay() {
+  std::lock_guard lock(displayMutex);
+  EGLDisplay d = surfacelessDisplay();
+  ++displayUsers;
+  return d;
+}
+
+void releaseDisplay(EGLDisplay d) {
+  std::lock_guard lock(displayMutex);
+  if (--displayUsers == 0) eglTerminate(d);
+}
+
 class EglContext final : public GlContext {
  public:
-  EglContext() : display_(surfacelessDisplay()) {
+  EglContext() : display_(acquireDisplay()) {
     try {
       create();
     } catch (...) {
@@ -88,6 +107,11 @@ class EglContext final : public GlContext {
   }
   ~EglContext() override { release(); }
   GlBackend backend() const override { return GlBackend::Egl; }
+  void makeCurrent() override {
+    if (eglGetCurrentContext() != context_ &&
+        !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+      fail("eglMakeCurrent(no surface)");
+  }
 
  private:
   void create() {
@@ -119,7 +143,7 @@ class EglContext final : public GlContext {
   void release() {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    releaseDisplay(display_);
     eglReleaseThread();
   }
 

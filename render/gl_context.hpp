@@ -36,6 +36,9 @@ class GlContext {
  public:
   virtual ~GlContext() = default;
   virtual GlBackend backend() const = 0;
+  // Makes this context the thread's current one (several may live on one thread: a snapshot
+  // beside efgsim view's frames); throws GlUnavailable.
+  virtual void makeCurrent() = 0;
   // "egl" or "osmesa", and for auto why EGL was passed over.
   const std::string& description() const { return description_; }
   // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core

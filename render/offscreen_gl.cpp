@@ -47,12 +47,14 @@ OffscreenGl::OffscreenGl(int width, int height, GlBackend backend) : w_(width), 
 
 OffscreenGl::~OffscreenGl() {
   if (!ctx_) return;
+  ctx_->makeCurrent();
   glDeleteFramebuffers(1, &ms_);
   const GLuint rbs[] = {msColor_, rsColor_};
   glDeleteRenderbuffers(2, rbs);
 }
 
 void OffscreenGl::begin(float r, float g, float b) {
+  ctx_->makeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, ms_);
   glViewport(0, 0, w_, h_);
   glClearColor(r, g, b, 1.0f);

@@ -24,8 +24,11 @@ class OffscreenGl {
   int height() const { return h_; }
   // Which backend, and the GL renderer it reached (for `check --render` and `render`).
   const GlContext& context() const { return *ctx_; }
-  // Binds the framebuffer and clears it to (r, g, b), the stencil to 0.
+  // Makes the context current (several may live on one thread), binds the framebuffer and
+  // clears it to (r, g, b), the stencil to 0.
   void begin(float r, float g, float b);
+  // Makes the context current: before destroying what was made in it (painter, overlay).
+  void makeCurrent() { ctx_->makeCurrent(); }
   // Reads the frame as RGBA, bottom row first (w * h * 4 bytes).
   void read(std::vector<std::uint8_t>& rgba);
 

@@ -52,7 +52,7 @@ const OsMesaLibrary& library() {
 
 class OsMesaContext final : public GlContext {
  public:
-  OsMesaContext(int w, int h) {
+  OsMesaContext(int w, int h) : w_(w), h_(h) {
     const OsMesaLibrary& lib = library();
     const int attribs[] = {kFormat,  kRgba,        kDepthBits, 24, kStencilBits, 8,
                            kProfile, kCoreProfile, kMajor,     3,  kMinor,       3,
@@ -73,9 +73,14 @@ class OsMesaContext final : public GlContext {
   }
   ~OsMesaContext() override { library().destroy(ctx_); }
   GlBackend backend() const override { return GlBackend::OsMesa; }
+  void makeCurrent() override {
+    if (!library().makeCurrent(ctx_, buffer_.data(), kUnsignedByte, w_, h_))
+      throw GlUnavailable(GlBackend::OsMesa, "the context could not be made current");
+  }
 
  private:
   void* ctx_ = nullptr;
+  int w_ = 0, h_ = 0;
   std::vector<unsigned char> buffer_;
 };
 

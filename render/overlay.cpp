@@ -17,11 +17,19 @@ ImVec4 toIm(Color c) {
   return {c.r, c.g, c.b, c.a};
 }
 
+ImGuiWindowFlags fixedWindow() {
+  return ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar;
+}
+
 }  // namespace
 
 Overlay::Overlay(int width, int height, float fps) : w_(width), h_(height), dt_(1.0f / fps) {
   IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGuiContext* mine = ImGui::CreateContext();
+  context_ = mine;
+  ImGui::SetCurrentContext(mine);
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
   io.LogFilename = nullptr;
@@ -32,24 +40,38 @@ Overlay::Overlay(int width, int height, float fps) : w_(width), h_(height), dt_(
     if (std::filesystem::exists(f)) font = io.Fonts->AddFontFromFileTTF(f, size);
   if (!font) io.Fonts->AddFontDefault();
   ImGui::StyleColorsLight();
-  if (!ImGui_ImplOpenGL3_Init("#version 330"))
+  if (!ImGui_ImplOpenGL3_Init("#version 330")) {
+    ImGui::DestroyContext(mine);
+    ImGui::SetCurrentContext(previous);
     throw RenderError("the Dear ImGui OpenGL 3 backend did not initialise");
+  }
 }
 
 Overlay::~Overlay() {
+  ImGui::SetCurrentContext(static_cast<ImGuiContext*>(context_));
   ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
+  ImGui::DestroyContext(static_cast<ImGuiContext*>(context_));
 }
 
-void Overlay::draw(const OverlayData& d, bool panel) {
+void Overlay::draw(const OverlayData& d, bool panel, const std::function<void()>& more,
+                   const std::function<void()>& input, float deltaTime) {
+  ImGui::SetCurrentContext(static_cast<ImGuiContext*>(context_));
   ImGuiIO& io = ImGui::GetIO();
-  io.DeltaTime = dt_;
+  io.DeltaTime = deltaTime > 0.0f ? deltaTime : dt_;
+  if (input) input();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
-  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
-                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse |
-                                 ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar;
   const float s = static_cast<float>(h_) / 720.0f;
+  drawLegend(d, s);
+  if (panel) drawPanel(d, s);
+  if (more) more();
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+// The time label and the legend, top right.
+void Overlay::drawLegend(const OverlayData& d, float s) {
+  const ImGuiWindowFlags fixed = fixedWindow();
   // Time label and legend, top right.
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w_) - 230.0f * s, 10.0f * s));
   // Its height from the font's own line height (a fixed height per row clipped the third
@@ -70,7 +92,12 @@ void Overlay::draw(const OverlayData& d, bool panel) {
     ImGui::Text("beam %s", name.c_str());
   }
   ImGui::End();
-  if (panel) {
+}
+
+// The state table, the energy history and the caption, top left.
+void Overlay::drawPanel(const OverlayData& d, float s) {
+  const ImGuiWindowFlags fixed = fixedWindow();
+  {
     const float rows =
         4.0f + 3.0f * static_cast<float>(d.joints.size()) + static_cast<float>(d.drives.size());
     const float captionLines =
@@ -134,8 +161,6 @@ void Overlay::draw(const OverlayData& d, bool panel) {
     if (!d.caption.empty()) ImGui::TextWrapped("%s", d.caption.c_str());
     ImGui::End();
   }
-  ImGui::Render();
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 }  // namespace efgsim::render

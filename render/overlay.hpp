@@ -2,6 +2,7 @@
 // The Dear ImGui overlay, rendered offscreen into the current frame (no window, no platform
 // backend: display size, delta time and fonts are set here): time label, legend, a state table
 // and a small plot of the energy history.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,17 +34,26 @@ struct OverlayData {
   std::string caption;  // e.g. the command that made the frame
 };
 
+// Each Overlay has its own Dear ImGui context (made current by draw()), so that overlays of
+// different sizes can live on one thread (efgsim view's frames and a snapshot).
 class Overlay {
  public:
   Overlay(int width, int height, float fps);  // needs a current GL 3.3 context; throws RenderError
-  ~Overlay();
+  ~Overlay();  // needs the same GL context current (OffscreenGl::makeCurrent)
   Overlay(const Overlay&) = delete;
   Overlay& operator=(const Overlay&) = delete;
-  void draw(const OverlayData& d, bool panel);
+  // The time label and legend, with `panel` the state table and energy plot; `more` draws
+  // further windows into the same ImGui frame (efgsim view's control panel), `input` sets the
+  // frame's input (mouse, keys) before it begins. The delta time is 1/fps unless `deltaTime`.
+  void draw(const OverlayData& d, bool panel, const std::function<void()>& more = {},
+            const std::function<void()>& input = {}, float deltaTime = 0.0f);
 
  private:
+  void drawLegend(const OverlayData& d, float s);
+  void drawPanel(const OverlayData& d, float s);
   int w_, h_;
   float dt_;
+  void* context_ = nullptr;  // ImGuiContext*
 };
 
 }  // namespace efgsim::render

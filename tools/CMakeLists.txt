@@ -28,7 +28,7 @@ target_link_libraries(efgsim_study PUBLIC efgsim_tool_common PRIVATE efgsim_warn
 add_executable(efgsim efgsim/main.cpp efgsim/run_command.cpp efgsim/check_command.cpp
                       efgsim/dynamic_run.cpp efgsim/static_report.cpp efgsim/step_report.cpp
                       efgsim/model_report.cpp efgsim/render_command.cpp efgsim/compare_command.cpp
-                      inspect/inspect_command.cpp inspect/snap.cpp
+                      inspect/inspect_command.cpp inspect/shell.cpp inspect/snap.cpp
                       study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp
                       study/study_table.cpp study/study_orders.cpp study/study_charts.cpp
                       study/study_pivot.cpp)

@@ -101,6 +101,12 @@ void InspectSession::push() {
   count_ = std::min(count_ + 1, static_cast<long>(ring_.size()));
 }
 
+double InspectSession::historyTime(long n) const {
+  if (n <= 0 || n > count_) return s_.t;
+  const long cap = static_cast<long>(ring_.size());
+  return ring_[static_cast<std::size_t>(((head_ - n) % cap + cap) % cap)].s.t;
+}
+
 template <class Stop>
 RunResult InspectSession::run(long maxSteps, Stop stop) {
   RunResult r;

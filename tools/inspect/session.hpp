@@ -73,6 +73,8 @@ class InspectSession {
   const std::vector<std::string>& sets() const { return sets_; }
   long historySize() const { return count_; }
   long historyCapacity() const { return static_cast<long>(ring_.size()); }
+  // The time of the state n steps back (1 <= n <= historySize()); the current t for n = 0.
+  double historyTime(long n) const;
 
  private:
   // A scene with its model, dynamics and simulator, built together before they replace the
