@@ -24,3 +24,22 @@ if(EFGSIM_FUZZ)
   target_link_options(efgsim_scene_fuzzer PRIVATE -fsanitize=fuzzer)
   target_link_libraries(efgsim_scene_fuzzer PRIVATE efgsim_scene efgsim_warnings)
 endif()
+
+# The view's HTTP request parser (tools/view/http_request.hpp, docs/view.md): the same pattern,
+# efgsim_http_fuzz_replay over fuzz/http_seeds in every build, efgsim_http_fuzzer with EFGSIM_FUZZ.
+if(TARGET efgsim_http)
+  add_executable(efgsim_http_fuzz_replay replay_main.cpp http_request_fuzz_target.cpp)
+  target_link_libraries(efgsim_http_fuzz_replay PRIVATE efgsim_http efgsim_warnings)
+  if(EFGSIM_BUILD_TESTS)
+    add_test(NAME HttpFuzz.ReplaySeeds
+             COMMAND efgsim_http_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/http_seeds)
+    set_tests_properties(HttpFuzz.ReplaySeeds PROPERTIES LABELS unit)
+  endif()
+  if(EFGSIM_FUZZ)
+    target_compile_options(efgsim_http PRIVATE -fsanitize=fuzzer-no-link)
+    add_executable(efgsim_http_fuzzer http_request_fuzz_target.cpp)
+    target_compile_options(efgsim_http_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_options(efgsim_http_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(efgsim_http_fuzzer PRIVATE efgsim_http efgsim_warnings)
+  endif()
+endif()

@@ -14,6 +14,7 @@ add_executable(efgsim_tests
   extremes_test.cpp
   flying_spaghetti_test.cpp
   gravity_mass_test.cpp
+  http_server_test.cpp
   joint_extremes_test.cpp
   fem_shape_test.cpp
   gl_backend_test.cpp
@@ -47,7 +48,8 @@ add_executable(efgsim_tests
 )
 efgsim_precompile(efgsim_tests <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
                   <filesystem> <fstream> <string> <vector> <cmath> <functional>)
-target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect GTest::gtest_main efgsim_warnings)
+target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect efgsim_http
+                                           GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EFGSIM_BINARY="$<TARGET_FILE:efgsim>")
@@ -57,7 +59,8 @@ add_dependencies(efgsim_tests efgsim)
 #   cli      the efgsim binary: commands, messages, exit statuses, outputs
 #   render   snapshots and PNG images
 #   unit     everything else (shape functions, quadrature, loader, study plan, session, ...),
-#            also every suite not named below, so that no test is left out of ctest.
+#            also every suite not named below, so that no test is left out of ctest; the view's
+#            HTTP layer (HttpRequest, HttpServer, FrameChannel) is unit this way, on purpose.
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
     StepLimit Extremes JointExtremes PinJoint InitialMotion Pendulum PointMass Gravity Reactions

@@ -56,3 +56,4 @@ add_executable(efgsim_bench_render bench/bench_render.cpp)
 target_link_libraries(efgsim_bench_render PRIVATE efgsim_tool_common efgsim_scene efgsim_render
                                                   fmt::fmt efgsim_warnings)
 target_compile_definitions(efgsim_bench_render PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_subdirectory(view)

@@ -1,29 +1,47 @@
 #!/usr/bin/env bash
-# libFuzzer on the scene loader and the --set parser (fuzz/, docs/reliability.md).
-#   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s; e.g. 3600 for an hour
-# Needs build-asan (tools/scripts/sanitize-and-fuzz.sh builds it). The corpus it grows is kept in
-# build-asan/fuzz-corpus between runs; a crash, hang or oversized allocation is written to
-# build-asan/fuzz-artifacts/ and the script fails: add the file to fuzz/regressions/.
+# libFuzzer on the scene loader and the --set parser, then on the view's HTTP request parser
+# (fuzz/, docs/reliability.md, docs/view.md).
+#   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s each; e.g. 3600
+#   EFGSIM_FUZZ_ONLY=scene|http runs one of the two.
+# Needs build-asan (tools/scripts/sanitize-and-fuzz.sh builds it). The corpus each grows is kept
+# in build-asan/fuzz-corpus (scene) and build-asan/fuzz-corpus-http between runs; a crash, hang
+# or oversized allocation is written to build-asan/fuzz-artifacts/ and the script fails: add the
+# file to fuzz/regressions/ (scene) or fuzz/http_seeds/ (http) once fixed.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
 shift $(( $# > 0 ? 1 : 0 ))
-fuzzer=build-asan/fuzz/efgsim_scene_fuzzer
-[[ -x $fuzzer ]] || { echo "fuzz: $fuzzer not built (bash tools/scripts/sanitize-and-fuzz.sh)" >&2; exit 2; }
-mkdir -p build-asan/fuzz-corpus build-asan/fuzz-artifacts
-# -malloc_limit_mb: one allocation over 256 MiB is a finding (absurd sizes must be refused
-# before they are allocated). -timeout: an input taking over 10 s is a hang.
-log=build-asan/fuzz-last.log
-status=0
-"$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 \
-  -max_len=16384 -dict=fuzz/scene.dict -print_final_stats=1 \
-  -artifact_prefix=build-asan/fuzz-artifacts/ "$@" \
-  build-asan/fuzz-corpus fuzz/seeds fuzz/regressions tests/bad_scenes >"$log" 2>&1 || status=$?
-# The progress lines (NEW, REDUCE, pulse) stay in the log; the rest is shown.
-grep -v -E '^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)' "$log" || true
-if [[ $status -ne 0 ]] || compgen -G "build-asan/fuzz-artifacts/*" >/dev/null; then
-  echo "fuzz: libFuzzer exited $status; findings (move each to fuzz/regressions/ once fixed):" >&2
-  ls -l build-asan/fuzz-artifacts/ >&2
-  exit 1
+only=${EFGSIM_FUZZ_ONLY:-}
+mkdir -p build-asan/fuzz-corpus build-asan/fuzz-corpus-http build-asan/fuzz-artifacts
+
+# run_fuzzer NAME BINARY DICT MAX_LEN CORPUS... : one libFuzzer run, its log in build-asan/.
+run_fuzzer() {
+  local name=$1 fuzzer=$2 dict=$3 max_len=$4
+  shift 4
+  [[ -x $fuzzer ]] || { echo "fuzz: $fuzzer not built (bash tools/scripts/sanitize-and-fuzz.sh)" >&2; exit 2; }
+  # -malloc_limit_mb: one allocation over 256 MiB is a finding (absurd sizes must be refused
+  # before they are allocated). -timeout: an input taking over 10 s is a hang.
+  local log=build-asan/fuzz-last-$name.log status=0
+  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 \
+    -max_len="$max_len" -dict="$dict" -print_final_stats=1 \
+    -artifact_prefix=build-asan/fuzz-artifacts/"$name"- "${extra[@]}" "$@" >"$log" 2>&1 || status=$?
+  # The progress lines (NEW, REDUCE, pulse) stay in the log; the rest is shown.
+  grep -v -E '^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)' "$log" || true
+  if [[ $status -ne 0 ]] || compgen -G "build-asan/fuzz-artifacts/$name-*" >/dev/null; then
+    echo "fuzz: $name: libFuzzer exited $status; findings (move each to the corpus once fixed):" >&2
+    ls -l build-asan/fuzz-artifacts/ >&2
+    exit 1
+  fi
+  echo "fuzz: $name: ${seconds} s, no crash, hang, leak or oversized allocation"
+}
+
+extra=("$@")
+if [[ -z $only || $only == scene ]]; then
+  run_fuzzer scene build-asan/fuzz/efgsim_scene_fuzzer fuzz/scene.dict 16384 \
+    build-asan/fuzz-corpus fuzz/seeds fuzz/regressions tests/bad_scenes
 fi
-echo "fuzz: ${seconds} s, no crash, hang, leak or oversized allocation"
+if [[ -z $only || $only == http ]]; then
+  # 40000 bytes: past the default limits (8 KiB request line, 16 KiB of headers).
+  run_fuzzer http build-asan/fuzz/efgsim_http_fuzzer fuzz/http.dict 40000 \
+    build-asan/fuzz-corpus-http fuzz/http_seeds
+fi

@@ -2,7 +2,8 @@
 # The second half of the README's test command (CI): the whole test suite again, built with
 # clang, AddressSanitizer and UBSan (-fno-sanitize-recover=all) and with asserts on (Eigen's
 # index checks), then about a minute of libFuzzer on the scene loader from the committed seed
-# corpus. Any sanitizer report, assert or fuzzer finding fails it. docs/reliability.md.
+# corpus and as long on the view's HTTP request parser (fuzz/http_seeds). Any sanitizer report,
+# assert or fuzzer finding fails it. docs/reliability.md, docs/view.md.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 # Debug for the asserts, at -O2: at -O1 (and with the engine instrumented for the fuzzer) a
@@ -11,6 +12,6 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debu
   -DCMAKE_CXX_FLAGS_DEBUG="-O2 -gline-tables-only" -DEFGSIM_SANITIZE=ON -DEFGSIM_FUZZ=ON >/dev/null
 # What the tests run, not the studies and benchmarks.
 cmake --build build-asan -j2 --target efgsim efgsim_tests efgsim_bad_scenes_test \
-  efgsim_fuzz_replay efgsim_scene_fuzzer
+  efgsim_fuzz_replay efgsim_scene_fuzzer efgsim_http_fuzz_replay efgsim_http_fuzzer
 ctest --test-dir build-asan --output-on-failure -j2
 bash tools/scripts/fuzz.sh "${EFGSIM_FUZZ_SECONDS:-60}"
