@@ -253,6 +253,21 @@ TEST(HttpRequest, OversizeIsRefusedBeforeTheHeadIsComplete) {
   EXPECT_EQ(parseRequest(many, req).httpStatus, 431);  // no empty line yet
 }
 
+// A request line of exactly Limits::requestLine bytes is read, one more byte is 414, also when
+// the buffer ends at its CR (the LF still to come).
+TEST(HttpRequest, RequestLineLimitIsExact) {
+  Limits limits;
+  limits.requestLine = 24;
+  const auto line = [](std::size_t n) { return "GET /" + std::string(n - 14, 'a') + " HTTP/1.0"; };
+  ASSERT_EQ(line(24).size(), 24u);
+  Request req;
+  EXPECT_EQ(parseRequest(line(24) + "\r\n\r\n", req, limits).status, Parse::Complete);
+  EXPECT_EQ(parseRequest(line(24) + "\r", req, limits).status, Parse::NeedMore);
+  EXPECT_EQ(parseRequest(line(25) + "\r\n\r\n", req, limits).httpStatus, 414);
+  EXPECT_EQ(parseRequest(line(25) + "\r", req, limits).httpStatus, 414);
+  EXPECT_EQ(parseRequest(line(25), req, limits).httpStatus, 414);
+}
+
 TEST(HttpRequest, KeepAliveFollowsVersionAndConnection) {
   const auto keep = [](const std::string& head) {
     Request req;

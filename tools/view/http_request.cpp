@@ -48,22 +48,30 @@ ParseResult needMore(std::size_t needed) {
 enum class LineStatus { Ok, Incomplete, TooLong, Bad };
 
 // The line starting at `pos`, at most `maxLen` bytes before its CRLF: `line` without the CRLF
-// and `next` after it. A LF without CR, a CR without LF or a NUL is Bad.
+// and `next` after it (Incomplete: the size at which to look again). A LF without CR, a CR
+// without LF or a NUL is Bad.
 LineStatus nextLine(std::string_view bytes, std::size_t pos, std::size_t maxLen,
                     std::string_view& line, std::size_t& next) {
-  const std::size_t window = std::min(bytes.size(), pos + maxLen + 2);
+  // The CR of a line within the limit is at pos + maxLen at the latest.
+  const std::size_t window = std::min(bytes.size(), pos + maxLen + 1);
   for (std::size_t i = pos; i < window; ++i) {
     const char c = bytes[i];
     if (c == '\0') return LineStatus::Bad;
     if (c == '\n') return LineStatus::Bad;  // a CR-LF pair is taken at the CR
     if (c != '\r') continue;
-    if (i + 1 >= bytes.size()) return LineStatus::Incomplete;
+    if (i - pos > maxLen) return LineStatus::TooLong;
+    if (i + 1 >= bytes.size()) {
+      next = i + 2;  // Incomplete: the size at which the verdict can change
+      return LineStatus::Incomplete;
+    }
     if (bytes[i + 1] != '\n') return LineStatus::Bad;
     line = bytes.substr(pos, i - pos);
     next = i + 2;
     return LineStatus::Ok;
   }
-  return window == pos + maxLen + 2 ? LineStatus::TooLong : LineStatus::Incomplete;
+  if (window == pos + maxLen + 1) return LineStatus::TooLong;
+  next = pos + maxLen + 1;
+  return LineStatus::Incomplete;
 }
 
 int hexValue(char c) {
@@ -249,7 +257,7 @@ ParseResult parseRequest(std::string_view bytes, Request& out, const Limits& lim
   std::size_t pos = 0;
   switch (nextLine(bytes, 0, limits.requestLine, line, pos)) {
     case LineStatus::Incomplete:
-      return needMore(limits.requestLine + 2);
+      return needMore(pos);
     case LineStatus::TooLong:
       return bad(414, "request line too long");
     case LineStatus::Bad:
@@ -267,7 +275,7 @@ ParseResult parseRequest(std::string_view bytes, Request& out, const Limits& lim
     std::size_t next = 0;
     switch (nextLine(bytes, pos, maxLen, line, next)) {
       case LineStatus::Incomplete:
-        return needMore(pos + maxLen + 2);
+        return needMore(next);
       case LineStatus::TooLong:
         return bad(431, "request headers too large");
       case LineStatus::Bad:
