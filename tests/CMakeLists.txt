@@ -45,10 +45,11 @@ add_executable(efgsim_tests
   study_test.cpp
   test_support.cpp
   translational_joint_test.cpp
+  view_test.cpp
 )
 efgsim_precompile(efgsim_tests <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
                   <filesystem> <fstream> <string> <vector> <cmath> <functional>)
-target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect efgsim_http
+target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect efgsim_http efgsim_view
                                            GTest::gtest_main efgsim_warnings)
 target_compile_definitions(efgsim_tests PRIVATE
   EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -68,7 +69,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
     SceneMovies)
-set(efgsim_render_suites Snapshot PngRead GlBackend)
+set(efgsim_render_suites Snapshot PngRead GlBackend ViewApi)
 set(efgsim_labelled_filters "")
 foreach(kind physics cli render)
   list(TRANSFORM efgsim_${kind}_suites APPEND ".*" OUTPUT_VARIABLE filters)

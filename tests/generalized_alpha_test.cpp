@@ -185,7 +185,9 @@ TEST(GeneralizedAlpha, IsUnconditionallyStableOnALinearBeamAtOmegaDt1e3) {
     const double late = *std::max_element(E.begin() + 500, E.end());
     EXPECT_LE(late, early * (1.0 + 1e-9)) << "rho_inf " << rho;  // rho_inf = 1: equal
     EXPECT_LT(late, 1e3 * E[0]) << "rho_inf " << rho;
-    if (rho < 1.0) EXPECT_LT(E.back(), 0.5 * early) << "rho_inf " << rho;
+    if (rho < 1.0) {
+      EXPECT_LT(E.back(), 0.5 * early) << "rho_inf " << rho;
+    }
   }
 }
 

@@ -19,6 +19,10 @@ target_link_libraries(efgsim_tool_common PUBLIC efgsim_scene efgsim_render efgsi
 add_library(efgsim_inspect STATIC inspect/checkpoint.cpp inspect/session.cpp inspect/state_report.cpp)
 target_link_libraries(efgsim_inspect PUBLIC efgsim_tool_common PRIVATE efgsim_warnings)
 
+# The inspect command language and its snapshots (GL): the inspect and view commands.
+add_library(efgsim_inspect_shell STATIC inspect/shell.cpp inspect/snap.cpp)
+target_link_libraries(efgsim_inspect_shell PUBLIC efgsim_inspect efgsim_render PRIVATE efgsim_warnings)
+
 # A study's cases and plan (no processes, no charts): also linked by the tests.
 add_library(efgsim_study STATIC study/case_run.cpp study/chart_names.cpp study/closed_form.cpp
             study/metric.cpp study/study_plan.cpp)
@@ -28,13 +32,13 @@ target_link_libraries(efgsim_study PUBLIC efgsim_tool_common PRIVATE efgsim_warn
 add_executable(efgsim efgsim/main.cpp efgsim/run_command.cpp efgsim/check_command.cpp
                       efgsim/dynamic_run.cpp efgsim/static_report.cpp efgsim/step_report.cpp
                       efgsim/model_report.cpp efgsim/render_command.cpp efgsim/compare_command.cpp
-                      inspect/inspect_command.cpp inspect/shell.cpp inspect/snap.cpp
+                      inspect/inspect_command.cpp
                       study/spawn_logged.cpp study/study_command.cpp study/study_report.cpp
                       study/study_table.cpp study/study_orders.cpp study/study_charts.cpp
                       study/study_pivot.cpp)
 efgsim_precompile(efgsim <fmt/format.h> <Eigen/Dense> <nlohmann/json.hpp> <filesystem> <string>
                   <vector> <algorithm> <cmath>)
-target_link_libraries(efgsim PRIVATE efgsim_study efgsim_inspect efgsim_tool_common efgsim_scene
+target_link_libraries(efgsim PRIVATE efgsim_study efgsim_view efgsim_inspect efgsim_tool_common efgsim_scene
                                      efgsim_render CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json efgsim_warnings)
 

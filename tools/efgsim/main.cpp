@@ -19,6 +19,7 @@
 #include "tools/efgsim/render_command.hpp"
 #include "tools/efgsim/run_command.hpp"
 #include "tools/inspect/inspect_command.hpp"
+#include "tools/view/view_command.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/study_command.hpp"
 
@@ -37,6 +38,7 @@ struct CommandLine {
   bool checkRender = false;  // check --render
   CompareOptions compare;
   InspectOptions inspect;
+  ViewCommandOptions view;
   StudyOptions study;
   bool noPlots = false;
 };
@@ -136,6 +138,25 @@ CLI::App* addInspect(CLI::App& app, InspectOptions& io) {
   return inspect;
 }
 
+CLI::App* addView(CLI::App& app, ViewCommandOptions& vo) {
+  auto* view = app.add_subcommand(
+      "view",
+      "Run an inspect session live in a browser: the frames as they are computed, a "
+      "Dear ImGui control panel in them, a command line (docs/view.md)");
+  view->add_option("scene", vo.scene, "Scene file (TOML)")->required();
+  view->add_option("--set", vo.sets, "Override a scene value, PATH=VALUE")->take_all();
+  view->add_option("--port", vo.port, "TCP port (0: a free one, printed)")->capture_default_str();
+  view->add_option("--bind", vo.bind,
+                   "Address to serve on (another than 127.0.0.1 is reachable from other machines: "
+                   "warned)")
+      ->capture_default_str();
+  view->add_option("--size", vo.size, "Frame size WxH")->capture_default_str();
+  view->add_option("--fps", vo.fps, "Frames drawn per second")->capture_default_str();
+  view->add_option("--gl", vo.gl, "OpenGL backend: auto (EGL, else OSMesa), egl or osmesa")
+      ->capture_default_str();
+  return view;
+}
+
 CLI::App* addStudy(CLI::App& app, CommandLine& c) {
   StudyOptions& so = c.study;
   auto* study = app.add_subcommand("study",
@@ -187,7 +208,7 @@ CLI::App* addCheck(CLI::App& app, CommandLine& c) {
 }
 
 struct Commands {
-  CLI::App *run, *render, *compare, *inspect, *study, *check;
+  CLI::App *run, *render, *compare, *inspect, *view, *study, *check;
 };
 
 render::GlBackend glBackend(const std::string& text) {
@@ -197,6 +218,7 @@ render::GlBackend glBackend(const std::string& text) {
 
 int dispatch(const Commands& cmd, CommandLine& c) {
   if (*cmd.inspect) return runInspect(c.inspect);
+  if (*cmd.view) return runView(c.view);
   const render::GlBackend gl = glBackend(c.gl);  // refused before the scene is read
   if (*cmd.study) {
     c.study.plots = !c.noPlots;
@@ -235,6 +257,7 @@ int main(int argc, char** argv) {
   cmd.render = addRender(app, c);
   cmd.compare = addCompare(app, c.compare);
   cmd.inspect = addInspect(app, c.inspect);
+  cmd.view = addView(app, c.view);
   cmd.study = addStudy(app, c);
   cmd.check = addCheck(app, c);
   try {
