@@ -699,6 +699,52 @@ TEST(Cli, RenderGridAndScaleBarFollowTheOptionAndTheView) {
   EXPECT_EQ(elsewhere, 0);
 }
 
+// --no-overlay leaves out the whole overlay: the joint at t = 0 in a fixed view (the beams
+// along y = 0, 26 pixels below the centre at 320 x 180) has a blank top band (rows 0-49, the
+// panel at the top left and the time label and legend at the top right) without it, and the
+// overlay's pixels in both corners of that band with it. The scale bar stays in both.
+TEST(Cli, NoOverlayLeavesNoPanelTimeLabelOrLegend) {
+  const std::string common = "render " + efgsim::test::scenepath("translational_joint.toml") +
+                             " --at 0 --size 320x180 --set view.centre=[8,2] "
+                             "--set view.width=24 -o ";
+  auto frame = [&](const std::string& name, const std::string& extra) {
+    const fs::path out = tempDir(name);
+    const CommandResult r = runEfgsim(common + out.string() + extra);
+    EXPECT_EQ(r.status, 0) << r.output;
+    efgsim::render::Image image = efgsim::render::readPng(out / "t_0.png");
+    fs::remove_all(out);
+    return image;
+  };
+  const auto with = frame("ovon", ""), without = frame("ovoff", " --no-overlay");
+  ASSERT_EQ(without.width, 320);
+  ASSERT_EQ(with.width, 320);
+  // Pixels of the band [x0, x1) x [0, 50) that are not white.
+  auto marked = [](const efgsim::render::Image& im, int x0, int x1) {
+    int n = 0;
+    for (int y = 0; y < 50; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int ch = 0; ch < 3; ++ch)
+          if (im.rgba[4 * (static_cast<std::size_t>(y) * im.width + x) + ch] != 255) {
+            ++n;
+            break;
+          }
+    return n;
+  };
+  EXPECT_EQ(marked(without, 0, 320), 0);
+  EXPECT_GT(marked(with, 0, 110), 1000);   // the state panel, 110 x 70 pixels at this size
+  EXPECT_GT(marked(with, 260, 320), 500);  // the time label and legend, 55 pixels wide
+  // The scale bar's corner (lower left) is drawn in both.
+  auto corner = [](const efgsim::render::Image& im) {
+    int n = 0;
+    for (int y = 160; y < 180; ++y)
+      for (int x = 0; x < 100; ++x)
+        n += im.rgba[4 * (static_cast<std::size_t>(y) * im.width + x)] < 255;
+    return n;
+  };
+  EXPECT_GT(corner(without), 20);
+  EXPECT_EQ(corner(without), corner(with));
+}
+
 // Generalized-alpha: `run` names it and writes its coefficients, its Newton settings and
 // counts beside the keys every run writes (each residual is one right-hand side); `check` says
 // what each Newton iteration evaluates and what the first steps did. The coefficients are

@@ -459,6 +459,48 @@ TEST(RenderFormatsParaView, SeriesReadBackMatchesTheHistoryAtTheFrameTimes) {
   fs::remove_all(dir);
 }
 
+// --at with -o NAME.pvd: the series holds exactly the requested times, sorted, each dataset's
+// TimeValue that time (the steps land on it: 0.0375 and 0.1234 are off the 1e-3 step grid),
+// with no GL context; before, it was a directory of PNG frames named NAME.pvd. A movie name
+// with --at is refused before simulating (exit 2, -o named), nothing written.
+TEST(RenderFormatsParaView, AtTimesWriteTheSeriesAtExactlyThoseTimes) {
+  const fs::path dir = freshDir("pvd-at"), pvd = dir / "joint.pvd";
+  const Ended e =
+      run({"/usr/bin/env", "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json",
+           EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+           "solver.t_end=0.2", "--at", "0.1234,0,0.0375", "-o", pvd.string()},
+          dir);
+  ASSERT_TRUE(e.exited && e.status == 0) << e.output;
+  ASSERT_TRUE(fs::is_regular_file(pvd)) << e.output;
+  EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"joint.pvd", "joint_vtp", "log"}));
+  const XmlNode collection = readXml(pvd);  // (all() points into it)
+  const auto datasets = collection.all("DataSet");
+  const std::vector<double> expected{0.0, 0.0375, 0.1234};
+  ASSERT_EQ(datasets.size(), expected.size());
+  for (std::size_t k = 0; k < datasets.size(); ++k) {
+    EXPECT_EQ(std::stod(datasets[k]->attrs.at("timestep")), expected[k]) << k;
+    const XmlNode vtp = readXml(dir / datasets[k]->attrs.at("file"));
+    EXPECT_EQ(arrayOf(vtp.one("FieldData"), "TimeValue"), std::vector<double>{expected[k]});
+  }
+  EXPECT_EQ(filesIn(dir / "joint_vtp").size(), expected.size());
+  fs::remove_all(dir);
+
+  const fs::path refused = freshDir("at-movie");
+  for (const std::string name : {"m.mp4", "m.webm", "m.GIF"}) {
+    const Ended m =
+        run({EFGSIM_BINARY, "render", efgsim::test::scenepath("translational_joint.toml"), "--set",
+             "solver.t_end=20", "--at", "1,2", "-o", (refused / name).string()},
+            refused);
+    EXPECT_TRUE(m.exited && m.status == 2) << name << ": " << m.output;
+    EXPECT_NE(m.output.find("-o " + (refused / name).string() +
+                            ": --at draws one PNG per requested time, not a"),
+              std::string::npos)
+        << m.output;
+    EXPECT_EQ(filesIn(refused), std::vector<std::string>{"log"}) << name;
+  }
+  fs::remove_all(refused);
+}
+
 // A .pvd that is a directory or a FIFO, or a frames' directory holding a file that is not a
 // frame, is refused (exit 1, the path named) and nothing is written; a second, shorter series
 // leaves only its own frames in the directory.

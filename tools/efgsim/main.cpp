@@ -80,10 +80,12 @@ CLI::App* addRender(CLI::App& app, CommandLine& c) {
   render->add_option("--size", c.sizeText, "Image size WxH")->capture_default_str();
   render->add_option("--set", c.sets, "Override a scene value, PATH=VALUE")->take_all();
   render->add_flag("--no-overlay", c.noOverlay,
-                   "No Dear ImGui state panel (the time label and legend stay)");
+                   "No Dear ImGui overlay: neither the state panel nor the time label and legend "
+                   "(the scale bar and --grid stay); frames that compare across rasterisers");
   render
       ->add_option("--at", ro.at,
-                   "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png (the steps land on T)")
+                   "Only these times T1,T2,...: one PNG each, DIR/t_<T>.png, or with -o OUT.pvd "
+                   "a ParaView series of them (the steps land on T)")
       ->delimiter(',');
   render->add_flag("--events", ro.events,
                    "Also a frame at each end-stop engagement's start, the state at its instant "

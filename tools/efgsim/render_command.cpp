@@ -32,19 +32,28 @@ namespace {
 
 using Movie = std::optional<render::MovieFormat>;
 
-// -o NAME.pvd without --png or --at: a ParaView series, drawn by no GL context.
+// -o NAME.pvd without --png: a ParaView series (of the frame times, or of the --at times),
+// drawn by no GL context.
 bool paraView(const RenderOptions& o) {
-  return !o.png && o.at.empty() && isParaViewName(o.out);
+  return !o.png && isParaViewName(o.out);
 }
 
 // The movie format of -o NAME by its extension, or none for a directory of PNG frames (no
-// extension, --png or --at) or a ParaView series (.pvd). Any other extension is refused
-// (status 2), listing what is written.
+// extension, or --png) or a ParaView series (.pvd). --at chooses the times only: a movie of a
+// few chosen instants is refused, as is any extension that is not written (status 2, listing
+// what is); a directory whose name has an extension needs --png, with or without --at.
 Movie outputFormat(const RenderOptions& o) {
-  if (o.png || !o.at.empty() || paraView(o)) return std::nullopt;
+  if (o.png || paraView(o)) return std::nullopt;
   const std::string ext = fs::path(o.out).extension().string();
   if (ext.empty()) return std::nullopt;
-  if (const Movie m = render::movieFormatOf(ext)) return m;
+  if (const Movie m = render::movieFormatOf(ext)) {
+    if (o.at.empty()) return m;
+    throw InputError("-o " + o.out, "",
+                     fmt::format("--at draws one PNG per requested time, not a {} movie; name a "
+                                 "directory (no extension, or --png) for DIR/t_<T>.png, or "
+                                 "NAME.pvd for a ParaView series at those times",
+                                 render::movieFormatInfo(*m).what));
+  }
   throw InputError(
       "-o " + o.out, "",
       fmt::format("efgsim does not write {} files; it writes {}", ext, render::acceptedOutputs()));
@@ -296,8 +305,10 @@ int writeParaView(const Scene& scene, const Model& model, const RenderOptions& o
                series.frames());
   series.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("{}: {} frames (ParaView, {:g} fps, t = 0 .. {:.3f}) in {:.2f} s -> {} and {}/\n",
-             scene.file, series.frames(), o.fps, s.t, wall, o.out, series.directory().string());
+  fmt::print("{}: {} frames (ParaView, {}, t = 0 .. {:.3f}) in {:.2f} s -> {} and {}/\n",
+             scene.file, series.frames(),
+             o.at.empty() ? fmt::format("{:g} fps", o.fps) : std::string("at the --at times"), s.t,
+             wall, o.out, series.directory().string());
   if (r.stopped) return kExitInterrupted;
   return r.ok ? 0 : 3;
 }
