@@ -1,5 +1,6 @@
 #include "render/offscreen_gl.hpp"
 
+#include <malloc.h>
 #include <string>
 
 #include "render/gl_api.hpp"
@@ -30,11 +31,28 @@ unsigned framebuffer(unsigned color, unsigned depth) {
   return fb;
 }
 
+// llvmpipe's draw module allocates the shaded vertices of every glDrawArrays and frees them
+// after it; glibc returned the freed top of the heap to the kernel each time (systrim) and the
+// next draw faulted the pages in again: page faults, brk and memmove were most of the drawing
+// thread's time (perf), the scene's stage 21-27 ms a frame at 1280x720 against 5-8 ms with
+// this (docs/results/performance.md "Rendering"). Freed memory stays in the heap up to 64 MiB,
+// and blocks up to 16 MiB come from it rather than from mmap (whose pages fault in anew each
+// time). Process-wide; set once, by the first context; the pixels are the same.
+void keepFreedMemory() {
+  static const bool done = [] {
+    mallopt(M_MMAP_THRESHOLD, 16 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    return true;
+  }();
+  (void)done;
+}
+
 }  // namespace
 
 OffscreenGl::OffscreenGl(int width, int height, GlBackend backend) : w_(width), h_(height) {
   if (w_ < 16 || h_ < 16 || w_ > 8192 || h_ > 8192)
     throw RenderError("image size must be between 16x16 and 8192x8192");
+  keepFreedMemory();
   ctx_ = makeGlContext(backend, w_, h_);
   // 4x is llvmpipe's maximum (GL_MAX_SAMPLES); lines are anti-aliased by coverage.
   // One sample per pixel: lines carry their own analytic coverage (Painter), which costs a

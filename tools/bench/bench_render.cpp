@@ -1,26 +1,35 @@
-// Benchmark of the rendering pipeline (not a test): at 1280x720, frames per second of
-//   draw      drawing a frame and reading it back (scene, overlay, 4x MSAA resolve),
-//   mp4       the whole pipeline into an MP4 (draw, then ffmpeg on a worker's pipe),
-//   webm, gif the same into a WebM (VP9) and a GIF (palettegen/paletteuse),
-//   png       the whole pipeline into PNG files (draw, libpng on a worker),
-//   ffmpeg    ffmpeg alone encoding the same raw frames from memory,
-// all in one run on the translational joint's frames.
-//   ./build/tools/efgsim_bench_render [frames]
+// Benchmark of the rendering pipeline (not a test): at 1280x720, on the translational joint's
+// frames, all figures in one run:
+//   breakdown  where a drawn frame's time goes: clear, scene, overlay, read back, each stage
+//              ended by glFinish (GL is asynchronous: without it a stage's work is counted in
+//              the next one that waits), and the same frames drawn without the glFinishes,
+//   draw       drawing a frame and reading it back, frames/s,
+//   mp4, webm, gif  the whole pipeline into a movie (draw; ffmpeg fed by a worker thread),
+//   png        the whole pipeline into PNG files (draw; libpng on a worker),
+//   ffmpeg alone    each movie format's ffmpeg encoding the same raw frames from memory,
+//   landing    the simulation with the steps landing on the frame times (efgsim render's
+//              frames, tools/common/frame_capture) against the first step at or after each.
+//   ./build/tools/efgsim_bench_render [frames] [--gl auto|egl|osmesa]   (frames >= 1; 90)
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
+#include <string>
 
-#include "tools/common/exit_status.hpp"
-#include "tools/common/overlay_data.hpp"
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
 #include "render/async_writer.hpp"
 #include "render/gl_api.hpp"
 #include "render/image_output.hpp"
+#include "render/movie_format.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/overlay.hpp"
 #include "render/scene_drawer.hpp"
+#include "tools/common/exit_status.hpp"
+#include "tools/common/frame_capture.hpp"
+#include "tools/common/overlay_data.hpp"
 #include "tools/scene/scene_loader.hpp"
 
 using namespace efgsim;
@@ -29,15 +38,15 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-void glFinishForBench() {
-  glFinish();
-}
-
 constexpr int W = 1280, H = 720;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 // Frames per second of n frames since t0.
 double rate(Clock::time_point t0, int n) {
-  return n / std::chrono::duration<double>(Clock::now() - t0).count();
+  return n / seconds(t0, Clock::now());
 }
 
 // The frames drawn: a snapshot and the overlay's data at each frame time.
@@ -46,171 +55,275 @@ struct Frames {
   std::vector<render::OverlayData> data;
 };
 
-// Simulates the translational joint scene and keeps `count` frames evenly over the run (the
-// last repeated if the run ends early); false if a step fails.
-bool simulateFrames(int count, Frames& f) {
+// count frame times evenly over [0, t_end] (one frame: t = 0).
+std::vector<double> frameTimes(double tEnd, int count) {
+  std::vector<double> times;
+  for (int k = 0; k < count; ++k)
+    times.push_back(count == 1 ? 0.0 : std::min(tEnd, tEnd * k / (count - 1)));
+  return times;
+}
+
+struct Simulated {
+  Frames frames;
+  double nearest = 0, landed = 0, stepsOnly = 0;  // wall times [s]
+  long nearestSteps = 0, landedSteps = 0;
+};
+
+// The translational joint's run three ways: steps only; a frame at the first step at or after
+// each frame time (the frames drawn below); the steps landing on the frame times.
+bool simulateFrames(int count, Simulated& r) {
   const Scene scene =
       loadScene(std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml");
   const Model model = buildModel(scene);
   const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
   const Dynamics& dyn = *dynamics;
+  const std::vector<double> times = frameTimes(model.solver.tEnd, count);
+  {
+    Simulator sim(dynamics, model.solver);
+    State s = dyn.initialState();
+    const auto t0 = Clock::now();
+    while (!sim.finished(s))
+      if (!sim.advance(s)) return false;
+    r.stepsOnly = seconds(t0, Clock::now());
+  }
+  {
+    Simulator sim(dynamics, model.solver);
+    State s = dyn.initialState();
+    OverlayTrack track;
+    Frames& f = r.frames;
+    const auto t0 = Clock::now();
+    while (static_cast<int>(f.snaps.size()) < count) {
+      if (s.t >= times[f.snaps.size()] - 1e-12 || sim.finished(s)) {
+        f.snaps.push_back(makeSnapshot(dyn, s, 240));
+        track.sample(dyn, s, true);
+        f.data.push_back(overlayData(dyn, s, track));
+        continue;
+      }
+      if (!sim.advance(s)) return false;
+      track.sample(dyn, s);
+      ++r.nearestSteps;
+    }
+    r.nearest = seconds(t0, Clock::now());
+  }
   Simulator sim(dynamics, model.solver);
   State s = dyn.initialState();
-  OverlayTrack track;
-  const double frameDt = model.solver.tEnd / (count - 1);
-  while (static_cast<int>(f.snaps.size()) < count) {
-    if (s.t >= static_cast<double>(f.snaps.size()) * frameDt - 1e-12) {
-      f.snaps.push_back(makeSnapshot(dyn, s, 240));
-      track.sample(dyn, s, true);
-      f.data.push_back(overlayData(dyn, s, track));
-    }
-    if (!sim.finished(s) && !sim.advance(s)) return false;
-    if (sim.finished(s) && static_cast<int>(f.snaps.size()) < count) {
-      f.snaps.push_back(f.snaps.back());
-      f.data.push_back(f.data.back());
-    }
-  }
-  return true;
+  const auto t0 = Clock::now();
+  const Captured c = captureFrames(dyn, sim, s, times, [&](double) { ++r.landedSteps; });
+  r.landed = seconds(t0, Clock::now());
+  return c.ok && c.frames.size() == times.size();
 }
 
 // The GL context, painter and overlay at W x H; draw(k) draws frame k and reads it into rgba.
 struct Drawer {
-  explicit Drawer(const Frames& f) : frames(f) {}
+  Drawer(const Frames& f, render::GlBackend b) : frames(f), gl(W, H, b) {}
   const Frames& frames;
-  render::OffscreenGl gl{W, H};
+  render::OffscreenGl gl;
   render::Painter painter;
   render::Overlay overlay{W, H, 30.0f};
   const render::View view =
       render::View::frame({-5, -1}, {21, 6}, W, H, 0.06, static_cast<int>(0.4 * H));
   std::vector<std::uint8_t> rgba;
 
-  void draw(int k) {
+  std::size_t size() const { return frames.snaps.size(); }
+  void draw(std::size_t k) {
     gl.begin(1, 1, 1);
     render::drawSnapshot(painter, frames.snaps[k], view, {});
     painter.flush(W, H);
     overlay.draw(frames.data[k], true);
-    gl.read(rgba);
+    gl.read(rgba);  // glReadPixels waits for the frame: the frame's work is done here
   }
 };
 
-// Prints where a frame's time goes: clearing, the scene, the overlay, the read-back.
-void profileFrame(Drawer& d, int count) {
-  double tClear = 0, tScene = 0, tOverlay = 0, tRead = 0;
-  for (int k = 0; k < count; ++k) {
-    auto a = Clock::now();
-    d.gl.begin(1, 1, 1);
-    glFinishForBench();
-    auto b = Clock::now();
-    render::drawSnapshot(d.painter, d.frames.snaps[k], d.view, {});
-    d.painter.flush(W, H);
-    glFinishForBench();
-    auto c = Clock::now();
-    d.overlay.draw(d.frames.data[k], true);
-    glFinishForBench();
-    auto e0 = Clock::now();
-    d.gl.read(d.rgba);
-    auto e = Clock::now();
-    tClear += std::chrono::duration<double>(b - a).count();
-    tScene += std::chrono::duration<double>(c - b).count();
-    tOverlay += std::chrono::duration<double>(e0 - c).count();
-    tRead += std::chrono::duration<double>(e - e0).count();
+// Where a frame's time goes [ms per frame]: each stage ended by glFinish, so that llvmpipe's
+// rasterising of a stage is counted in that stage; they add up to `total`, that loop's frame
+// time. `plain` is the same frames drawn without the glFinishes (Drawer::draw).
+struct Breakdown {
+  double clear = 0, scene = 0, overlay = 0, read = 0, total = 0, plain = 0;
+};
+
+Breakdown profileFrames(Drawer& d, int passes) {
+  Breakdown b;
+  const auto n = static_cast<double>(passes) * static_cast<double>(d.size());
+  for (int p = 0; p < passes; ++p) {
+    const auto start = Clock::now();
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const auto t0 = Clock::now();
+      d.gl.begin(1, 1, 1);
+      glFinish();
+      const auto t1 = Clock::now();
+      render::drawSnapshot(d.painter, d.frames.snaps[k], d.view, {});
+      d.painter.flush(W, H);
+      glFinish();
+      const auto t2 = Clock::now();
+      d.overlay.draw(d.frames.data[k], true);
+      glFinish();
+      const auto t3 = Clock::now();
+      d.gl.read(d.rgba);
+      const auto t4 = Clock::now();
+      b.clear += seconds(t0, t1);
+      b.scene += seconds(t1, t2);
+      b.overlay += seconds(t2, t3);
+      b.read += seconds(t3, t4);
+    }
+    b.total += seconds(start, Clock::now());
+    const auto plain = Clock::now();
+    for (std::size_t k = 0; k < d.size(); ++k) d.draw(k);
+    b.plain += seconds(plain, Clock::now());
   }
-  fmt::print(
-      "per frame: clear {:.1f} ms, scene {:.1f} ms, overlay {:.1f} ms, read back {:.1f} ms\n",
-      1e3 * tClear / count, 1e3 * tScene / count, 1e3 * tOverlay / count, 1e3 * tRead / count);
+  for (double* x : {&b.clear, &b.scene, &b.overlay, &b.read, &b.total, &b.plain}) *x *= 1e3 / n;
+  return b;
 }
 
-// ffmpeg alone on the same frames, from memory: the best of two runs after a warm-up (its
-// start-up and the page cache would otherwise count against it).
-double ffmpegAlone(Drawer& d, int count, const fs::path& dir) {
+// ffmpeg alone on the same frames, from memory, through the same writer thread as the
+// pipeline: the best of two runs after a short warm-up (its start-up and the page cache would
+// otherwise count against it).
+double ffmpegAlone(Drawer& d, const fs::path& dir, render::MovieFormat format) {
   std::vector<std::vector<std::uint8_t>> raw;
-  for (int k = 0; k < count; ++k) {
+  for (std::size_t k = 0; k < d.size(); ++k) {
     d.draw(k);
     raw.push_back(d.rgba);
   }
-  double ffmpegRate = 0.0;
+  const std::string name = std::string("alone") + render::movieFormatInfo(format).extension;
+  double best = 0.0;
   for (int run = 0; run < 3; ++run) {
+    const std::size_t count = run == 0 ? std::min<std::size_t>(10, raw.size()) : raw.size();
     const auto t0 = Clock::now();
-    {  // the same writer thread as the pipeline, fed from memory instead of drawing
-      render::MovieWriter movie(dir / "alone.mp4", W, H, 30.0);
+    {
+      render::MovieWriter movie(dir / name, W, H, 30.0, format);
       render::AsyncWriter writer(
           [&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
       std::vector<std::uint8_t> frame;
-      for (int k = 0; k < (run == 0 ? 10 : count); ++k) {
+      for (std::size_t k = 0; k < count; ++k) {
         frame = raw[k];  // (the frames differ, as in the pipeline)
         writer.push(frame);
       }
       writer.finish();
       movie.finish();
     }
-    if (run > 0) ffmpegRate = std::max(ffmpegRate, rate(t0, count));
+    if (run > 0) best = std::max(best, rate(t0, static_cast<int>(count)));
   }
-  return ffmpegRate;
+  return best;
 }
 
 // The whole pipeline into a movie: draw, then ffmpeg on a worker's pipe.
-double moviePipeline(Drawer& d, int count, const fs::path& dir, render::MovieFormat format) {
+double moviePipeline(Drawer& d, const fs::path& dir, render::MovieFormat format) {
   const auto t0 = Clock::now();
   {
     const std::string name = std::string("pipeline") + render::movieFormatInfo(format).extension;
     render::MovieWriter movie(dir / name, W, H, 30.0, format);
     render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
-    for (int k = 0; k < count; ++k) {
+    for (std::size_t k = 0; k < d.size(); ++k) {
       d.draw(k);
       writer.push(d.rgba);
     }
     writer.finish();
     movie.finish();
   }
-  return rate(t0, count);
+  return rate(t0, static_cast<int>(d.size()));
 }
 
 // The whole pipeline into PNG files: draw, libpng on a worker.
-double pngPipeline(Drawer& d, int count, const fs::path& dir) {
+double pngPipeline(Drawer& d, const fs::path& dir) {
   const auto t0 = Clock::now();
   {
     render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long k) {
       render::writePng(dir / fmt::format("frame_{:06d}.png", k), W, H, f);
     });
-    for (int k = 0; k < count; ++k) {
+    for (std::size_t k = 0; k < d.size(); ++k) {
       d.draw(k);
       writer.push(d.rgba);
     }
     writer.finish();
   }
-  return rate(t0, count);
+  return rate(t0, static_cast<int>(d.size()));
+}
+
+struct Args {
+  int frames = 90;
+  render::GlBackend gl = render::GlBackend::Auto;
+};
+
+// [frames] [--gl B]; false (with a message) for anything else.
+bool parseArgs(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--gl" && i + 1 < argc) {
+      const auto b = render::parseGlBackend(argv[++i]);
+      if (!b) {
+        fmt::print(stderr, "efgsim_bench_render: --gl {}: auto, egl or osmesa\n", argv[i]);
+        return false;
+      }
+      a.gl = *b;
+      continue;
+    }
+    char* end = nullptr;
+    const long n = std::strtol(arg.c_str(), &end, 10);
+    if (end == arg.c_str() || *end != '\0' || n < 1 || n > 100000) {
+      fmt::print(stderr,
+                 "efgsim_bench_render: {}: the number of frames, 1 to 100000 (default 90); "
+                 "usage: efgsim_bench_render [frames] [--gl auto|egl|osmesa]\n",
+                 arg);
+      return false;
+    }
+    a.frames = static_cast<int>(n);
+  }
+  return true;
+}
+
+void printFigures(const Args& a, const Drawer& d, const Simulated& sim, const Breakdown& b,
+                  double drawRate, const double alone[3], const double pipeline[3],
+                  double pngRate) {
+  fmt::print("frames {} at {}x{}, gl {}: {}\n", a.frames, W, H, d.gl.context().description(),
+             d.gl.context().renderer());
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  fmt::print("LP_NUM_THREADS {}\n", lp ? lp : "unset (llvmpipe: one thread per core)");
+  fmt::print(
+      "per frame, each stage ended by glFinish: clear {:.2f} ms + scene {:.2f} ms + overlay "
+      "{:.2f} ms + read back {:.2f} ms = {:.2f} ms (that loop: {:.2f} ms a frame)\n",
+      b.clear, b.scene, b.overlay, b.read, b.clear + b.scene + b.overlay + b.read, b.total);
+  fmt::print("the same frames without the glFinishes: {:.2f} ms a frame\n", b.plain);
+  fmt::print("draw+read only      {:7.1f} frames/s\n", drawRate);
+  const char* what[3] = {"MP4 ", "WebM", "GIF "};
+  const char* how[3] = {"libx264 veryfast, one thread", "libvpx-vp9 realtime, one thread",
+                        "palettegen/paletteuse"};
+  for (int f = 0; f < 3; ++f)
+    fmt::print("{} ffmpeg alone   {:7.1f} frames/s ({}, raw RGBA frames from memory)\n", what[f],
+               alone[f], how[f]);
+  for (int f = 0; f < 3; ++f)
+    fmt::print("{} pipeline       {:7.1f} frames/s ({:.0f} % of its ffmpeg alone{})\n", what[f],
+               pipeline[f], 100.0 * pipeline[f] / alone[f], f == 0 ? "; target 90 %" : "");
+  fmt::print("PNG  pipeline       {:7.1f} frames/s (libpng level 2 on a worker; target 60)\n",
+             pngRate);
+  fmt::print(
+      "simulation: steps only {:.3f} s; frames at the first step at or after each time {:.3f} s "
+      "({} steps); landing on the frame times {:.3f} s ({} steps)\n",
+      sim.stepsOnly, sim.nearest, sim.nearestSteps, sim.landed, sim.landedSteps);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int count = argc > 1 ? std::atoi(argv[1]) : 90;
-  Frames frames;
-  if (!simulateFrames(count, frames)) return efgsim::kExitSolver;
-  Drawer d(frames);
+  Args a;
+  if (!parseArgs(argc, argv, a)) return efgsim::kExitInput;
+  Simulated sim;
+  if (!simulateFrames(a.frames, sim)) return efgsim::kExitSolver;
+  Drawer d(sim.frames, a.gl);
   const fs::path dir = fs::temp_directory_path() / "efgsim-bench-render";
   fs::create_directories(dir);
-  d.draw(0);  // warm-up
+  for (std::size_t k = 0; k < d.size(); ++k) d.draw(k);  // warm-up: llvmpipe's shader variants
   const auto t0 = Clock::now();
-  for (int k = 0; k < count; ++k) d.draw(k);
-  const double drawRate = rate(t0, count);
-  profileFrame(d, count);
-  const double ffmpegRate = ffmpegAlone(d, count, dir);
-  const double mp4Rate = moviePipeline(d, count, dir, render::MovieFormat::Mp4);
-  const double webmRate = moviePipeline(d, count, dir, render::MovieFormat::WebM);
-  const double gifRate = moviePipeline(d, count, dir, render::MovieFormat::Gif);
-  const double pngRate = pngPipeline(d, count, dir);
+  for (std::size_t k = 0; k < d.size(); ++k) d.draw(k);
+  const double drawRate = rate(t0, a.frames);
+  const Breakdown b = profileFrames(d, std::max(1, 90 / a.frames));
+  const render::MovieFormat formats[3] = {render::MovieFormat::Mp4, render::MovieFormat::WebM,
+                                          render::MovieFormat::Gif};
+  double alone[3], pipeline[3];
+  for (int f = 0; f < 3; ++f) {
+    alone[f] = ffmpegAlone(d, dir, formats[f]);
+    pipeline[f] = moviePipeline(d, dir, formats[f]);
+  }
+  const double pngRate = pngPipeline(d, dir);
   fs::remove_all(dir);
-  fmt::print("frames {} at {}x{}\n", count, W, H);
-  fmt::print("draw+read only      {:7.1f} frames/s\n", drawRate);
-  fmt::print(
-      "ffmpeg alone        {:7.1f} frames/s (libx264 veryfast, one thread, raw RGBA frames from "
-      "memory)\n",
-      ffmpegRate);
-  fmt::print("MP4 pipeline        {:7.1f} frames/s ({:.0f} % of ffmpeg alone; target 85 %)\n",
-             mp4Rate, 100.0 * mp4Rate / ffmpegRate);
-  fmt::print("WebM pipeline       {:7.1f} frames/s (libvpx-vp9 realtime, one thread)\n", webmRate);
-  fmt::print("GIF pipeline        {:7.1f} frames/s (palettegen/paletteuse)\n", gifRate);
-  fmt::print("PNG pipeline        {:7.1f} frames/s (target 60)\n", pngRate);
+  printFigures(a, d, sim, b, drawRate, alone, pipeline, pngRate);
   return efgsim::kExitDone;
 }
