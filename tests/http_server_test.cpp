@@ -19,11 +19,9 @@
 #include "tools/view/frame_channel.hpp"
 #include "tools/view/http_request.hpp"
 #include "tools/view/http_server.hpp"
-#include "tests/http_test_client.hpp"
+#include "tools/view/http_client.hpp"
 
 using namespace efgsim::http;
-using efgsim::test::Client;
-using efgsim::test::Reply;
 using Clock = std::chrono::steady_clock;
 
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "tests/http_test_client.hpp"
+#include "tools/view/http_client.hpp"
 #include "tools/inspect/session.hpp"
 #include "tools/inspect/state_report.hpp"
 #include "tools/view/driver_lease.hpp"
@@ -20,8 +20,8 @@
 namespace efgsim {
 namespace {
 
-using test::Client;
-using test::Reply;
+using http::Client;
+using http::Reply;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 

@@ -56,6 +56,10 @@ target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOU
 add_executable(efgsim_accuracy bench/accuracy_vs_speed.cpp)
 target_link_libraries(efgsim_accuracy PRIVATE efgsim_scene efgsim_warnings)
 target_compile_definitions(efgsim_accuracy PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 15's targets for efgsim view (frames/s, click-to-frame latency, watchers).
+add_executable(efgsim_bench_view bench/bench_view.cpp)
+target_link_libraries(efgsim_bench_view PRIVATE efgsim_view efgsim_warnings)
+target_compile_definitions(efgsim_bench_view PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(efgsim_bench_render bench/bench_render.cpp)
 target_link_libraries(efgsim_bench_render PRIVATE efgsim_tool_common efgsim_scene efgsim_render
                                                   fmt::fmt efgsim_warnings)

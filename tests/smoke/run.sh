@@ -111,6 +111,11 @@ for i in $(seq 1 300); do
 done
 echo "smoke: 300 garbage inspect lines ended cleanly"
 
+# 7 (before 6's tree check). efgsim view in headless chromium, driven over the DevTools
+#    protocol: a live frame, the panel's Step and torque slider, `until contact` typed into the
+#    page; a screenshot in the build tree (tests/browser/view_browser.py).
+/usr/bin/python3 "$ROOT/tests/browser/view_browser.py" "$BUILD" || fail "efgsim view in the browser"
+
 # 6. Hostile output paths for every command that writes (names, FIFOs, devices, symlinks).
 bash "$ROOT/tests/smoke/output_paths.sh" "$(dirname "$(dirname "$EFGSIM")")"
 [ "$(ls -A)" = "$BEFORE" ] || fail "the smoke steps left files in the tree: $(comm -13 <(echo "$BEFORE") <(ls -A) | tr '\n' ' ')"

@@ -16,9 +16,12 @@ packages=(
   libgl1-mesa-dri        # render: Mesa's drivers, llvmpipe (swrast) and the GPUs'
   libimgui-dev           # render: Dear ImGui overlay
   libpng-dev             # render: PNG frames
+  libturbojpeg0-dev      # view: the live frames as JPEG (libturbojpeg)
   fonts-dejavu-core      # render: the overlay's font
   ffmpeg                 # render: MP4 movies (the ffmpeg command line)
   gnuplot-nox            # study: error/cost charts (the gnuplot command line)
+  chromium               # tests: efgsim view in a real browser, headless (tests/browser/)
+  python3-websocket      # tests: the DevTools protocol client of that test (and python3)
   parallel               # study: GNU Parallel runs --plan commands (docs/studies.md, smoke)
   clang-format-14        # tests: the C++ layout check (tools/scripts/check-format.sh)
   clang-14               # tests: the sanitizer and fuzzing build (tools/scripts/sanitize-and-fuzz.sh)

@@ -1,6 +1,7 @@
 #pragma once
-// A TCP client on raw sockets for the tests of efgsim view's HTTP layer and API: what it sends
-// is exactly the bytes given, and it reads responses as bytes (no HTTP library between).
+// A blocking TCP client on raw sockets for the tests and the benchmark of efgsim view's HTTP
+// layer and API: what it sends is exactly the bytes given, and it reads responses as bytes (no
+// HTTP library between). IPv4 loopback only.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -11,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-namespace efgsim::test {
+namespace efgsim::http {
 
 struct Reply {
   int status = 0;  // 0: the connection closed (or timed out) before a whole response
@@ -98,4 +99,4 @@ class Client {
   bool eof_ = false;
 };
 
-}  // namespace efgsim::test
+}  // namespace efgsim::http
