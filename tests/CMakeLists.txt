@@ -70,14 +70,29 @@ set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath Ou
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
     SceneMovies)
 set(efgsim_render_suites Snapshot PngRead GlBackend ViewApi)
+# The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
+# `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a
+# convergence or accuracy check whose code paths shorter tests of the same suites run under
+# the sanitizers too; in Release they run with everything else.
+set(efgsim_long_tests FreeVibration.SimplySupportedBendingFrequencyMatchesTimoshenko
+    FlyingSpaghetti.EfgAndFemAgreeOnTheTip TranslationalJoint.StiffLimitMatchesRigidSliderCrank
+    PinJoint.StiffFourBarSatisfiesFreudensteinsEquation
+    BoundaryMethods.SmallTipForceConvergesToTimoshenko
+    Drive.SpinUpTorqueIsTheRateOfAngularMomentumAndTheBeamStretchesAsARotatingBar)
+list(JOIN efgsim_long_tests ":" efgsim_long_filter)
 set(efgsim_labelled_filters "")
 foreach(kind physics cli render)
   list(TRANSFORM efgsim_${kind}_suites APPEND ".*" OUTPUT_VARIABLE filters)
   list(JOIN filters ":" filter)
+  if(kind STREQUAL "physics")
+    set(filter "${filter}-${efgsim_long_filter}")
+  endif()
   gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
                        PROPERTIES LABELS ${kind})
   list(APPEND efgsim_labelled_filters ${filters})
 endforeach()
+gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${efgsim_long_filter}"
+                     PROPERTIES LABELS long)
 list(JOIN efgsim_labelled_filters ":" filter)
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
                      PROPERTIES LABELS unit)

@@ -13,5 +13,6 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debu
 # What the tests run, not the studies and benchmarks.
 cmake --build build-asan -j2 --target efgsim efgsim_tests efgsim_bad_scenes_test \
   efgsim_fuzz_replay efgsim_scene_fuzzer efgsim_http_fuzz_replay efgsim_http_fuzzer
-ctest --test-dir build-asan --output-on-failure -j2
+# Without the six `long` physics tests (tests/CMakeLists.txt says why): about 37 s less.
+ctest --test-dir build-asan --output-on-failure -j2 -LE long
 bash tools/scripts/fuzz.sh "${EFGSIM_FUZZ_SECONDS:-60}"
