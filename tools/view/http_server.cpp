@@ -324,6 +324,11 @@ void Server::acceptLoop() {
       [[maybe_unused]] const ssize_t s =
           ::send(fd, busy.data(), busy.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
       ::shutdown(fd, SHUT_WR);
+      // What has already arrived (at most 64 KiB) is read, so that close() sends a FIN, not a
+      // reset that could destroy the 503 before the client reads it.
+      char sink[4096];
+      for (int i = 0; i < 16 && ::recv(fd, sink, sizeof sink, MSG_DONTWAIT) > 0; ++i) {
+      }
       ::close(fd);
       continue;
     }
