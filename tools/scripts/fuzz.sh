@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # libFuzzer on the scene loader and the --set parser, then on the view's HTTP request parser
 # (fuzz/, docs/reliability.md, docs/view.md).
-#   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s each; e.g. 3600
-#   EFGSIM_FUZZ_ONLY=scene|http runs one of the two.
+#   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s in all, shared
+#   equally by the targets run (CI: 30 s each); e.g. 3600. EFGSIM_FUZZ_ONLY=scene|http runs one
+#   of the two, for all of SECONDS.
 # Needs build-asan (tools/scripts/sanitize-and-fuzz.sh builds it). The corpus each grows is kept
 # in build-asan/fuzz-corpus (scene) and build-asan/fuzz-corpus-http between runs; a crash, hang
 # or oversized allocation is written to build-asan/fuzz-artifacts/ and the script fails: add the
@@ -12,6 +13,7 @@ cd "$(dirname "$0")/../.."
 seconds=${1:-60}
 shift $(( $# > 0 ? 1 : 0 ))
 only=${EFGSIM_FUZZ_ONLY:-}
+[[ -z $only ]] && seconds=$(( seconds / 2 ))  # the two targets share the time
 mkdir -p build-asan/fuzz-corpus build-asan/fuzz-corpus-http build-asan/fuzz-artifacts
 
 # run_fuzzer NAME BINARY DICT MAX_LEN CORPUS... : one libFuzzer run, its log in build-asan/.
