@@ -203,6 +203,39 @@ TEST_F(ViewApi, TheStreamShowsTheStepItDraws) {
   EXPECT_NE(c.buffer().find("Content-Type: image/jpeg"), std::string::npos);
 }
 
+TEST_F(ViewApi, PanelSnapshotRecordSaveAndLoadGiveTheirDownloads) {
+  auto click = [&](const std::string& widget) {
+    const auto [x, y] = centre(widget);
+    ASSERT_EQ(request("POST", "/input",
+                      events(at("move", x, y) + "," + at("down", x, y) + "," + at("up", x, y)))
+                  .status,
+              200);
+  };
+  EXPECT_EQ(request("GET", "/download/snapshot.png").status, 404);  // nothing made yet
+  click("snapshot");
+  ASSERT_TRUE(eventually([&] { return request("GET", "/download/snapshot.png").status == 200; }));
+  EXPECT_EQ(request("GET", "/download/snapshot.png").body.substr(1, 3), "PNG");
+  // Record a second of frames: an MP4 (ISO base media: "ftyp" at byte 4).
+  click("record");
+  ASSERT_TRUE(eventually([&] { return view()["recording"].get<bool>(); }));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  click("record");
+  ASSERT_TRUE(eventually([&] { return request("GET", "/download/recording.mp4").status == 200; }));
+  const std::string movie = request("GET", "/download/recording.mp4").body;
+  EXPECT_EQ(movie.substr(4, 4), "ftyp");
+  // Save at step 3, go on to step 8, Load: back at step 3, the same state.
+  ASSERT_EQ(request("POST", "/command", "step 3").status, 200);
+  const std::string saved = request("GET", "/state").body;
+  click("save");
+  ASSERT_TRUE(
+      eventually([&] { return request("GET", "/download/checkpoint.json").status == 200; }));
+  EXPECT_TRUE(json::accept(request("GET", "/download/checkpoint.json").body));
+  ASSERT_EQ(request("POST", "/command", "step 5").status, 200);
+  click("load");
+  ASSERT_TRUE(eventually([&] { return state()["step"].get<long>() == 3; })) << view().dump();
+  EXPECT_EQ(request("GET", "/state").body, saved);
+}
+
 TEST_F(ViewApi, FramePngIsTheCurrentFrame) {
   const Reply r = request("GET", "/frame.png");
   ASSERT_EQ(r.status, 200);

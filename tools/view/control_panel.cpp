@@ -106,6 +106,7 @@ void ControlPanel::rememberTrack(const std::string& id) {
 void ControlPanel::draw(const InspectSession& session, const PanelStatus& status, PanelActions& out,
                         int width, int height) {
   widgets_.clear();
+  ++frames_;
   const float s = static_cast<float>(height) / 720.0f;
   // Between the state table (top left, 440 wide) and the legend (top right, 230 wide).
   const float x = 460.0f * s, w = std::max(200.0f, static_cast<float>(width) - x - 250.0f * s);
@@ -139,11 +140,15 @@ void ControlPanel::transport(const InspectSession& session, const PanelStatus& s
   if (ImGui::Button(status.playing ? "Pause" : "Play")) out.togglePlay = true;
   remember("play");
   ImGui::SameLine();
-  if (ImGui::Button("Step") && !atEnd) out.commands.push_back("step 1");
+  ImGui::BeginDisabled(atEnd);
+  if (ImGui::Button("Step")) out.commands.push_back("step 1");
   remember("step");
+  ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Back") && session.historySize() > 0) out.commands.push_back("back 1");
+  ImGui::BeginDisabled(session.historySize() == 0);
+  if (ImGui::Button("Back")) out.commands.push_back("back 1");
   remember("back");
+  ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Reset")) out.commands.push_back("reset");
   remember("reset");
@@ -214,8 +219,10 @@ void ControlPanel::outputs(const PanelStatus& status, PanelActions& out) {
   if (ImGui::Button("Save")) out.save = true;
   remember("save");
   ImGui::SameLine();
-  if (ImGui::Button("Load") && status.haveCheckpoint) out.load = true;
+  ImGui::BeginDisabled(!status.haveCheckpoint);  // Load restores what Save wrote
+  if (ImGui::Button("Load")) out.load = true;
   remember("load");
+  ImGui::EndDisabled();
 }
 
 }  // namespace efgsim

@@ -52,7 +52,13 @@ class ControlPanel {
   // Inside an ImGui frame of a width x height image: draws the panel, fills `out`.
   void draw(const InspectSession& session, const PanelStatus& status, PanelActions& out, int width,
             int height);
-  const std::map<std::string, WidgetRect>& widgets() const { return widgets_; }
+  // Empty until the panel has been drawn three times: an auto-sized ImGui window is hidden in
+  // its first frame and hovered only from the frame after it has its size (a click sent at
+  // the first frame's rectangles could fall on nothing).
+  const std::map<std::string, WidgetRect>& widgets() const {
+    static const std::map<std::string, WidgetRect> none;
+    return frames_ >= 3 ? widgets_ : none;
+  }
 
  private:
   struct Slider {
@@ -76,6 +82,7 @@ class ControlPanel {
   double current(const InspectSession& session, const Slider& s) const;
   std::vector<Slider> sliders_;
   std::map<std::string, WidgetRect> widgets_;
+  long frames_ = 0;
   float speedLog_ = 0.0f;  // log10 of the speed while dragged
   bool speedDragging_ = false;
   float timeValue_ = 0.0f;

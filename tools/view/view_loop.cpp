@@ -303,8 +303,14 @@ void ViewLoop::drawFrame(bool busy) {
   if (gl_->movie) {  // at the movie's own frame rate: frames repeated or skipped as shown
     const auto period =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.fps));
-    for (int k = 0; k < 30 && recordNext_ <= now; ++k, recordNext_ += period)
-      gl_->movie->write(gl_->rgba);
+    try {
+      for (int k = 0; k < 30 && recordNext_ <= now; ++k, recordNext_ += period)
+        gl_->movie->write(gl_->rgba);
+    } catch (const std::exception& e) {  // ffmpeg failed (a full disk, ...): no partial movie
+      gl_->movie.reset();
+      status_.recording = false;
+      notice("panel", "record", std::string("the recording failed: ") + e.what(), false);
+    }
     if (recordNext_ <= now) recordNext_ = now + period;
   }
   if (!busy) {  // a busy frame's panel holds only Stop: scripts click the full one
