@@ -69,7 +69,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
     SceneMovies)
-set(efgsim_render_suites Snapshot PngRead GlBackend ViewApi)
+set(efgsim_render_suites Snapshot PngRead GlBackend)
 # The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
 # `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a
 # convergence or accuracy check whose code paths shorter tests of the same suites run under
@@ -93,6 +93,14 @@ foreach(kind physics cli render)
 endforeach()
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${efgsim_long_filter}"
                      PROPERTIES LABELS long)
+# efgsim view's API (render: a GL context drawing thousands of frames). In the sanitizer build
+# llvmpipe evicts shader variants from such a context's cache, and LLVM 15 frees the MCJIT
+# engine's MemoryBuffer with free() after allocating it with operator new(nothrow): an
+# alloc-dealloc mismatch inside libLLVM, which ASan cannot suppress by library. For these tests
+# only, that one check is off (every other ASan check and UBSan stay on).
+gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "ViewApi.*"
+                     PROPERTIES LABELS render ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+list(APPEND efgsim_labelled_filters "ViewApi.*")
 list(JOIN efgsim_labelled_filters ":" filter)
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
                      PROPERTIES LABELS unit)

@@ -64,9 +64,15 @@ class ViewApi : public ::testing::Test {
   }
   json state() { return json::parse(request("GET", "/state").body); }
   json view() { return json::parse(request("GET", "/view").body); }
-  // A panel widget's rectangle, from GET /view once the first frame has drawn the panel.
+  // A panel widget's rectangle, from GET /view once two more frames have drawn the panel (the
+  // one that handled the last action may have laid it out before the action changed it: a
+  // label "Stop recording" for "Record" moves the buttons after it).
   json rect(const std::string& widget) {
-    EXPECT_TRUE(eventually([&] { return view()["widgets"].contains(widget); })) << widget;
+    const long now = view()["frames"].get<long>();
+    EXPECT_TRUE(eventually([&] {
+      const json v = view();
+      return v["frames"].get<long>() >= now + 2 && v["widgets"].contains(widget);
+    })) << widget;
     return view()["widgets"][widget];
   }
   std::pair<double, double> centre(const std::string& widget) {

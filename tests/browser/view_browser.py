@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import urllib.request
 
@@ -26,8 +27,15 @@ SOURCE = os.path.dirname(os.path.dirname(HERE))
 NO_PROXY = urllib.request.build_opener(urllib.request.ProxyHandler({}))
 
 
+CHILDREN = []  # efgsim view and chromium: killed on any failure, never left running
+
+
 def fail(msg):
     print(f"view-browser: FAILED: {msg}", file=sys.stderr)
+    for p in CHILDREN:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
     sys.exit(1)
 
 
@@ -49,6 +57,7 @@ class View:
         self.proc = subprocess.Popen(
             [efgsim, "view", os.path.join(SOURCE, "scenes/translational_joint.toml")],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        CHILDREN.append(self.proc)
         self.proc.stdout.readline()
         self.url = self.proc.stdout.readline().strip()
         m = re.match(r"http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{64})$", self.url)
@@ -88,6 +97,7 @@ class Browser:
              "--remote-debugging-port=0", f"--user-data-dir={self.profile}",
              "--window-size=1400,1100", "about:blank"],
             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        CHILDREN.append(self.proc)
         endpoint = None
         t0 = time.monotonic()
         while endpoint is None and time.monotonic() - t0 < 30:
@@ -99,6 +109,8 @@ class Browser:
                 endpoint = m.group(1)
         if endpoint is None:
             fail("chromium did not open its DevTools endpoint")
+        # Its later messages are drained, so that a full pipe never stalls it.
+        threading.Thread(target=lambda: self.proc.stderr.read(), daemon=True).start()
         self.ws = websocket.create_connection(endpoint, timeout=30, suppress_origin=True)
         self.next_id = 0
         target = self.call("Target.createTarget", url="about:blank")["targetId"]
@@ -153,7 +165,11 @@ def page_point(browser, fx, fy):
 
 
 def widget(view, name):
-    return wait_for(f"the panel's {name}", lambda: view.get("/view")["widgets"].get(name))
+    """A panel control's rectangle, from a frame drawn after the last action (the frame that
+    handled an action may have laid the panel out before the action changed it)."""
+    now = view.get("/view")["frames"]
+    return wait_for(f"the panel's {name}", lambda: (lambda v: v["frames"] >= now + 2 and
+                                                    v["widgets"].get(name))(view.get("/view")))
 
 
 def main():
@@ -218,4 +234,9 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except SystemExit:
+        raise
+    except BaseException as e:  # a protocol error, a timeout of the socket, Ctrl-C
+        fail(f"{type(e).__name__}: {e}")

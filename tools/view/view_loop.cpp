@@ -111,6 +111,7 @@ std::string ViewLoop::framePng() {
 
 bool ViewLoop::input(std::vector<InputEvent> events) {
   if (!input_.push(std::move(events))) return false;
+  { std::lock_guard lock(m_); }  // the loop is waiting or will see the events: no lost wake-up
   wake_.notify_all();
   return true;
 }
@@ -128,6 +129,7 @@ std::string ViewLoop::viewJson(long since) const {
   j["busy"] = published_.busy;
   j["recording"] = published_.recording;
   j["t_reached"] = published_.tReached;
+  j["frames"] = framesDrawn_;
   j["width"] = o_.width;
   j["height"] = o_.height;
   j["scene"] = o_.scene;
@@ -313,9 +315,10 @@ void ViewLoop::drawFrame(bool busy) {
     }
     if (recordNext_ <= now) recordNext_ = now + period;
   }
-  if (!busy) {  // a busy frame's panel holds only Stop: scripts click the full one
+  {
     std::lock_guard lock(m_);
-    widgets_ = panel_->widgets();
+    ++framesDrawn_;
+    if (!busy) widgets_ = panel_->widgets();  // a busy frame's panel holds only Stop
   }
   publishState();
   if (busy) {

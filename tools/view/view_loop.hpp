@@ -123,6 +123,7 @@ class ViewLoop {
   std::string stateJson_;
   PanelStatus published_;  // status_ as of the last frame
   std::vector<std::string> sets_;
+  long framesDrawn_ = 0;  // frames published so far
   std::map<std::string, WidgetRect> widgets_;
   std::deque<Notice> notices_;
   long nextNotice_ = 1;
