@@ -43,3 +43,39 @@ if(TARGET efgsim_http)
     target_link_libraries(efgsim_http_fuzzer PRIVATE efgsim_http efgsim_warnings)
   endif()
 endif()
+
+# Issue 18's targets, the same pattern (docs/reliability.md): the inspect command language on a
+# session of the joint scene, checkpoint loading, the study's --vary/--metric strings and the
+# files --collect reads, compare's PNG reader. Each: efgsim_NAME_fuzz_replay over
+# fuzz/NAME_seeds in every build (a ctest), efgsim_NAME_fuzzer with EFGSIM_FUZZ.
+# efgsim_fuzz_pair(NAME LIBRARY TEST_NAME): the replay, its ctest and the libFuzzer binary.
+function(efgsim_fuzz_pair name library test)
+  add_executable(efgsim_${name}_fuzz_replay replay_main.cpp ${name}_fuzz_target.cpp)
+  target_link_libraries(efgsim_${name}_fuzz_replay PRIVATE ${library} efgsim_warnings)
+  target_compile_definitions(efgsim_${name}_fuzz_replay PRIVATE
+                             EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(EFGSIM_BUILD_TESTS)
+    add_test(NAME ${test} COMMAND efgsim_${name}_fuzz_replay
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/${name}_seeds)
+    set_tests_properties(${test} PROPERTIES LABELS unit)
+  endif()
+  if(EFGSIM_FUZZ)
+    add_executable(efgsim_${name}_fuzzer ${name}_fuzz_target.cpp)
+    target_compile_options(efgsim_${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_options(efgsim_${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(efgsim_${name}_fuzzer PRIVATE ${library} efgsim_warnings)
+    target_compile_definitions(efgsim_${name}_fuzzer PRIVATE
+                               EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endfunction()
+
+efgsim_fuzz_pair(inspect efgsim_inspect_shell InspectFuzz.ReplaySeeds)
+efgsim_fuzz_pair(checkpoint efgsim_inspect CheckpointFuzz.ReplaySeeds)
+efgsim_fuzz_pair(study efgsim_study StudyFuzz.ReplaySeeds)
+efgsim_fuzz_pair(png efgsim_tool_common PngFuzz.ReplaySeeds)
+if(EFGSIM_FUZZ)
+  # Coverage feedback from the code these targets reach (not the engine: see above).
+  foreach(lib efgsim_inspect efgsim_inspect_shell efgsim_study efgsim_tool_common efgsim_render)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()

@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
-# libFuzzer on the scene loader and the --set parser, then on the view's HTTP request parser
-# (fuzz/, docs/reliability.md, docs/view.md).
+# libFuzzer on the scene loader and the --set parser, the view's HTTP request parser, the inspect
+# command language, checkpoint loading, the study's --vary/--metric and files, and compare's PNG
+# reader (fuzz/, docs/reliability.md, docs/view.md).
 #   bash tools/scripts/fuzz.sh [SECONDS] [libFuzzer flags...]     default 60 s in all, shared
-#   equally by the targets run (CI: 30 s each); e.g. 3600. EFGSIM_FUZZ_ONLY=scene|http runs one
-#   of the two, for all of SECONDS.
+#   equally by the targets run (CI: 10 s each for the six); e.g. 3600.
+#   EFGSIM_FUZZ_ONLY=scene|http|inspect|checkpoint|study|png runs one, for all of SECONDS.
 # Needs build-asan (tools/scripts/sanitize-and-fuzz.sh builds it). The corpus each grows is kept
-# in build-asan/fuzz-corpus (scene) and build-asan/fuzz-corpus-http between runs; a crash, hang
+# in build-asan/fuzz-corpus (scene) and build-asan/fuzz-corpus-NAME between runs; a crash, hang
 # or oversized allocation is written to build-asan/fuzz-artifacts/ and the script fails: add the
-# file to fuzz/regressions/ (scene) or fuzz/http_seeds/ (http) once fixed.
+# file to fuzz/regressions/ (scene) or fuzz/NAME_seeds/ once fixed.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
 shift $(( $# > 0 ? 1 : 0 ))
 only=${EFGSIM_FUZZ_ONLY:-}
-[[ -z $only ]] && seconds=$(( seconds / 2 ))  # the two targets share the time
-mkdir -p build-asan/fuzz-corpus build-asan/fuzz-corpus-http build-asan/fuzz-artifacts
+targets=(scene http inspect checkpoint study png)
+[[ -z $only ]] && seconds=$(( seconds / ${#targets[@]} ))  # the targets share the time
+mkdir -p build-asan/fuzz-artifacts
+for t in "${targets[@]}"; do mkdir -p "build-asan/fuzz-corpus$([[ $t == scene ]] || echo "-$t")"; done
 
 # run_fuzzer NAME BINARY DICT MAX_LEN CORPUS... : one libFuzzer run, its log in build-asan/.
 run_fuzzer() {
@@ -46,4 +49,22 @@ if [[ -z $only || $only == http ]]; then
   # 40000 bytes: past the default limits (8 KiB request line, 16 KiB of headers).
   run_fuzzer http build-asan/fuzz/efgsim_http_fuzzer fuzz/http.dict 40000 \
     build-asan/fuzz-corpus-http fuzz/http_seeds
+fi
+# The inspect command language on a session of the joint scene: 16 lines of 1 KiB at most.
+if [[ -z $only || $only == inspect ]]; then
+  run_fuzzer inspect build-asan/fuzz/efgsim_inspect_fuzzer fuzz/inspect.dict 4096 \
+    build-asan/fuzz-corpus-inspect fuzz/inspect_seeds
+fi
+# A checkpoint of the joint scene is about 20 KB.
+if [[ -z $only || $only == checkpoint ]]; then
+  run_fuzzer checkpoint build-asan/fuzz/efgsim_checkpoint_fuzzer fuzz/checkpoint.dict 65536 \
+    build-asan/fuzz-corpus-checkpoint fuzz/checkpoint_seeds
+fi
+if [[ -z $only || $only == study ]]; then
+  run_fuzzer study build-asan/fuzz/efgsim_study_fuzzer fuzz/study.dict 8192 \
+    build-asan/fuzz-corpus-study fuzz/study_seeds
+fi
+if [[ -z $only || $only == png ]]; then
+  run_fuzzer png build-asan/fuzz/efgsim_png_fuzzer fuzz/png.dict 16384 \
+    build-asan/fuzz-corpus-png fuzz/png_seeds
 fi
