@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
 #include <functional>
 #include <set>
 
@@ -245,6 +246,65 @@ TEST(Study, AStopEnteredBetweenStagesOfAPlainStepIsResolved) {
     EXPECT_GT(xi, -4.0 - 2e-3);
     EXPECT_LT(xi, 16.0 + 2e-3);
   }
+}
+
+}  // namespace
+}  // namespace efgsim
+
+namespace efgsim {
+namespace {
+
+// fuzz/study_seeds/regressions/case_json_count_1e300.txt: "rhs_evaluations": 50001e300 in a
+// case.json was converted to a long by nlohmann's get<long>() (undefined behaviour, UBSan's
+// float-cast-overflow). Every count is an integer in range, or the file is refused.
+TEST(Study, ACaseJsonCountThatIsNotAnIntegerInRangeIsRefused) {
+  const nlohmann::json good = {{"metrics", {"m"}},      {"t_end", 1.0},           {"ok", true},
+                               {"message", ""},         {"values", {{1.0}}},      {"missing", {""}},
+                               {"wall_build_s", 0.0},   {"wall_run_s", 0.0},      {"steps", 10},
+                               {"rhs_evaluations", 40}, {"newton_iterations", 0}, {"unknowns", 6}};
+  EXPECT_EQ(caseFromJson(good).rhsEvaluations, 40);
+  for (const char* key : {"steps", "rhs_evaluations", "newton_iterations", "unknowns"})
+    for (const nlohmann::json& bad :
+         {nlohmann::json(50001e300), nlohmann::json(-1), nlohmann::json(1.5),
+          nlohmann::json(18446744073709551615ull), nlohmann::json("7")}) {
+      nlohmann::json j = good;
+      j[key] = bad;
+      EXPECT_THROW(caseFromJson(j), std::runtime_error) << key << " = " << bad.dump();
+    }
+  nlohmann::json j = good;
+  j["unknowns"] = 2147483648L;  // beyond an int
+  EXPECT_THROW(caseFromJson(j), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace efgsim
+
+namespace efgsim {
+namespace {
+
+// fuzz/study_seeds/regressions/study_json_case_count_overflow.txt (found reading the code while
+// writing the fuzz target): twenty --vary of ten values are 1e20 cases; caseCount() overflowed a
+// long (undefined behaviour) and a wrapped count could pass the study's limit of 100000. The
+// count is bounded in check(), so a study.json is refused as the command line is.
+TEST(Study, APlanOfMoreThanTheMostCasesIsRefusedBeforeItsCountOverflows) {
+  StudyPlan p;
+  p.metrics = {"contact1"};
+  const std::string ten = "1,2,3,4,5,6,7,8,9,10";
+  for (int i = 0; i < 5; ++i) p.vary.push_back(StudyPlan::parseVary(fmt::format("p{}={}", i, ten)));
+  ASSERT_EQ(kMaxStudyCases, 100000);
+  EXPECT_NO_THROW(p.check());  // 10^5: the limit itself
+  EXPECT_EQ(p.caseCount(), 100000);
+  p.vary.push_back(StudyPlan::parseVary("q=1,2"));
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { p.check(); }));
+  for (int i = 6; i < 20; ++i)
+    p.vary.push_back(StudyPlan::parseVary(fmt::format("p{}={}", i, ten)));
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { p.check(); }));
+  // The same in a study.json: the limit's plan with fifteen more lists added by hand.
+  p.vary.resize(5);
+  nlohmann::json j = p.toJson();
+  for (int i = 5; i < 20; ++i)
+    j["vary"].push_back({{"path", fmt::format("r{}", i)}, {"values", {"1", "2"}}});
+  EXPECT_TRUE(throwsInputErrorNotSceneError([&] { StudyPlan::fromJson(j); }));
 }
 
 }  // namespace

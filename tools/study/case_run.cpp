@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
+#include <cstdint>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -210,6 +212,22 @@ nlohmann::json toJson(const CaseResult& r) {
   return j;
 }
 
+namespace {
+
+// A count of case.json: a JSON integer in [0, hi]. get<long>() of 1e300 would be undefined
+// behaviour (found by fuzz/study_fuzz_target.cpp), of a negative or fractional number wrong.
+long countField(const nlohmann::json& j, const char* key, long hi) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer() ||
+      (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(hi)) ||
+      (!v.is_number_unsigned() && (v.get<long>() < 0 || v.get<long>() > hi)))
+    throw std::runtime_error(std::string(key) + ": expected a count, an integer in [0, " +
+                             std::to_string(hi) + "], not " + v.dump());
+  return v.get<long>();
+}
+
+}  // namespace
+
 CaseResult caseFromJson(const nlohmann::json& j) {
   CaseResult r;
   r.metrics = j.at("metrics").get<std::vector<std::string>>();
@@ -224,10 +242,10 @@ CaseResult caseFromJson(const nlohmann::json& j) {
   r.missing = j.at("missing").get<std::vector<std::string>>();
   r.wallBuild = j.at("wall_build_s").get<double>();
   r.wallRun = j.at("wall_run_s").get<double>();
-  r.steps = j.at("steps").get<long>();
-  r.rhsEvaluations = j.at("rhs_evaluations").get<long>();
-  r.iterations = j.at("newton_iterations").get<long>();
-  r.unknowns = j.at("unknowns").get<int>();
+  r.steps = countField(j, "steps", LONG_MAX);
+  r.rhsEvaluations = countField(j, "rhs_evaluations", LONG_MAX);
+  r.iterations = countField(j, "newton_iterations", LONG_MAX);
+  r.unknowns = static_cast<int>(countField(j, "unknowns", INT_MAX));
   if (r.missing.size() != r.values.size() || r.metrics.size() != r.values.size())
     throw std::runtime_error("metrics, values and missing differ in length");
   return r;

@@ -44,9 +44,7 @@ StudyPlan makePlan(const StudyOptions& o) {
     p.metrics.push_back(m);
   }
   if (!o.reference.empty()) p.reference = o.reference;
-  p.check();
-  if (p.caseCount() > 100000)
-    throw InputError("study", "", fmt::format("{} cases: more than 100000", p.caseCount()));
+  p.check();  // also the number of cases
   return p;
 }
 

@@ -96,6 +96,16 @@ void StudyPlan::check() const {
   for (std::size_t i = 0; i < metrics.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (metrics[i] == metrics[j]) throw InputError("--metric " + metrics[i], "", "given twice");
+  // The count of cases, bounded as it is multiplied: five lists of 10000 values overflowed a
+  // long in caseCount() (undefined behaviour; a wrapped count passed the limit).
+  long n = 1;
+  for (const auto& v : vary) {
+    n *= static_cast<long>(v.values.size());
+    if (n > kMaxStudyCases)
+      throw InputError("study", "",
+                       fmt::format("more than {} cases (the product of the --vary lists' lengths)",
+                                   kMaxStudyCases));
+  }
 }
 
 long StudyPlan::caseCount() const {

@@ -14,6 +14,9 @@ struct Variation {
   std::vector<std::string> values;  // from coarse to fine
 };
 
+// The most cases a study may have (StudyPlan::check).
+inline constexpr long kMaxStudyCases = 100000;
+
 struct StudyPlan {
   std::string scene;              // absolute path
   std::vector<std::string> sets;  // PATH=VALUE for every case
@@ -25,7 +28,8 @@ struct StudyPlan {
   // empty or spaced path, no values, an empty value, a value given twice (also as a number).
   static Variation parseVary(const std::string& text);
   // Each setting varied by one --vary, each value once, each metric once (the tables and file
-  // names tell them apart by these); throws InputError naming the arguments.
+  // names tell them apart by these), at most kMaxStudyCases cases; throws InputError naming the
+  // arguments.
   void check() const;
   long caseCount() const;
   // The overrides of case k (0-based): sets, then one PATH=VALUE per variation.
