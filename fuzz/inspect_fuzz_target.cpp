@@ -49,8 +49,7 @@ struct Fixture {
   }
   // Back to the state every input starts from.
   void restart() {
-    if (!session || shell->quit() || session->sets() != kSets ||
-        session->scene().file != sceneFile)
+    if (!session || shell->quit() || session->sets() != kSets || session->scene().file != sceneFile)
       build();
     else
       session->reset();

@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check(im.width > 0 && im.height > 0);
     check(static_cast<std::uint32_t>(im.width) <= efgsim::render::kMaxPngSide);
     check(static_cast<std::uint32_t>(im.height) <= efgsim::render::kMaxPngSide);
-    const auto pixels = static_cast<std::uint64_t>(im.width) * static_cast<std::uint64_t>(im.height);
+    const auto pixels =
+        static_cast<std::uint64_t>(im.width) * static_cast<std::uint64_t>(im.height);
     check(pixels <= efgsim::render::kMaxPngPixels);
     check(im.rgba.size() == 4 * pixels);
   } catch (const efgsim::render::RenderError& e) {

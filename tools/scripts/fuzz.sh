@@ -25,9 +25,10 @@ run_fuzzer() {
   shift 4
   [[ -x $fuzzer ]] || { echo "fuzz: $fuzzer not built (bash tools/scripts/sanitize-and-fuzz.sh)" >&2; exit 2; }
   # -malloc_limit_mb: one allocation over 256 MiB is a finding (absurd sizes must be refused
-  # before they are allocated). -timeout: an input taking over 10 s is a hang.
+  # before they are allocated; MALLOC_MB=... for a target whose documented maximum is that).
+  # -timeout: an input taking over 10 s is a hang.
   local log=build-asan/fuzz-last-$name.log status=0
-  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 \
+  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb="${MALLOC_MB:-256}" \
     -max_len="$max_len" -dict="$dict" -print_final_stats=1 \
     -artifact_prefix=build-asan/fuzz-artifacts/"$name"- "${extra[@]}" "$@" >"$log" 2>&1 || status=$?
   # The progress lines (NEW, REDUCE, pulse) stay in the log; the rest is shown.
@@ -64,7 +65,9 @@ if [[ -z $only || $only == study ]]; then
   run_fuzzer study build-asan/fuzz/efgsim_study_fuzzer fuzz/study.dict 8192 \
     build-asan/fuzz-corpus-study fuzz/study_seeds
 fi
+# The reader's own limit is 8192 x 8192 pixels, 256 MiB of RGBA (render/png_read.hpp), which
+# libFuzzer's limit counts as a finding at exactly 256: 16 MiB above it, anything beyond is one.
 if [[ -z $only || $only == png ]]; then
-  run_fuzzer png build-asan/fuzz/efgsim_png_fuzzer fuzz/png.dict 16384 \
+  MALLOC_MB=272 run_fuzzer png build-asan/fuzz/efgsim_png_fuzzer fuzz/png.dict 16384 \
     build-asan/fuzz-corpus-png fuzz/png_seeds
 fi
