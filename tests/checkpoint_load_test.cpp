@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <fstream>
 #include <functional>
@@ -285,3 +286,21 @@ TEST(CheckpointLoad, ASliderOffARailWithoutStopsIsRefused) {
 
 }  // namespace
 }  // namespace efgsim
+
+// `load /dev/zero` read without end and a FIFO with no writer would block the session (the
+// inspect fuzzer's dictionary holds the first): only a regular file is read, and at most 256 MiB.
+TEST(CheckpointLoad, ADeviceOrFifoIsRefusedWithoutBeingRead) {
+  using efgsim::CheckpointError;
+  using efgsim::readCheckpoint;
+  try {
+    readCheckpoint("/dev/zero");
+    FAIL() << "/dev/zero was read as a checkpoint";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  const auto fifo = std::filesystem::temp_directory_path() /
+                    ("efgsim-checkpoint-fifo-" + std::to_string(::getpid()));
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(readCheckpoint(fifo), CheckpointError);
+  std::filesystem::remove(fifo);
+}

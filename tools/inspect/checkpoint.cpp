@@ -162,11 +162,27 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
   out.commit();
 }
 
+// A checkpoint is a regular file of at most this size: `load /dev/zero` read forever, a FIFO
+// without a writer would block the session (found by the inspect fuzzer's dictionary).
+constexpr std::size_t kMaxCheckpointBytes = std::size_t{256} << 20;
+
 Checkpoint readCheckpoint(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw CheckpointError(path.string() + ": not a regular file (a checkpoint is one)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError(path.string() + ": cannot open the checkpoint");
   std::ostringstream text;
-  text << in.rdbuf();
+  char chunk[65536];
+  std::size_t total = 0;
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    total += static_cast<std::size_t>(in.gcount());
+    if (total > kMaxCheckpointBytes)
+      throw CheckpointError(fmt::format("{}: larger than {} MiB, not a checkpoint", path.string(),
+                                        kMaxCheckpointBytes >> 20));
+    text.write(chunk, in.gcount());
+  }
   try {
     const json j = json::parse(text.str());
     if (!j.is_object() || j.value("format", "") != kFormat)
