@@ -7,7 +7,7 @@
 //      whose X-Efgsim-Step shows the new step (target < 100 ms);
 //   3. ten watching clients beside the driver while it plays: each watcher's frames/s (target
 //      >= 10) and the driver's rate against phase 1 (target: drops by less than a third).
-// Usage: efgsim_bench_view [SECONDS per phase, default 5]
+// Usage: efgsim_bench_view [SECONDS per phase, default 5] [FPS, the view's --fps, default 30]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -79,8 +79,9 @@ class StreamReader {
 };
 
 struct Rig {
-  Rig() {
+  explicit Rig(double fps) {
     ViewOptions o;
+    o.fps = fps;
     o.scene = std::string(EFGSIM_SOURCE_DIR) + "/scenes/translational_joint.toml";
     o.sets = {"solver.t_end=1000"};  // plays through every phase (the scene ends at t = 3)
     loop = std::make_unique<ViewLoop>(o, nullptr);
@@ -163,9 +164,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: efgsim_bench_view [SECONDS per phase, 1 to 600]\n");
     return 2;
   }
-  Rig rig;
+  const double fps = argc > 2 ? std::atof(argv[2]) : 30.0;
+  if (!(fps >= 1.0 && fps <= 120.0)) {
+    std::fprintf(stderr, "efgsim_bench_view: FPS must be 1 to 120\n");
+    return 2;
+  }
+  Rig rig(fps);
   const int port = rig.server->port();
-  std::printf("efgsim view, translational joint at 1280x720, %g s per phase\n", seconds);
+  std::printf("efgsim view, translational joint at 1280x720, --fps %g, %g s per phase\n", fps,
+              seconds);
 
   // 1. One browser-like client while it plays at 1x.
   rig.play(true);

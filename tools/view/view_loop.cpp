@@ -182,6 +182,7 @@ std::string ViewLoop::run() {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.fps));
   lastAdvance_ = lastFrame_ = Clock::now();
   drawFrame(false);  // the first frame before any request is served
+  Clock::time_point next = lastFrame_ + period;
   for (;;) {
     if (ctrlC_ && *ctrlC_) break;
     {
@@ -191,9 +192,13 @@ std::string ViewLoop::run() {
     runTasks();
     if (status_.playing) advance();
     drawFrame(false);
+    // Frames on a fixed cadence (counted from the start, not from the last frame, which would
+    // add each frame's own time to the period); a frame late by more than a period restarts it.
+    const Clock::time_point now = Clock::now();
+    if (now >= next) next = now - next > period ? now + period : next + period;
     // Until the next frame is due, or sooner when a request or input arrives.
     std::unique_lock lock(m_);
-    wake_.wait_until(lock, lastFrame_ + period, [&] {
+    wake_.wait_until(lock, next, [&] {
       return stopping_ || !tasks_.empty() || input_.pending() || (ctrlC_ && *ctrlC_);
     });
   }
@@ -257,7 +262,11 @@ void ViewLoop::advance() {
     status_.playing = false;
     return;
   }
-  const double target = std::min(tEnd, session_->state().t + status_.speed * wall);
+  // The simulated clock runs from where playing started; the steps reach the first step at or
+  // after it (an overshoot of up to dt is not added to the next frame's time).
+  playClock_ =
+      std::max(playClock_, session_->state().t - session_->simulator().dt()) + status_.speed * wall;
+  const double target = std::min(tEnd, playClock_);
   if (target <= session_->state().t) return;
   interrupt_ = 0;
   const RunResult r = session_->until(target);
@@ -332,6 +341,7 @@ void ViewLoop::act(const PanelActions& a) {
   if (a.togglePlay) {
     status_.playing = !status_.playing;
     lastAdvance_ = Clock::now();
+    playClock_ = session_->state().t;
   }
   if (a.speedChanged) status_.speed = a.speed;
   for (const std::string& line : a.commands) execute(line, "panel");
@@ -403,6 +413,7 @@ ViewLoop::Reply ViewLoop::execute(const std::string& line, const std::string& so
   r.text = shell_->takeOutput();
   if (r.status != kExitDone) r.text += shell_->lastError() + "\n";
   status_.busyWith.clear();
+  playClock_ = session_->state().t;  // playing goes on from where the command left the state
   if (session_->state().t != tBefore || session_->state().step != stepBefore) dirty_ = true;
   status_.tReached = std::max(status_.tReached, session_->state().t);
   std::string last = r.text;

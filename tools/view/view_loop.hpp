@@ -113,6 +113,7 @@ class ViewLoop {
   InputQueue input_;
   PanelStatus status_;
   std::chrono::steady_clock::time_point lastAdvance_, lastFrame_, recordNext_;
+  double playClock_ = 0.0;  // the simulated time playing has reached [time]
   long recordings_ = 0;
   bool dirty_ = false;  // the state changed since the start or the last Save
 
