@@ -13,8 +13,14 @@ extern "C" const char* __ubsan_default_options() {
 }
 
 // Leaks inside third-party libraries only; each entry is explained in the file.
+// use_tls=0: LeakSanitizer (clang 14) does not scan thread-local storage as roots. Its walk of
+// the dynamic TLS blocks crashed its own tracer (SIGSEGV at 0x1818, "LeakSanitizer has
+// encountered a fatal error") at the exit of `efgsim render` for some lengths of the command
+// line (reproducible: -o /tmp/efgsim-paths-follow-26002/png, not -o /tmp/q/png), since the
+// binary links the view's libraries. Not scanning TLS can only report more, never hide a leak;
+// the one it reports, inside the dynamic loader, is suppressed in lsan.supp.
 extern "C" const char* __lsan_default_options() {
-  return "suppressions=" EFGSIM_LSAN_SUPPRESSIONS ":print_suppressions=0";
+  return "suppressions=" EFGSIM_LSAN_SUPPRESSIONS ":print_suppressions=0:use_tls=0";
 }
 
 // Shared objects stay loaded until the process ends. Mesa's EGL loads its driver (and glvnd its
