@@ -25,27 +25,9 @@ if(EFGSIM_FUZZ)
   target_link_libraries(efgsim_scene_fuzzer PRIVATE efgsim_scene efgsim_warnings)
 endif()
 
-# The view's HTTP request parser (tools/view/http_request.hpp, docs/view.md): the same pattern,
-# efgsim_http_fuzz_replay over fuzz/http_seeds in every build, efgsim_http_fuzzer with EFGSIM_FUZZ.
-if(TARGET efgsim_http)
-  add_executable(efgsim_http_fuzz_replay replay_main.cpp http_request_fuzz_target.cpp)
-  target_link_libraries(efgsim_http_fuzz_replay PRIVATE efgsim_http efgsim_warnings)
-  if(EFGSIM_BUILD_TESTS)
-    add_test(NAME HttpFuzz.ReplaySeeds
-             COMMAND efgsim_http_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/http_seeds)
-    set_tests_properties(HttpFuzz.ReplaySeeds PROPERTIES LABELS unit)
-  endif()
-  if(EFGSIM_FUZZ)
-    target_compile_options(efgsim_http PRIVATE -fsanitize=fuzzer-no-link)
-    add_executable(efgsim_http_fuzzer http_request_fuzz_target.cpp)
-    target_compile_options(efgsim_http_fuzzer PRIVATE -fsanitize=fuzzer)
-    target_link_options(efgsim_http_fuzzer PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(efgsim_http_fuzzer PRIVATE efgsim_http efgsim_warnings)
-  endif()
-endif()
-
-# Issue 18's targets, the same pattern (docs/reliability.md): the inspect command language on a
-# session of the joint scene, checkpoint loading, the study's --vary/--metric strings and the
+# The other targets, the same pattern (docs/reliability.md, docs/view.md): the view's HTTP request
+# parser (tools/view/http_request.hpp), the inspect command language on a session of the joint
+# scene, checkpoint loading, the study's --vary/--metric strings and the
 # files --collect reads, compare's PNG reader. Each: efgsim_NAME_fuzz_replay over
 # fuzz/NAME_seeds in every build (a ctest), efgsim_NAME_fuzzer with EFGSIM_FUZZ.
 # efgsim_fuzz_pair(NAME LIBRARY TEST_NAME): the replay, its ctest and the libFuzzer binary.
@@ -69,13 +51,14 @@ function(efgsim_fuzz_pair name library test)
   endif()
 endfunction()
 
+efgsim_fuzz_pair(http efgsim_http HttpFuzz.ReplaySeeds)
 efgsim_fuzz_pair(inspect efgsim_inspect_shell InspectFuzz.ReplaySeeds)
 efgsim_fuzz_pair(checkpoint efgsim_inspect CheckpointFuzz.ReplaySeeds)
 efgsim_fuzz_pair(study efgsim_study StudyFuzz.ReplaySeeds)
 efgsim_fuzz_pair(png efgsim_tool_common PngFuzz.ReplaySeeds)
 if(EFGSIM_FUZZ)
   # Coverage feedback from the code these targets reach (not the engine: see above).
-  foreach(lib efgsim_inspect efgsim_inspect_shell efgsim_study efgsim_tool_common efgsim_render)
+  foreach(lib efgsim_http efgsim_inspect efgsim_inspect_shell efgsim_study efgsim_tool_common efgsim_render)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
 endif()

@@ -31,7 +31,7 @@ inline std::vector<std::string> lines(const std::string& s) {
   return out;
 }
 
-// Models are built only while this small (as in scene_fuzz_target.cpp): a scene within the
+// Models are built only while this small (every target that builds one): a scene within the
 // documented limits may take seconds to tabulate, which is cost, not a bug.
 inline bool small(const Scene& scene) {
   constexpr std::size_t kMaxNodes = 64, kMaxGaussPoints = 512;

@@ -11,36 +11,16 @@
 
 #include "engine/dynamics.hpp"
 #include "tools/scene/scene_loader.hpp"
+#include "fuzz/fuzz_util.hpp"
 
 namespace {
 
-// Models are built only while this small: a scene within the documented limits (200000 nodes)
-// may take seconds to tabulate, which is cost, not a bug, and would only slow the search. The
-// loader's own limits are exercised at any size, since they refuse before building.
-constexpr std::size_t kMaxFuzzNodes = 64, kMaxFuzzGaussPoints = 512;
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t nl = s.find('\n', pos);
-    const std::string line = s.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    if (!line.empty()) out.push_back(line);
-    if (nl == std::string::npos) break;
-    pos = nl + 1;
-  }
-  return out;
-}
-
-bool small(const efgsim::Scene& scene) {
-  std::size_t nodes = 0, points = 0;
-  for (const auto& b : scene.spec.beams) {
-    nodes += b.disc.nodes.size();
-    const std::size_t cells = b.disc.cells.empty() ? b.disc.nodes.size() : b.disc.cells.size();
-    points += cells * static_cast<std::size_t>(std::max(b.disc.gauss, b.disc.reducedGauss));
-  }
-  return nodes <= kMaxFuzzNodes && points <= kMaxFuzzGaussPoints;
-}
+// lines() and small() (models are built only while at most 64 nodes and 512 Gauss points:
+// a scene within the documented limits may take seconds to tabulate, which is cost, not a bug;
+// the loader's own limits are exercised at any size, since they refuse before building) are
+// fuzz_util.hpp's, shared with the other targets.
+using efgsim::fuzz::lines;
+using efgsim::fuzz::small;
 
 // A SceneError must say where: the scene file (file:line:column or the file) or the --set.
 void checkLocated(const efgsim::SceneError& e) {

@@ -653,6 +653,22 @@ TEST(Cli, PendulumRunsChecksAndRendersWithGravity) {
 
 // --- issue 17: the scale bar and the grid reach efgsim render's frames ---
 
+namespace {
+
+// The frame `efgsim COMMON DIR EXTRA` writes as DIR/t_0.png (COMMON ends in "-o "), read back;
+// DIR is a fresh temporary directory named `name`, removed again.
+efgsim::render::Image frameAtZero(const std::string& common, const std::string& name,
+                                  const std::string& extra) {
+  const fs::path out = tempDir(name);
+  const CommandResult r = runEfgsim(common + out.string() + extra);
+  EXPECT_EQ(r.status, 0) << r.output;
+  efgsim::render::Image image = efgsim::render::readPng(out / "t_0.png");
+  fs::remove_all(out);
+  return image;
+}
+
+}  // namespace
+
 // The joint at t = 0 in the view centred at (8, 2), 24 wide, at 320 x 180 (13.33 pixels per
 // unit, spacing 5): --grid draws the vertical line x = 5 at pixel x = 120 in a row clear of
 // the mechanism (y = 5.75), and [view] grid = true the same frame; the default frame has no
@@ -662,12 +678,7 @@ TEST(Cli, RenderGridAndScaleBarFollowTheOptionAndTheView) {
                              " --at 0 --size 320x180 --no-overlay --set view.centre=[8,2] "
                              "--set view.width=24 -o ";
   auto frame = [&](const std::string& name, const std::string& extra) {
-    const fs::path out = tempDir(name);
-    const CommandResult r = runEfgsim(common + out.string() + extra);
-    EXPECT_EQ(r.status, 0) << r.output;
-    efgsim::render::Image image = efgsim::render::readPng(out / "t_0.png");
-    fs::remove_all(out);
-    return image;
+    return frameAtZero(common, name, extra);
   };
   const auto plain = frame("gplain", ""), grid = frame("ggrid", " --grid"),
              viewGrid = frame("gview", " --set view.grid=true"),
@@ -708,12 +719,7 @@ TEST(Cli, NoOverlayLeavesNoPanelTimeLabelOrLegend) {
                              " --at 0 --size 320x180 --set view.centre=[8,2] "
                              "--set view.width=24 -o ";
   auto frame = [&](const std::string& name, const std::string& extra) {
-    const fs::path out = tempDir(name);
-    const CommandResult r = runEfgsim(common + out.string() + extra);
-    EXPECT_EQ(r.status, 0) << r.output;
-    efgsim::render::Image image = efgsim::render::readPng(out / "t_0.png");
-    fs::remove_all(out);
-    return image;
+    return frameAtZero(common, name, extra);
   };
   const auto with = frame("ovon", ""), without = frame("ovoff", " --no-overlay");
   ASSERT_EQ(without.width, 320);
