@@ -32,10 +32,6 @@ struct PanelActions {
   bool speedChanged = false;
   double speed = 1.0;
   bool snapshot = false, toggleRecord = false, save = false, load = false, stop = false;
-  bool any() const {
-    return !commands.empty() || togglePlay || speedChanged || snapshot || toggleRecord || save ||
-           load || stop;
-  }
 };
 
 // A widget's rectangle in frame pixels (top left origin): GET /view lists them, so that a

@@ -72,7 +72,6 @@ class ViewLoop {
   const http::FrameChannel& frames() const { return frames_; }
   int width() const { return o_.width; }
   int height() const { return o_.height; }
-  const std::string& sceneFile() const { return o_.scene; }
 
   // ---- on the loop thread ----
   // Draws and plays until stop() or Ctrl-C; throws render::RenderError if no GL context can be
