@@ -200,7 +200,7 @@ int Beam::physicalNode(double x) const {
 
 Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full, double x) {
   ShapeEval e;
-  e.reserve(beam.shape->maxSupport());
+  e.reserve(beam.shape->evaluationCapacity());
   beam.shape->evaluate(x, e);
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < e.size(); ++k)
@@ -210,7 +210,7 @@ Eigen::Vector3d fieldAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd
 
 Strains strainsAt(const Beam& beam, const Eigen::Ref<const Eigen::VectorXd>& full, double x) {
   ShapeEval e;
-  e.reserve(beam.shape->maxSupport());
+  e.reserve(beam.shape->evaluationCapacity());
   beam.shape->evaluate(x, e);
   // a = B d at x, as at a Gauss point in integrateStrain.
   LocalVars a = LocalVars::Zero();

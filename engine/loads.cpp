@@ -7,7 +7,7 @@ Eigen::VectorXd loadVector(const Model& model, const LoadSpec& l) {
   const Beam& b = model.beams[l.beam];
   if (l.kind == LoadSpec::Kind::Point) {
     ShapeEval e;
-    e.reserve(b.shape->maxSupport());
+    e.reserve(b.shape->evaluationCapacity());
     b.shape->evaluate(l.at, e);
     for (std::size_t k = 0; k < e.size(); ++k) {
       const int i = b.offset + 3 * e.index[k];

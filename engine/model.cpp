@@ -90,7 +90,7 @@ void addSupports(Model& m, const ModelSpec& spec, ParameterClasses& classes) {
   ShapeEval e;
   for (const SupportSpec& s : spec.supports) {
     const Beam& b = m.beams[s.beam];
-    e.reserve(b.shape->maxSupport());
+    e.reserve(b.shape->evaluationCapacity());
     if (s.hasSlide) {
       const int node = b.physicalNode(s.at);
       if (b.boundary != BoundaryMethod::Modified || node < 0)

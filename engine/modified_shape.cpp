@@ -10,8 +10,12 @@ namespace efgsim {
 namespace {
 
 // Adds (n, dn, d2n) to entry `index` of a sorted sparse evaluation, inserting it if absent.
-void accumulate(ShapeEval& e, int index, double n, double dn, double d2n, bool second) {
-  auto it = std::lower_bound(e.index.begin(), e.index.end(), index);
+// Adds (n, dn, d2n) to the entry of `index` among e's entries from `from` on (kept ascending),
+// inserting it if absent. Entries before `from` are not touched.
+void accumulate(ShapeEval& e, std::size_t from, int index, double n, double dn, double d2n,
+                bool second) {
+  auto it =
+      std::lower_bound(e.index.begin() + static_cast<std::ptrdiff_t>(from), e.index.end(), index);
   const auto k = it - e.index.begin();
   if (it != e.index.end() && *it == index) {
     e.N[k] += n;
@@ -23,6 +27,15 @@ void accumulate(ShapeEval& e, int index, double n, double dn, double d2n, bool s
   e.N.insert(e.N.begin() + k, n);
   e.dN.insert(e.dN.begin() + k, dn);
   if (second) e.d2N.insert(e.d2N.begin() + k, d2n);
+}
+
+// Drops the first n entries of e (no allocation: the vectors keep their capacity).
+void dropFront(ShapeEval& e, std::size_t n, bool second) {
+  const auto d = static_cast<std::ptrdiff_t>(n);
+  e.index.erase(e.index.begin(), e.index.begin() + d);
+  e.N.erase(e.N.begin(), e.N.begin() + d);
+  e.dN.erase(e.dN.begin(), e.dN.begin() + d);
+  if (second) e.d2N.erase(e.d2N.begin(), e.d2N.begin() + d);
 }
 
 }  // namespace
@@ -43,7 +56,7 @@ ModifiedShape::ModifiedShape(std::shared_ptr<const ShapeProvider> base,
   Eigen::MatrixXd ass = Eigen::MatrixXd::Zero(m, m);
   std::vector<std::vector<std::pair<int, double>>> asr(m);
   ShapeEval e;
-  e.reserve(base_->maxSupport());
+  e.reserve(base_->evaluationCapacity());
   for (int p = 0; p < m; ++p) {
     base_->evaluate(points_[p].x, e);
     for (std::size_t k = 0; k < e.size(); ++k) {
@@ -110,34 +123,36 @@ std::optional<double> ModifiedShape::physicalPoint(int i) const {
 
 // Eq. 17-18 in matrix form: N*_{s_p}(x) = sum_q N_{s_q}(x) (A_SS^-1)_{qp} and, for the other
 // nodes, N*_j(x) = N_j(x) - sum_q N_{s_q}(x) C_{qj}. With the two ends this is exactly Eq. 17.
+// The base functions are evaluated into `out` itself (entries [0, nb)), the modified ones are
+// built behind them and the base entries dropped at the end: no scratch outside `out`, whose
+// capacity evaluationCapacity() covers both.
 void ModifiedShape::compute(double x, ShapeEval& out, bool second) const {
-  thread_local ShapeEval baseEval;
-  baseEval.reserve(base_->maxSupport());
+  out.reserve(evaluationCapacity());
   if (second)
-    base_->evaluateSecond(x, baseEval);
+    base_->evaluateSecond(x, out);
   else
-    base_->evaluate(x, baseEval);
-  out.clear();
-  out.reserve(maxSupport_);
+    base_->evaluate(x, out);
+  const std::size_t nb = out.size();
   const int m = static_cast<int>(points_.size());
-  for (std::size_t k = 0; k < baseEval.size(); ++k)
-    if (slotOfNode_[baseEval.index[k]] < 0) {
+  for (std::size_t k = 0; k < nb; ++k)
+    if (slotOfNode_[out.index[k]] < 0) {
       if (second)
-        out.push(baseEval.index[k], baseEval.N[k], baseEval.dN[k], baseEval.d2N[k]);
+        out.push(out.index[k], out.N[k], out.dN[k], out.d2N[k]);
       else
-        out.push(baseEval.index[k], baseEval.N[k], baseEval.dN[k]);
+        out.push(out.index[k], out.N[k], out.dN[k]);
     }
-  for (std::size_t k = 0; k < baseEval.size(); ++k) {
-    const int q = slotOfNode_[baseEval.index[k]];
+  for (std::size_t k = 0; k < nb; ++k) {
+    const int q = slotOfNode_[out.index[k]];
     if (q < 0) continue;
-    const double nq = baseEval.N[k], dnq = baseEval.dN[k];
-    const double d2nq = second ? baseEval.d2N[k] : 0.0;
+    const double nq = out.N[k], dnq = out.dN[k];
+    const double d2nq = second ? out.d2N[k] : 0.0;
     for (int p = 0; p < m; ++p) {
       const double a = ainv_[q * m + p];
-      accumulate(out, points_[p].node, nq * a, dnq * a, d2nq * a, second);
+      accumulate(out, nb, points_[p].node, nq * a, dnq * a, d2nq * a, second);
     }
-    for (auto [j, c] : c_[q]) accumulate(out, j, -nq * c, -dnq * c, -d2nq * c, second);
+    for (auto [j, c] : c_[q]) accumulate(out, nb, j, -nq * c, -dnq * c, -d2nq * c, second);
   }
+  dropFront(out, nb, second);
 }
 
 }  // namespace efgsim

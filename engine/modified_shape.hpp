@@ -30,6 +30,10 @@ class ModifiedShape final : public ShapeProvider {
   double nodePosition(int i) const override { return base_->nodePosition(i); }
   std::optional<double> physicalPoint(int i) const override;
   std::size_t maxSupport() const override { return maxSupport_; }
+  // The base's evaluation is held in the same ShapeEval while the modified one is built.
+  std::size_t evaluationCapacity() const override {
+    return maxSupport_ + base_->evaluationCapacity();
+  }
   void evaluate(double x, ShapeEval& out) const override { compute(x, out, false); }
   void evaluateSecond(double x, ShapeEval& out) const override { compute(x, out, true); }
   bool continuousDerivative() const override { return true; }

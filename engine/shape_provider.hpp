@@ -9,7 +9,7 @@ namespace efgsim {
 
 // Sparse values of all shape functions at one point: only nodes whose function is nonzero.
 // Indices are ascending and unique. The vectors keep their capacity between evaluations, so a
-// caller that reserves maxSupport() once evaluates without allocating.
+// caller that reserves evaluationCapacity() once evaluates without allocating.
 struct ShapeEval {
   std::vector<int> index;   // node indices
   std::vector<double> N;    // N_i(x) [-]
@@ -58,6 +58,9 @@ class ShapeProvider {
   }
   // Upper bound on the number of nonzero functions at any point.
   virtual std::size_t maxSupport() const = 0;
+  // Entries a ShapeEval must have reserved for evaluate to allocate nothing: maxSupport(), or
+  // more for a provider that evaluates another into the same ShapeEval first (modified EFG).
+  virtual std::size_t evaluationCapacity() const { return maxSupport(); }
   // Values and first derivatives of all nonzero shape functions at x in [0, L].
   virtual void evaluate(double x, ShapeEval& out) const = 0;
   // The same with second derivatives in out.d2N (a sliding joint's velocity-quadratic terms

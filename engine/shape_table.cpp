@@ -10,7 +10,7 @@ ShapeTable ShapeTable::build(const ShapeProvider& shape, const std::vector<doubl
   ShapeTable t;
   t.start.push_back(0);
   ShapeEval e;
-  e.reserve(shape.maxSupport());
+  e.reserve(shape.evaluationCapacity());
   for (std::size_t c = 0; c + 1 < cells.size(); ++c) {
     const double mid = 0.5 * (cells[c] + cells[c + 1]);
     const double half = 0.5 * (cells[c + 1] - cells[c]);

@@ -15,7 +15,7 @@ Eigen::Vector2d positionAt(const Beam& b, const Eigen::VectorXd& d, double x) {
 // The direction of a beam's deformed axis at x, from its shape functions' derivatives.
 double tangentAngle(const Beam& b, const Eigen::VectorXd& d, double x) {
   ShapeEval e;
-  e.reserve(b.shape->maxSupport());
+  e.reserve(b.shape->evaluationCapacity());
   b.shape->evaluate(std::clamp(x, 0.0, b.length), e);
   Eigen::Vector2d t(std::cos(b.phi0), std::sin(b.phi0));
   for (std::size_t k = 0; k < e.size(); ++k) t += e.dN[k] * d.segment<2>(b.offset + 3 * e.index[k]);

@@ -56,7 +56,7 @@ TranslationalJoint::TranslationalJoint(const Model& model, int index,
 
 JointKinematics TranslationalJoint::kinematics() const {
   JointKinematics k;
-  k.rail.reserve(model_->beams[spec().rail].shape->maxSupport());
+  k.rail.reserve(model_->beams[spec().rail].shape->evaluationCapacity());
   return k;
 }
 
@@ -179,7 +179,7 @@ double TranslationalJoint::residual(const Eigen::VectorXd& q, const Eigen::Vecto
   const Eigen::Vector2d rM = M.reference(j.sliderX) + fieldAt(M, full, j.sliderX).head<2>();
   const double s = j.railX0 + q[j.xi];
   ShapeEval e;
-  e.reserve(N.shape->maxSupport());
+  e.reserve(N.shape->evaluationCapacity());
   railShape(N, s, e);
   Eigen::Vector2d rN = N.reference(s);
   for (std::size_t i = 0; i < e.size(); ++i)
