@@ -92,8 +92,11 @@ bool tooCostly(const Fixture& f, const std::string& line) {
   const auto space = rest.find_first_of(" \t");
   const auto eq = rest.find('=');
   std::string assignment = rest;
-  if (space != std::string::npos && (eq == std::string::npos || space < eq))
-    assignment = rest.substr(0, space) + "=" + rest.substr(rest.find_first_not_of(" \t", space));
+  if (space != std::string::npos && (eq == std::string::npos || space < eq)) {
+    const auto value = rest.find_first_not_of(" \t", space);  // none: `set KEY ` with no value
+    assignment =
+        rest.substr(0, space) + "=" + (value == std::string::npos ? "" : rest.substr(value));
+  }
   std::vector<std::string> sets = f.session->sets();
   sets.push_back(assignment);
   try {
