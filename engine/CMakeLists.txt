@@ -12,6 +12,7 @@ add_library(efgsim_engine STATIC
   iteration_matrix.cpp
   load_history.cpp
   loads.cpp
+  load_scale.cpp
   initial_motion.cpp
   mass_matrix.cpp
   mls_shape.cpp

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/load_scale.hpp"
+
 namespace efgsim {
 namespace {
 
@@ -504,7 +506,9 @@ bool Simulator::fail(State& s, const std::string& why, Hint hint) {
   failure_.suggestedDt = NAN;
   std::ostringstream m;
   m << why << " after step " << s.step << " at t = " << s.t;
-  if (hint == Hint::StepSize) {
+  if (hint == Hint::StepSize && !alpha_ && stepWellInsideLimit(s)) {
+    m << loadsAdvice(s);
+  } else if (hint == Hint::StepSize) {
     const StepLimit& l = initialLimit();
     failure_.suggestedDt = spec_.dt > l.autoStep() ? l.autoStep() : 0.5 * spec_.dt;
     m << stepAdvice();
@@ -512,6 +516,42 @@ bool Simulator::fail(State& s, const std::string& why, Hint hint) {
   if (hint == Hint::Tolerances) m << toleranceAdvice();
   failure_.message = m.str();
   return false;
+}
+
+// An explicit constant step at most kAutoStepSafety of the stability limit both where the run
+// started and at the last good state s: the step is then not the likely cause of a blow-up.
+bool Simulator::stepWellInsideLimit(const State& s) const {
+  if (spec_.integrator != SolverSpec::Integrator::Rk4) return false;
+  const double here = stepLimit(dyn_, s.q, spec_).limit(), there = initialLimit().limit();
+  const double tight = std::min(here, there);
+  return std::isfinite(tight) && spec_.dt <= kAutoStepSafety * tight;
+}
+
+// The step was well inside its limit (stepWellInsideLimit): the loads or the model are out of
+// range. Names the load that pulls hardest for its beam's stiffness (engine/load_scale.hpp)
+// and the energy put in; no step is suggested (a smaller one blows up the same way).
+std::string Simulator::loadsAdvice(const State& s) const {
+  const double here = stepLimit(dyn_, s.q, spec_).limit(), there = initialLimit().limit();
+  std::ostringstream m;
+  const auto ratio = [&](double limit) {
+    std::ostringstream r;
+    r << std::setprecision(3) << spec_.dt / limit;
+    return r.str();
+  };
+  m << "; the step dt = " << spec_.dt << (spec_.autoDt ? " (auto)" : "") << " was " << ratio(there)
+    << " of the " << (initialLimit().verlet ? "impulse split's" : "RK4")
+    << " stability limit at t = " << start_.t << " (dt = " << there << ")";
+  if (s.t != start_.t) m << " and " << ratio(here) << " of it at t = " << s.t;
+  m << ", so the step is not the likely cause: the loads or the model are out of range";
+  if (const auto l = largestLoad(dyn_.model(), s.t))
+    m << "; the largest load, " << l->key << " (" << l->component << " " << l->value
+      << " at t = " << s.t << "), would turn a cantilever of beam '" << l->beam << "' by "
+      << l->rotation << " rad in linear statics";
+  else
+    m << "; no load acts at t = " << s.t;
+  m << "; the energy put in by t = " << s.t << " is " << s.work - memo_.startWork
+    << " (the energy at the start " << memo_.energy0 << ")";
+  return m.str();
 }
 
 // The adaptive pair's step is what its error estimate allows at (rtol, atol), bounded by the

@@ -180,6 +180,8 @@ class Simulator {
   // Restores the last good state and records the failure with the advice `hint`.
   bool fail(State& s, const std::string& why, Hint hint = Hint::StepSize);
   std::string stepAdvice() const;
+  bool stepWellInsideLimit(const State& s) const;
+  std::string loadsAdvice(const State& s) const;
   std::string toleranceAdvice() const;
   // A message if a slider has left its rail, else "".
   std::string offRail(const State& s) const;
