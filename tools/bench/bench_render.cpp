@@ -31,6 +31,7 @@
 #include "tools/common/frame_capture.hpp"
 #include "tools/common/overlay_data.hpp"
 #include "tools/scene/scene_loader.hpp"
+#include "tools/common/messages.hpp"
 
 using namespace efgsim;
 namespace fs = std::filesystem;
@@ -250,7 +251,7 @@ bool parseArgs(int argc, char** argv, Args& a) {
     if (arg == "--gl" && i + 1 < argc) {
       const auto b = render::parseGlBackend(argv[++i]);
       if (!b) {
-        fmt::print(stderr, "efgsim_bench_render: --gl {}: auto, egl or osmesa\n", argv[i]);
+        printError("efgsim_bench_render: --gl {}: auto, egl or osmesa\n", argv[i]);
         return false;
       }
       a.gl = *b;
@@ -259,10 +260,10 @@ bool parseArgs(int argc, char** argv, Args& a) {
     char* end = nullptr;
     const long n = std::strtol(arg.c_str(), &end, 10);
     if (end == arg.c_str() || *end != '\0' || n < 1 || n > 100000) {
-      fmt::print(stderr,
-                 "efgsim_bench_render: {}: the number of frames, 1 to 100000 (default 90); "
-                 "usage: efgsim_bench_render [frames] [--gl auto|egl|osmesa]\n",
-                 arg);
+      printError(
+          "efgsim_bench_render: {}: the number of frames, 1 to 100000 (default 90); "
+          "usage: efgsim_bench_render [frames] [--gl auto|egl|osmesa]\n",
+          arg);
       return false;
     }
     a.frames = static_cast<int>(n);

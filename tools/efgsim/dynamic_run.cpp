@@ -15,6 +15,7 @@
 #include "tools/common/progress_bar.hpp"
 #include "tools/efgsim/static_report.hpp"
 #include "tools/efgsim/step_report.hpp"
+#include "tools/common/messages.hpp"
 
 #include <algorithm>
 #include <memory>
@@ -62,10 +63,10 @@ struct OutputSchedule {
 // is valid for every step the estimate may choose.
 void noteOutputBelowStep(const Scene& scene, const SolverSpec& spec) {
   if (spec.outputDt > 0.0 && spec.outputDt < spec.dt)
-    fmt::print(stderr,
-               "efgsim: {}: solver.output_dt = {:g} is below the step dt = {:g}{}: history.csv "
-               "gets a row at every step (as with output_dt = dt)\n",
-               scene.file, spec.outputDt, spec.dt, spec.autoDt ? " (auto)" : "");
+    printError(
+        "efgsim: {}: solver.output_dt = {:g} is below the step dt = {:g}{}: history.csv "
+        "gets a row at every step (as with output_dt = dt)\n",
+        scene.file, spec.outputDt, spec.dt, spec.autoDt ? " (auto)" : "");
 }
 
 // One dynamic run: the stages of runDynamic and the state they share. Built once the history is
@@ -288,22 +289,21 @@ struct DynamicRun {
       if (!shapeTimes.empty()) files.add("shapes.csv", shapes);
       files.commit();
     } catch (const OutputError& e) {
-      fmt::print(stderr, "efgsim: {}\nefgsim: {}\n", e.what(), kept);
+      printError("efgsim: {}\nefgsim: {}\n", e.what(), kept);
       return kExitOutput;
     }
     if (!history.ok()) {
-      fmt::print(stderr, "efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(),
-                 s.t, kept);
+      printError("efgsim: {}; the run stopped at t = {}\nefgsim: {}\n", history.error(), s.t, kept);
       return kExitOutput;
     }
     if (stopped) {
-      fmt::print(stderr, "efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n",
-                 s.t, kept);
+      printError("efgsim: interrupted at t = {}; {}; summary.json says \"interrupted\"\n", s.t,
+                 kept);
       return kExitInterrupted;
     }
     if (!ok) {
-      fmt::print(stderr, "efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
-      fmt::print(stderr, "efgsim: the history up to t = {} is in {}\n", s.t,
+      printError("efgsim: {}: the run failed: {}\n", scene.file, sim.failure().message);
+      printError("efgsim: the history up to t = {} is in {}\n", s.t,
                  (out / "history.csv").string());
       return kExitSolver;
     }

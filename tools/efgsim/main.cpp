@@ -22,6 +22,7 @@
 #include "tools/view/view_command.hpp"
 #include "tools/scene/scene_loader.hpp"
 #include "tools/study/study_command.hpp"
+#include "tools/common/messages.hpp"
 
 namespace {
 
@@ -273,29 +274,28 @@ int main(int argc, char** argv) {
   try {
     return dispatch(cmd, c);
   } catch (const InputError& e) {
-    fmt::print(stderr, "efgsim: {}\n", e.what());
+    printError("efgsim: {}\n", e.what());
     return kExitInput;
   } catch (const OutputError& e) {
-    fmt::print(stderr, "efgsim: {}\n", e.what());
+    printError("efgsim: {}\n", e.what());
     return kExitOutput;
   } catch (const render::GlUnavailable& e) {
     // A backend the user named that cannot work here is bad input; auto finding none is not.
     const bool named = e.backend != render::GlBackend::Auto;
     if (named)
-      fmt::print(stderr, "efgsim: --gl {}: {}\n", c.gl, e.reason);
+      printError("efgsim: --gl {}: {}\n", c.gl, e.reason);
     else
-      fmt::print(stderr, "efgsim: render: {}\n", e.what());
+      printError("efgsim: render: {}\n", e.what());
     return named ? kExitInput : kExitOutput;
   } catch (const render::RenderError& e) {
-    fmt::print(stderr, "efgsim: render: {}\n", e.what());
+    printError("efgsim: render: {}\n", e.what());
     return kExitOutput;
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "efgsim: {}: out of memory; the scene is too large for this machine\n",
-               scenePath);
+    printError("efgsim: {}: out of memory; the scene is too large for this machine\n", scenePath);
     return kExitOutput;
   } catch (const std::exception& e) {
     // Not expected: every input error is an InputError. Say so instead of aborting.
-    fmt::print(stderr, "efgsim: {}: internal error: {}\n", scenePath, e.what());
+    printError("efgsim: {}: internal error: {}\n", scenePath, e.what());
     return kExitOutput;
   }
 }

@@ -24,6 +24,7 @@
 #include "tools/common/paraview_output.hpp"
 #include "tools/common/progress_bar.hpp"
 #include "tools/efgsim/step_report.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -158,12 +159,11 @@ Captured simulate(const Dynamics& dyn, Simulator& sim, State& s, const std::vect
       [&](double t) { bar.update(0.5 * t / tEnd, fmt::format("simulating t = {:.3f}", t)); },
       events);
   if (!c.ok)
-    fmt::print(stderr, "efgsim: the run failed: {}; rendering the frames so far\n",
-               sim.failure().message);
+    printError("efgsim: the run failed: {}; rendering the frames so far\n", sim.failure().message);
   // Ctrl-C during the simulation stops it; the frames captured so far are still drawn (a
   // second Ctrl-C stops the drawing too), so that the movie is never empty.
   if (c.stopped) {
-    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t,
+    printError("efgsim: interrupted at t = {:.4g}; drawing the {} frames so far\n", s.t,
                c.frames.size());
     clearInterrupt();
   }
@@ -270,8 +270,7 @@ Drawn drawFrames(render::OffscreenGl& gl, const Scene& scene, const RenderOption
   if (movie) movie->finish();
   bar.done();
   if (interrupted() || stoppedSimulating)
-    fmt::print(stderr, "efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out,
-               drawn);
+    printError("efgsim: interrupted: {} finished with the {} frames drawn so far\n", o.out, drawn);
   return {drawn, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
@@ -298,10 +297,10 @@ int writeParaView(const Scene& scene, const Model& model, const RenderOptions& o
                : EngageVisit());
   bar.done();
   if (!r.ok)
-    fmt::print(stderr, "efgsim: the run failed: {}; writing the frames so far\n",
+    printError("efgsim: the run failed: {}; writing the frames so far\n",
                simulator->failure().message);
   if (r.stopped)
-    fmt::print(stderr, "efgsim: interrupted at t = {:.4g}; writing the {} frames so far\n", s.t,
+    printError("efgsim: interrupted at t = {:.4g}; writing the {} frames so far\n", s.t,
                series.frames());
   series.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -322,7 +321,7 @@ int runRender(const Scene& scene, const Model& model, const RenderOptions& o) {
   // The GL context first: a --gl backend that cannot work here is said before anything is
   // written or simulated.
   render::OffscreenGl gl(o.width, o.height, o.gl);
-  fmt::print(stderr, "efgsim: gl {}: {}\n", gl.context().description(), gl.context().renderer());
+  printError("efgsim: gl {}: {}\n", gl.context().description(), gl.context().renderer());
   prepareOutputs(o, movie);
   const std::shared_ptr<const Dynamics> dynamics = buildDynamics(scene, model);
   const std::unique_ptr<Simulator> simulator = buildSimulator(scene, dynamics);

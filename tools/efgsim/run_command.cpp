@@ -11,6 +11,7 @@
 #include "tools/common/output_files.hpp"
 #include "tools/efgsim/dynamic_run.hpp"
 #include "tools/efgsim/static_report.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 namespace {
@@ -22,7 +23,7 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
   const StaticResult r = solveStatic(model);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.converged) {
-    fmt::print(stderr, "efgsim: {}: static solve failed: {}\n", scene.file, r.message);
+    printError("efgsim: {}: static solve failed: {}\n", scene.file, r.message);
     if (createdOut) removeIfEmpty(out);
     return kExitSolver;
   }
@@ -37,11 +38,11 @@ int runStatic(const Scene& scene, const Model& model, const fs::path& out, bool 
     files.commit();
   }
   if (interrupted()) {
-    fmt::print(stderr, "efgsim: interrupted after the results were written\n");
+    printError("efgsim: interrupted after the results were written\n");
     return kExitInterrupted;
   }
   if (const std::string w = stabilityWarning(model, r); !w.empty())
-    fmt::print(stderr, "efgsim: {}: warning: {}\n", scene.file, w);
+    printError("efgsim: {}: warning: {}\n", scene.file, w);
   for (const Beam& b : model.beams) {
     const Eigen::Vector3d tip = fieldAt(b, r.d, b.length);
     fmt::print("{}.end: u = {:.10g}, v = {:.10g}, phi = {:.10g}\n", b.name, tip[0], tip[1], tip[2]);

@@ -1,4 +1,5 @@
 #include "tools/efgsim/step_report.hpp"
+#include "tools/common/messages.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -37,7 +38,7 @@ std::string stepNote(const Simulator& sim, const SolverSpec& spec) {
 
 void reportStep(const Simulator& sim, const SolverSpec& spec) {
   const std::string note = stepNote(sim, spec);
-  if (!note.empty()) fmt::print(stderr, "{}\n", note);
+  if (!note.empty()) printError("{}\n", note);
 }
 
 }  // namespace efgsim

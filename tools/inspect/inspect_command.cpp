@@ -12,6 +12,7 @@
 #include "tools/common/exit_status.hpp"
 #include "tools/common/input_error.hpp"
 #include "tools/common/interrupt.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 
@@ -71,14 +72,14 @@ int runInspect(const InspectOptions& o) {
     std::fflush(stdout);
     if (status == kExitDone) continue;
     if (interactive) {
-      if (status != kExitInterrupted) fmt::print(stderr, "{}\n", shell.lastError());
+      if (status != kExitInterrupted) printError("{}\n", shell.lastError());
       continue;
     }
     if (status == kExitInterrupted) {
-      fmt::print(stderr, "efgsim inspect: {}:{}: interrupted\n", name, lineNo);
+      printError("efgsim inspect: {}:{}: interrupted\n", name, lineNo);
       return kExitInterrupted;
     }
-    fmt::print(stderr, "efgsim inspect: {}:{}: {}\n", name, lineNo, shell.lastError());
+    printError("efgsim inspect: {}:{}: {}\n", name, lineNo, shell.lastError());
     return status;
   }
   if (in.bad())

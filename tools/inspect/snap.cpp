@@ -10,6 +10,7 @@
 #include "render/scene_drawer.hpp"
 #include "render/view.hpp"
 #include "tools/common/overlay_data.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 
@@ -64,7 +65,7 @@ void SnapRenderer::snap(const InspectSession& session, const std::string& file, 
     gl_.reset();
     gl_ = std::make_unique<Gl>(width, height, backend_);
     if (!announced_)  // as efgsim render does, on standard error (scripts' output stays clean)
-      fmt::print(stderr, "efgsim: gl {}: {}\n", gl_->context.context().description(),
+      printError("efgsim: gl {}: {}\n", gl_->context.context().description(),
                  gl_->context.context().renderer());
     announced_ = true;
   }

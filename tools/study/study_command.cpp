@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sstream>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,6 +27,7 @@
 #include "tools/study/study_pivot.hpp"
 #include "tools/study/study_plan.hpp"
 #include "tools/study/study_report.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -147,6 +149,19 @@ pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::pa
   return pid;
 }
 
+// A case's log for a message, or what stands for it when it is empty: a case's messages go to
+// its log.txt, and on a full disk they are lost (the case still exits with its status), which
+// the free space of the case's directory tells.
+std::string caseLog(const std::string& log, const fs::path& cd) {
+  if (!log.empty()) return log;
+  struct statvfs v {};
+  if (::statvfs(cd.c_str(), &v) == 0 && v.f_bavail * v.f_frsize < 4096)
+    return fmt::format(
+        "its log.txt is empty: {} in {} ({} bytes free), so its messages could not be written\n",
+        std::strerror(ENOSPC), cd.string(), v.f_bavail * v.f_frsize);
+  return "its log.txt is empty\n";
+}
+
 }  // namespace
 
 int runStudy(const StudyOptions& o) {
@@ -173,8 +188,8 @@ int runStudy(const StudyOptions& o) {
   const long n = p.caseCount();
   if (o.plan) {
     for (long k = 0; k < n; ++k) fmt::print("{}\n", p.caseCommand(k, exe, dir.string()));
-    fmt::print(stderr, "efgsim study: {} commands; when they have run: {} study --collect {}{}\n",
-               n, exe, dir.string(), pivotArguments(pivot));
+    printError("efgsim study: {} commands; when they have run: {} study --collect {}{}\n", n, exe,
+               dir.string(), pivotArguments(pivot));
     return 0;
   }
   std::optional<StopOnInterrupt> stop;  // until the cases have ended: then Ctrl-C exits again
@@ -205,29 +220,30 @@ int runStudy(const StudyOptions& o) {
     const long k = it->second;
     running.erase(it);
     ++done;
-    const std::string log = readLog((fs::path(caseDir(dir.string(), k)) / "log.txt").string());
+    const fs::path cd = caseDir(dir.string(), k);
+    const std::string log = readLog((cd / "log.txt").string());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 0) {
-      fmt::print("[{}/{}] {}\n", done, n,
-                 log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1));
+      const std::string last =
+          log.substr(log.rfind('\n') == std::string::npos ? 0 : log.rfind('\n') + 1);
+      fmt::print("[{}/{}] {}\n", done, n, last.empty() ? fmt::format("case {}: ok", k) : last);
     } else if (!failure && !stopRequested()) {
       failure = code == 2 ? 2 : 1;
       failureText = fmt::format("case {} ({}) failed with status {}:\n{}", k,
-                                fmt::join(p.caseValues(k), ", "), code, log);
+                                fmt::join(p.caseValues(k), ", "), code, caseLog(log, cd));
       for (const auto& [c, kk] : running) ::kill(c, SIGTERM);
     }
   }
   stop.reset();
   if (stopRequested()) {
-    fmt::print(
-        stderr,
+    printError(
         "efgsim study: interrupted; the finished cases are in {}/cases (efgsim study --collect "
         "needs all of them)\n",
         dir.string());
     return kExitInterrupted;
   }
   if (failure) {
-    fmt::print(stderr, "efgsim study: {}\n", failureText);
+    printError("efgsim study: {}\n", failureText);
     return failure;
   }
   return collectStudy({dir.string(), "", o.plots, o.pivot, o.pivotCells});

@@ -17,6 +17,7 @@
 #include "tools/study/study_collect.hpp"
 #include "tools/study/study_pivot.hpp"
 #include "tools/study/study_plan.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 namespace fs = std::filesystem;
@@ -248,8 +249,7 @@ int collectStudy(const CollectOptions& o) {
   if (!missing.empty()) {
     std::string list;
     for (long k : missing) list += (list.empty() ? "" : ", ") + std::to_string(k);
-    fmt::print(stderr,
-               "efgsim study: {}: {} of {} cases have no result yet (case {}); run them first\n",
+    printError("efgsim study: {}: {} of {} cases have no result yet (case {}); run them first\n",
                s.dir.string(), missing.size(), s.n, list);
     return 2;
   }

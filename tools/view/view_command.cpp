@@ -13,6 +13,7 @@
 #include "tools/view/http_server.hpp"
 #include "tools/view/view_loop.hpp"
 #include "tools/view/view_routes.hpp"
+#include "tools/common/messages.hpp"
 
 namespace efgsim {
 
@@ -70,37 +71,37 @@ int runView(const ViewCommandOptions& o) {
   try {
     server = std::make_unique<http::Server>(so);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "efgsim view: {}\n", e.what());
+    printError("efgsim view: {}\n", e.what());
     return kExitOutput;
   }
   DriverLease lease;
   addViewRoutes(*server, loop, lease);
   if (o.bind != "127.0.0.1" && o.bind != "::1" && o.bind != "localhost")
-    fmt::print(stderr,
-               "efgsim view: warning: serving on {}, not only this machine: anyone who can reach "
-               "it and learns the address with its token drives the session (prefer the "
-               "default 127.0.0.1 and ssh -L)\n",
-               o.bind);
+    printError(
+        "efgsim view: warning: serving on {}, not only this machine: anyone who can reach "
+        "it and learns the address with its token drives the session (prefer the "
+        "default 127.0.0.1 and ssh -L)\n",
+        o.bind);
   server->start();
   const std::string url =
       fmt::format("http://{}:{}/?token={}", hostPart(o.bind), server->port(), so.token);
   fmt::print("efgsim view: {} ({}x{} at {:g} frames/s)\n{}\n", o.scene, v.width, v.height, v.fps,
              url);
-  fmt::print(stderr,
-             "efgsim view: open the address above in a browser (over SSH: ssh -L {0}:{1}:{0} "
-             "HOST, then open it locally); Ctrl-C ends the session\n",
-             server->port(), hostPart(o.bind));
+  printError(
+      "efgsim view: open the address above in a browser (over SSH: ssh -L {0}:{1}:{0} "
+      "HOST, then open it locally); Ctrl-C ends the session\n",
+      server->port(), hostPart(o.bind));
   std::fflush(stdout);
   std::string ending;
   try {
     ending = loop.run();
   } catch (const render::RenderError& e) {
     server->stop();
-    fmt::print(stderr, "efgsim view: {}\n", e.what());
+    printError("efgsim view: {}\n", e.what());
     return kExitOutput;
   }
   server->stop();
-  fmt::print(stderr, "{}\n", ending);
+  printError("{}\n", ending);
   return kExitDone;
 }
 
