@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <cstdlib>
 #include <fcntl.h>
@@ -40,6 +41,16 @@ int highFd(int fd) {
   return high;
 }
 
+// libpng's default handlers print "libpng error: ..." to stderr before jumping; efgsim's own
+// message names the file and the system's reason instead, with libpng's text only when there
+// is no such reason. The error pointer is a char[128] for that text.
+extern "C" void onPngWriteError(png_structp png, png_const_charp msg) {
+  std::snprintf(static_cast<char*>(png_get_error_ptr(png)), 128, "%s", msg);
+  png_longjmp(png, 1);
+}
+
+extern "C" void onPngWriteWarning(png_structp, png_const_charp) {}
+
 }  // namespace
 
 void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgba,
@@ -53,7 +64,10 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
     ::unlink(tmp.path.c_str());
     throw RenderError("cannot write " + path.string() + ": " + std::strerror(err));
   }
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  char pngMessage[128] = "";
+  errno = 0;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, pngMessage, onPngWriteError,
+                                            onPngWriteWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     const int err = errno;  // libpng's "Write Error" comes from a failed fwrite
@@ -61,7 +75,9 @@ void writePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
     std::fclose(f);
     ::unlink(tmp.path.c_str());
     throw RenderError("cannot write " + path.string() +
-                      (err ? std::string(": ") + std::strerror(err) : ""));
+                      (err             ? std::string(": ") + std::strerror(err)
+                       : pngMessage[0] ? std::string(": libpng: ") + pngMessage
+                                       : std::string()));
   }
   png_init_io(png, f);
   // Level 2 with the UP filter: measured 8 ms per 1280x720 frame, a third of the default's cost.
