@@ -12,6 +12,8 @@ add_executable(efgsim_tests
   generalized_alpha_test.cpp
   engine_parts_test.cpp
   extremes_test.cpp
+  fault_support.cpp
+  failure_diagnosis_test.cpp
   flying_spaghetti_test.cpp
   gravity_mass_test.cpp
   http_server_test.cpp
@@ -33,6 +35,7 @@ add_executable(efgsim_tests
   reissner_beam_test.cpp
   render_formats_test.cpp
   scene_loader_test.cpp
+  session_faults_test.cpp
   snapshot_test.cpp
   static_boundary_methods_test.cpp
   static_cantilever_test.cpp
@@ -65,10 +68,10 @@ add_dependencies(efgsim_tests efgsim)
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
     StepLimit Extremes JointExtremes PinJoint InitialMotion Pendulum PointMass Gravity Reactions
-    DriveProfile Drive)
+    DriveProfile Drive RunFailure LoadScale)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
-    SceneMovies)
+    SceneMovies SessionFaults StudyFaults)
 set(efgsim_render_suites Snapshot PngRead GlBackend)
 # The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
 # `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a

@@ -14,22 +14,17 @@
 #include <unistd.h>
 
 #include "tests/child_process.hpp"
+#include "tests/fault_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace fs = std::filesystem;
 using efgsim::test::Child;
 using efgsim::test::Ended;
+using namespace efgsim::test;
 
 namespace {
 
 const std::string kBinary = EFGSIM_BINARY;
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("efgsim-fault-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 std::string scene(const std::string& name) {
   return efgsim::test::scenepath(name);
@@ -39,71 +34,6 @@ Ended run(const std::vector<std::string>& args, const fs::path& log, long limitK
   std::vector<std::string> argv{kBinary};
   argv.insert(argv.end(), args.begin(), args.end());
   return efgsim::test::wait(efgsim::test::start(argv, log, limitKiB));
-}
-
-// Files a run must never leave: temporaries (all start with '.').
-std::vector<std::string> leftovers(const fs::path& dir) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string()[0] == '.') out.push_back(e.path().filename().string());
-  return out;
-}
-
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// A history that must be readable: a header, then rows with as many numbers, ending in '\n'.
-struct History {
-  std::size_t columns = 0;
-  std::vector<double> t;
-  std::string problem;  // empty if valid
-};
-
-History readHistory(const fs::path& p) {
-  History h;
-  std::ifstream in(p, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty() || bytes.back() != '\n') {
-    h.problem = "does not end with a complete line";
-    return h;
-  }
-  std::istringstream lines(bytes);
-  std::string line;
-  std::getline(lines, line);
-  h.columns = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-  while (std::getline(lines, line)) {
-    std::istringstream cells(line);
-    std::size_t n = 0;
-    double t = 0.0;
-    for (std::string c; std::getline(cells, c, ','); ++n) {
-      char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      if (c.empty() || *end != '\0')
-        h.problem = "row " + std::to_string(h.t.size()) + ": '" + c + "'";
-      if (n == 0) t = v;
-    }
-    if (n != h.columns)
-      h.problem = "row " + std::to_string(h.t.size()) + " has " + std::to_string(n) + " fields";
-    h.t.push_back(t);
-  }
-  return h;
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 }  // namespace
@@ -160,24 +90,6 @@ TEST(OutputFaults, FileSizeLimitKeepsTheCompleteHistoryRows) {
   EXPECT_TRUE(has(j["history_error"].get<std::string>(), "File too large"));
   fs::remove_all(dir);
 }
-
-namespace {
-
-// A small tmpfs (root only; the test is skipped where mounting is not allowed).
-struct SmallTmpfs {
-  fs::path dir;
-  bool mounted = false;
-  explicit SmallTmpfs(const fs::path& d, const std::string& size) : dir(d) {
-    fs::create_directories(dir);
-    mounted = ::mount("tmpfs", dir.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
-  }
-  ~SmallTmpfs() {
-    if (mounted) ::umount(dir.c_str());
-    fs::remove_all(dir);
-  }
-};
-
-}  // namespace
 
 // A full disk: writes fail with ENOSPC, for the history and then perhaps for summary.json too.
 namespace {
@@ -336,6 +248,78 @@ TEST(OutputFaults, InterruptDuringPngFramesKeepsWholeFrames) {
   const std::size_t n = filesIn(frames).size();
   EXPECT_GE(n, 3u);
   EXPECT_LT(n, 451u) << "the whole movie is 451 frames";
+  const Ended cmp = run({"compare", frames.string(), frames.string()}, dir / "cmp.log");
+  EXPECT_TRUE(cmp.exited && cmp.status == 0) << cmp.output;
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// What a SIGKILL'ed `efgsim run` may leave under final names: nothing incomplete. No handler
+// runs, so its temporaries stay (dot files beside the outputs, docs/reliability.md), but a
+// history.csv is complete rows and a summary.json whole JSON that counts them.
+void expectNothingIncomplete(const Ended& e, const fs::path& out) {
+  EXPECT_TRUE((!e.exited && e.signal == SIGKILL) || (e.exited && e.status == 0))
+      << e.output << " signal " << e.signal;
+  for (const std::string& name : filesIn(out)) {
+    if (name[0] == '.') continue;  // a temporary: never read as a result
+    if (name == "history.csv") {
+      EXPECT_EQ(readHistory(out / name).problem, "") << out;
+    } else {
+      ASSERT_EQ(name, "summary.json") << out;
+      nlohmann::json j;
+      ASSERT_NO_THROW(j = readJson(out / name)) << out;
+      ASSERT_TRUE(fs::exists(out / "history.csv")) << out;
+      EXPECT_EQ(j["history_rows"].get<std::size_t>(), readHistory(out / "history.csv").t.size());
+    }
+  }
+  if (e.exited) {
+    EXPECT_TRUE(leftovers(out).empty()) << leftovers(out).front();
+  }
+}
+
+}  // namespace
+
+// SIGKILL at a spread of moments: while a long run integrates (0 to 300 ms), and across the
+// end of a short one (0 to 76 ms: its integration, the renames of its outputs, after it).
+// Whatever the moment, nothing under a final name is incomplete (the moments only spread the
+// cases; no assertion depends on when the signal arrived).
+TEST(OutputFaults, KillAtAnyMomentLeavesNoIncompleteFileUnderAFinalName) {
+  const fs::path dir = freshDir("kill");
+  fs::create_directories(dir);
+  struct Case {
+    const char* tEnd;
+    std::vector<int> us;
+  } cases[] = {{"solver.t_end=1000", {0, 1000, 3000, 10000, 30000, 100000, 300000}},
+               {"solver.t_end=0.5", {}}};
+  for (int us = 0; us <= 76000; us += 4000) cases[1].us.push_back(us);
+  int n = 0;
+  for (const Case& c : cases)
+    for (int us : c.us) {
+      const fs::path out = dir / ("out" + std::to_string(n++));
+      const Child child = efgsim::test::start({kBinary, "run", scene("translational_joint.toml"),
+                                               "--set", c.tEnd, "--out", out.string()},
+                                              dir / "log");
+      ::usleep(static_cast<useconds_t>(us));
+      ::kill(child.pid, SIGKILL);
+      expectNothingIncomplete(efgsim::test::wait(child), out);
+    }
+  fs::remove_all(dir);
+}
+
+// SIGKILL while PNG frames are written: every frame under its final name is a whole PNG.
+TEST(OutputFaults, KillDuringPngFramesLeavesOnlyWholeFrames) {
+  const fs::path dir = freshDir("killpng"), frames = dir / "frames";
+  fs::create_directories(dir);
+  const Child c = efgsim::test::start({kBinary, "render", scene("flying_spaghetti.toml"), "--size",
+                                       "320x180", "--png", "-o", frames.string()},
+                                      dir / "log");
+  ASSERT_TRUE(efgsim::test::waitFor(c, [&] { return fs::exists(frames / "frame_000002.png"); }));
+  ::kill(c.pid, SIGKILL);
+  const Ended e = efgsim::test::wait(c);
+  EXPECT_TRUE(!e.exited && e.signal == SIGKILL) << e.output;
+  for (const auto& f : leftovers(frames)) fs::remove(frames / f);  // temporaries: not frames
+  EXPECT_GE(filesIn(frames).size(), 3u);
   const Ended cmp = run({"compare", frames.string(), frames.string()}, dir / "cmp.log");
   EXPECT_TRUE(cmp.exited && cmp.status == 0) << cmp.output;
   fs::remove_all(dir);
