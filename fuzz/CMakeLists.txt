@@ -1,14 +1,30 @@
 # Fuzzing the scene loader and the --set parser (docs/reliability.md).
-# efgsim_fuzz_replay runs the fuzz target over the seed corpus and the regression cases in
-# every build (a ctest); with EFGSIM_FUZZ (clang) efgsim_scene_fuzzer is the libFuzzer binary.
-add_executable(efgsim_fuzz_replay replay_main.cpp scene_fuzz_target.cpp)
-target_link_libraries(efgsim_fuzz_replay PRIVATE efgsim_scene efgsim_warnings)
-if(EFGSIM_BUILD_TESTS)
-  add_test(NAME SceneFuzz.ReplaySeedsAndRegressions
-           COMMAND efgsim_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/seeds
-                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions ${PROJECT_SOURCE_DIR}/tests/bad_scenes)
-  set_tests_properties(SceneFuzz.ReplaySeedsAndRegressions PROPERTIES LABELS unit)
+# Every build replays each fuzz target over its seeds (and the scene target over the regression
+# cases and the bad scenes) as a ctest. Without EFGSIM_FUZZ (GCC) a replay binary
+# (replay_main.cpp) runs the target once per file; with it (clang) the libFuzzer binary itself
+# does, with -runs=0 (each input once, its leak check included), so that the sanitizer build
+# does not compile every target twice.
+# efgsim_fuzz_replay_test(TEST_NAME REPLAY_TARGET FUZZER_TARGET DIR...)
+function(efgsim_fuzz_replay_test test replay fuzzer)
+  if(NOT EFGSIM_BUILD_TESTS)
+    return()
+  endif()
+  if(EFGSIM_FUZZ)
+    add_test(NAME ${test} COMMAND ${fuzzer} -runs=0
+                                  -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/replay-${fuzzer}- ${ARGN})
+  else()
+    add_test(NAME ${test} COMMAND ${replay} ${ARGN})
+  endif()
+  set_tests_properties(${test} PROPERTIES LABELS unit)
+endfunction()
+
+if(NOT EFGSIM_FUZZ)
+  add_executable(efgsim_fuzz_replay replay_main.cpp scene_fuzz_target.cpp)
+  target_link_libraries(efgsim_fuzz_replay PRIVATE efgsim_scene efgsim_warnings)
 endif()
+efgsim_fuzz_replay_test(SceneFuzz.ReplaySeedsAndRegressions efgsim_fuzz_replay efgsim_scene_fuzzer
+                        ${CMAKE_CURRENT_SOURCE_DIR}/seeds ${CMAKE_CURRENT_SOURCE_DIR}/regressions
+                        ${PROJECT_SOURCE_DIR}/tests/bad_scenes)
 
 if(EFGSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -30,17 +46,16 @@ endif()
 # scene, checkpoint loading, the study's --vary/--metric strings and the
 # files --collect reads, compare's PNG reader. Each: efgsim_NAME_fuzz_replay over
 # fuzz/NAME_seeds in every build (a ctest), efgsim_NAME_fuzzer with EFGSIM_FUZZ.
-# efgsim_fuzz_pair(NAME LIBRARY TEST_NAME): the replay, its ctest and the libFuzzer binary.
+# efgsim_fuzz_pair(NAME LIBRARY TEST_NAME): the replay (or the libFuzzer binary), its ctest.
 function(efgsim_fuzz_pair name library test)
-  add_executable(efgsim_${name}_fuzz_replay replay_main.cpp ${name}_fuzz_target.cpp)
-  target_link_libraries(efgsim_${name}_fuzz_replay PRIVATE ${library} efgsim_warnings)
-  target_compile_definitions(efgsim_${name}_fuzz_replay PRIVATE
-                             EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(EFGSIM_BUILD_TESTS)
-    add_test(NAME ${test} COMMAND efgsim_${name}_fuzz_replay
-                                  ${CMAKE_CURRENT_SOURCE_DIR}/${name}_seeds)
-    set_tests_properties(${test} PROPERTIES LABELS unit)
+  if(NOT EFGSIM_FUZZ)
+    add_executable(efgsim_${name}_fuzz_replay replay_main.cpp ${name}_fuzz_target.cpp)
+    target_link_libraries(efgsim_${name}_fuzz_replay PRIVATE ${library} efgsim_warnings)
+    target_compile_definitions(efgsim_${name}_fuzz_replay PRIVATE
+                               EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
+  efgsim_fuzz_replay_test(${test} efgsim_${name}_fuzz_replay efgsim_${name}_fuzzer
+                          ${CMAKE_CURRENT_SOURCE_DIR}/${name}_seeds)
   if(EFGSIM_FUZZ)
     add_executable(efgsim_${name}_fuzzer ${name}_fuzz_target.cpp)
     target_compile_options(efgsim_${name}_fuzzer PRIVATE -fsanitize=fuzzer)

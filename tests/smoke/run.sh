@@ -88,9 +88,11 @@ for s in scenes/*.toml; do
 done
 echo "smoke: every scene checks; the dynamic ones run and render"
 
-# 5. Garbage commands: 300 random lines (fixed seed) of command words, numbers, paths, quotes
-#    and bytes, each its own script. Every one ends with status 0 to 3 and a located message,
-#    never a crash (>= 128), a hang (timeout 20 s each) or an internal error.
+# 5. Garbage commands: 100 random lines (fixed seed) of command words, numbers, paths, quotes
+#    and bytes, each its own script, through the Release binary as a user starts it. Every one
+#    ends with status 0 to 3 and a located message, never a crash (>= 128), a hang (timeout 20 s
+#    each) or an internal error. (300 lines before the inspect language had its libFuzzer
+#    target, fuzz/inspect_fuzz_target.cpp, which covers the same lines far more deeply.)
 RANDOM=20261215
 ROOT=$(pwd)
 EFGSIM=$(cd "$(dirname "$EFGSIM")" && pwd)/efgsim
@@ -98,7 +100,7 @@ mkdir -p "$OUT/scratch"
 words=(step advance until contact state --json snap save load back reset help quit set \
   load.torque.moment beam.M.EI solver.dt '"auto"' 1e308 -1 0 nan inf 1e-300 3 99999999999 \
   x.png "$OUT/w.png" "$OUT/no/dir/x.png" '"' "'" '=' '#' '\t' '..' '[1,2' '{}' $'\xff\xfe' --size 0x0 7x7 99999x99999)
-for i in $(seq 1 300); do
+for i in $(seq 1 100); do
   line=""
   for j in $(seq 0 $((RANDOM % 5))); do line+="${words[RANDOM % ${#words[@]}]} "; done
   printf '%s\n' "$line" >"$OUT/garbage.inspect"
@@ -109,7 +111,7 @@ for i in $(seq 1 300); do
   if [ "$got" != 0 ] && ! grep -q "garbage.inspect:1:" "$OUT/stderr"; then fail "no located message for: $line"; fi
   if grep -q "internal error" "$OUT/stderr"; then fail "internal error on: $line: $(cat "$OUT/stderr")"; fi
 done
-echo "smoke: 300 garbage inspect lines ended cleanly"
+echo "smoke: 100 garbage inspect lines ended cleanly"
 
 # 7 (before 6's tree check). efgsim view in headless chromium, driven over the DevTools
 #    protocol: a live frame, the panel's Step and torque slider, `until contact` typed into the

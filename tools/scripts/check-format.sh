@@ -14,10 +14,21 @@ if [[ ${1:-} == --fix ]]; then
   "$CLANG_FORMAT" -i -- "${files[@]}"
   exit 0
 fi
-bad=()
-for f in "${files[@]}"; do
-  if ! "$CLANG_FORMAT" --dry-run --Werror -- "$f" >/dev/null 2>&1; then bad+=("$f"); fi
-done
+command -v "$CLANG_FORMAT" >/dev/null || { echo "check-format: $CLANG_FORMAT not found" >&2; exit 2; }
+# 32 files per clang-format, two at a time; each file it would change is named in a
+# "FILE:LINE:COL: error: code should be clang-formatted" line.
+report=$(mktemp)
+trap 'rm -f "$report"' EXIT
+status=0
+printf '%s\0' "${files[@]}" |
+  xargs -0 -n 32 -P 2 "$CLANG_FORMAT" --dry-run --Werror -- >/dev/null 2>"$report" || status=$?
+mapfile -t bad < <(sed -n 's/^\(.*\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/\1/p' \
+  "$report" | sort -u)
+if ((status != 0 && ${#bad[@]} == 0)); then  # failed for another reason: say it
+  cat "$report" >&2
+  echo "check-format: $CLANG_FORMAT failed (status $status)" >&2
+  exit 2
+fi
 if ((${#bad[@]})); then
   printf 'check-format: not formatted as .clang-format says: %s\n' "${bad[@]}" >&2
   echo "check-format: run  bash tools/scripts/check-format.sh --fix  and commit" >&2
