@@ -120,6 +120,35 @@ std::FILE* openRegular(const std::filesystem::path& path, off_t& size) {
   return file;
 }
 
+// Every chunk's length must fit in what is left of the file. libpng allocates a chunk's
+// declared length before it reads the data (a zTXt chunk claiming 1.7 GB in a 106-byte file,
+// found by the fuzzer, despite png_set_chunk_malloc_max), so a length beyond the file's end is
+// refused first: nothing libpng allocates for a chunk can then exceed the file's size. Walks
+// the chunk headers from the signature to IEND (or the file's end) and seeks back.
+void checkChunkLengths(const std::filesystem::path& path, std::FILE* f, off_t fileSize) {
+  off_t pos = 8;  // after the signature
+  while (pos + 8 <= fileSize) {
+    unsigned char head[8];
+    if (::fseeko(f, pos, SEEK_SET) != 0 || std::fread(head, 1, 8, f) != 8) break;
+    const std::uint64_t length = (std::uint64_t{head[0]} << 24) | (std::uint64_t{head[1]} << 16) |
+                                 (std::uint64_t{head[2]} << 8) | head[3];
+    const off_t left = fileSize - pos - 12;  // after the length, type and CRC
+    if (length > 0x7fffffffu || static_cast<std::uint64_t>(std::max<off_t>(left, 0)) < length) {
+      char type[5] = {};
+      for (int i = 0; i < 4; ++i)
+        type[i] = head[4 + i] >= 0x20 && head[4 + i] < 0x7f ? static_cast<char>(head[4 + i]) : '?';
+      throw RenderError(path.string() + ": truncated or corrupt PNG: the chunk '" + type +
+                        "' at byte " + std::to_string(pos) + " claims " + std::to_string(length) +
+                        " bytes, the file has " + std::to_string(std::max<off_t>(left, 0)) +
+                        " left");
+    }
+    if (std::memcmp(head + 4, "IEND", 4) == 0) break;
+    pos += 12 + static_cast<off_t>(length);
+  }
+  if (::fseeko(f, 8, SEEK_SET) != 0)
+    throw RenderError(path.string() + ": cannot read: " + std::strerror(errno));
+}
+
 void checkSize(const std::filesystem::path& path, const Header& h, off_t fileSize) {
   const std::string name = path.string() + ": ";
   if (std::uint64_t{h.width} * h.height > kMaxPngPixels)
@@ -141,6 +170,7 @@ Image readPng(const std::filesystem::path& path) {
   png_byte sig[8];
   if (std::fread(sig, 1, sizeof sig, f.file) != sizeof sig || png_sig_cmp(sig, 0, sizeof sig) != 0)
     throw RenderError(path.string() + ": not a PNG file");
+  checkChunkLengths(path, f.file, fileSize);
   f.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &f, onPngError, onPngWarning);
   f.info = f.png ? png_create_info_struct(f.png) : nullptr;
   if (!f.info) throw RenderError(path.string() + ": out of memory for libpng");

@@ -134,6 +134,20 @@ TEST(PngRead, HugeHeaderIsRefusedBeforeAllocating) {
   fs::remove_all(dir);
 }
 
+// A chunk whose declared length runs past the end of the file is refused before libpng sees
+// it: libpng allocated a zTXt chunk's 1.7 GB length for a 106-byte file (the PNG fuzzer's
+// finding, kept as the seed fuzz/png_seeds/ztxt_length_beyond_the_file.png).
+TEST(PngRead, ChunkLongerThanTheFileIsRefusedBeforeAllocating) {
+  const fs::path f =
+      fs::path(EFGSIM_SOURCE_DIR) / "fuzz" / "png_seeds" / "ztxt_length_beyond_the_file.png";
+  ASSERT_EQ(fs::file_size(f), 106u);
+  const long before = peakRssKiB();
+  const std::string e = readError(f);
+  EXPECT_NE(e.find(f.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("the chunk 'zTXt' at byte 54 claims 1732332865 bytes"), std::string::npos) << e;
+  EXPECT_LT(peakRssKiB() - before, 32 * 1024) << e;
+}
+
 // Not a PNG: an empty file, text, a directory, a device; each named in the message.
 TEST(PngRead, NonPngIsRefusedNamingIt) {
   const fs::path dir = scratch();
