@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <stdexcept>
+#include <arpa/inet.h>
 #include <sys/random.h>
 
 #include "render/gl_context.hpp"
@@ -51,6 +52,19 @@ ViewOptions loopOptions(const ViewCommandOptions& o) {
   return v;
 }
 
+// The numeric address to listen on: `localhost` is 127.0.0.1 (the server accepts both names
+// in Host then); anything else must be a numeric IPv4 or IPv6 address (no name lookup: what a
+// name resolves to can change under the server's Host check). InputError otherwise.
+std::string bindAddress(const std::string& bind) {
+  if (bind == "localhost") return "127.0.0.1";
+  unsigned char buf[sizeof(in6_addr)];
+  if (::inet_pton(AF_INET, bind.c_str(), buf) == 1 || ::inet_pton(AF_INET6, bind.c_str(), buf) == 1)
+    return bind;
+  throw InputError("--bind " + bind, "",
+                   "expected localhost or a numeric IPv4 or IPv6 address (127.0.0.1, ::1, "
+                   "0.0.0.0, a local interface's address)");
+}
+
 // The address as a browser writes it: [::1] for IPv6.
 std::string hostPart(const std::string& bind) {
   return bind.find(':') != std::string::npos ? "[" + bind + "]" : bind;
@@ -60,11 +74,12 @@ std::string hostPart(const std::string& bind) {
 
 int runView(const ViewCommandOptions& o) {
   const ViewOptions v = loopOptions(o);
+  const std::string bind = bindAddress(o.bind);
   StopOnInterrupt handler(StopOnInterrupt::Signals::IntAndTerm);
   clearStop();
   ViewLoop loop(v, stopFlag());  // SceneError: the caller reports it
   http::ServerOptions so;
-  so.bind = o.bind;
+  so.bind = bind;
   so.port = o.port;
   so.token = randomToken();
   std::unique_ptr<http::Server> server;
@@ -76,21 +91,21 @@ int runView(const ViewCommandOptions& o) {
   }
   DriverLease lease;
   addViewRoutes(*server, loop, lease);
-  if (o.bind != "127.0.0.1" && o.bind != "::1" && o.bind != "localhost")
+  if (bind != "127.0.0.1" && bind != "::1")
     printError(
         "efgsim view: warning: serving on {}, not only this machine: anyone who can reach "
         "it and learns the address with its token drives the session (prefer the "
         "default 127.0.0.1 and ssh -L)\n",
-        o.bind);
+        bind);
   server->start();
   const std::string url =
-      fmt::format("http://{}:{}/?token={}", hostPart(o.bind), server->port(), so.token);
+      fmt::format("http://{}:{}/?token={}", hostPart(bind), server->port(), so.token);
   fmt::print("efgsim view: {} ({}x{} at {:g} frames/s)\n{}\n", o.scene, v.width, v.height, v.fps,
              url);
   printError(
       "efgsim view: open the address above in a browser (over SSH: ssh -L {0}:{1}:{0} "
       "HOST, then open it locally); Ctrl-C ends the session\n",
-      server->port(), hostPart(o.bind));
+      server->port(), hostPart(bind));
   std::fflush(stdout);
   std::string ending;
   try {
