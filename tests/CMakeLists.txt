@@ -48,8 +48,18 @@ add_executable(efgsim_tests
   study_test.cpp
   test_support.cpp
   translational_joint_test.cpp
+  view_cli_test.cpp
   view_test.cpp
 )
+# In the sanitizer build the test files themselves get AddressSanitizer only: UBSan's checks are
+# for efgsim's code (engine, io, render, tools: all instrumented, also when a test calls it),
+# and on the test files, which instantiate Eigen's dense solvers for their references, they cost
+# a third of the compile (step_limit_test.cpp: 21 s with, 14 s without), the CI's longest part.
+# The price: an inline function of efgsim's headers that a test file also compiles may run
+# unchecked (the linker keeps one of the copies); everything compiled out of line is checked.
+if(EFGSIM_SANITIZE)
+  target_compile_options(efgsim_tests PRIVATE -fno-sanitize=undefined)
+endif()
 efgsim_precompile(efgsim_tests <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
                   <filesystem> <fstream> <string> <vector> <cmath> <functional>)
 target_link_libraries(efgsim_tests PRIVATE efgsim_scene efgsim_study efgsim_inspect efgsim_http efgsim_view
@@ -71,7 +81,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
     DriveProfile Drive RunFailure LoadScale)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
-    SceneMovies SessionFaults StudyFaults)
+    SceneMovies SessionFaults StudyFaults ViewCli)
 set(efgsim_render_suites Snapshot PngRead GlBackend)
 # The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
 # `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a
