@@ -9,7 +9,6 @@
 namespace efgsim {
 namespace {
 
-// Adds (n, dn, d2n) to entry `index` of a sorted sparse evaluation, inserting it if absent.
 // Adds (n, dn, d2n) to the entry of `index` among e's entries from `from` on (kept ascending),
 // inserting it if absent. Entries before `from` are not touched.
 void accumulate(ShapeEval& e, std::size_t from, int index, double n, double dn, double d2n,

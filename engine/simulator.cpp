@@ -520,11 +520,16 @@ bool Simulator::fail(State& s, const std::string& why, Hint hint) {
 
 // An explicit constant step at most kAutoStepSafety of the stability limit both where the run
 // started and at the last good state s: the step is then not the likely cause of a blow-up.
+// Both limits must be estimates (a finite, positive highest frequency): StepLimit::limit() is
+// infinite for a NaN or zero frequency, which says nothing about the step.
 bool Simulator::stepWellInsideLimit(const State& s) const {
   if (spec_.integrator != SolverSpec::Integrator::Rk4) return false;
-  const double here = stepLimit(dyn_, s.q, spec_).limit(), there = initialLimit().limit();
-  const double tight = std::min(here, there);
-  return std::isfinite(tight) && spec_.dt <= kAutoStepSafety * tight;
+  const StepLimit here = stepLimit(dyn_, s.q, spec_), there = initialLimit();
+  const auto estimated = [](const StepLimit& l) {
+    return std::isfinite(l.omegaMax) && l.omegaMax > 0.0 && std::isfinite(l.limit());
+  };
+  if (!estimated(here) || !estimated(there)) return false;
+  return spec_.dt <= kAutoStepSafety * std::min(here.limit(), there.limit());
 }
 
 // The step was well inside its limit (stepWellInsideLimit): the loads or the model are out of

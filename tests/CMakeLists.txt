@@ -81,7 +81,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
     DriveProfile Drive RunFailure LoadScale)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
-    SceneMovies SessionFaults StudyFaults ViewCli)
+    SceneMovies SessionFaults StudyFaults)
 set(efgsim_render_suites Snapshot PngRead GlBackend)
 # The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
 # `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a
@@ -114,6 +114,10 @@ gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${efgsim_lon
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "ViewApi.*"
                      PROPERTIES LABELS render ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
 list(APPEND efgsim_labelled_filters "ViewApi.*")
+# The view's command line (label cli): its efgsim view child draws with llvmpipe too.
+gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "ViewCli.*"
+                     PROPERTIES LABELS cli ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+list(APPEND efgsim_labelled_filters "ViewCli.*")
 list(JOIN efgsim_labelled_filters ":" filter)
 gtest_discover_tests(efgsim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
                      PROPERTIES LABELS unit)

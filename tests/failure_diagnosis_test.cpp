@@ -52,18 +52,22 @@ beam = "arm"
 
 // For each kind of load the measure equals the end rotation the static solver computes (FEM
 // at 161 nodes: exact for point loads, h^2 for distributed ones), and its value and component
-// are the load's.
+// are the load's part across the beam (the clamp is at x = 0, so a point load is placed in the
+// half farther from it, where the measure puts its clamp too).
 TEST(LoadScale, IsTheCantileverEndRotationOfTheStaticSolver) {
   struct Case {
     const char* load;
     const char* component;
     double value;
   } cases[] = {
-      {"at = \"end\"\nforce = [0.0, -0.03]\n", "force", 0.03},
+      {"at = \"end\"\nforce = [0.0, -0.03]\n", "transverse force", 0.03},
+      // At x = 1.5 with a pull along the axis, which bends nothing: a = 1.5 from the clamp.
+      {"at = 1.5\nforce = [0.5, -0.03]\n", "transverse force", 0.03},
       {"at = \"end\"\nmoment = 0.02\n", "moment", 0.02},
-      {"kind = \"distributed\"\nq = [0.0, 0.01]\n", "distributed force", 0.01},
+      {"kind = \"distributed\"\nq = [0.2, 0.01]\n", "transverse distributed force", 0.01},
       {"kind = \"distributed\"\nm = -0.004\n", "distributed moment", 0.004},
   };
+
   for (const Case& c : cases) {
     const Model m = cantilever(c.load);
     const StaticResult r = solveStatic(m);

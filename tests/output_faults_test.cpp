@@ -314,9 +314,11 @@ TEST(OutputFaults, KillDuringPngFramesLeavesOnlyWholeFrames) {
   const Child c = efgsim::test::start({kBinary, "render", scene("flying_spaghetti.toml"), "--size",
                                        "320x180", "--png", "-o", frames.string()},
                                       dir / "log");
-  ASSERT_TRUE(efgsim::test::waitFor(c, [&] { return fs::exists(frames / "frame_000002.png"); }));
+  const bool framesWritten =
+      efgsim::test::waitFor(c, [&] { return fs::exists(frames / "frame_000002.png"); });
   ::kill(c.pid, SIGKILL);
   const Ended e = efgsim::test::wait(c);
+  ASSERT_TRUE(framesWritten) << e.output;
   EXPECT_TRUE(!e.exited && e.signal == SIGKILL) << e.output;
   for (const auto& f : leftovers(frames)) fs::remove(frames / f);  // temporaries: not frames
   EXPECT_GE(filesIn(frames).size(), 3u);

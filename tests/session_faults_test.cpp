@@ -63,6 +63,7 @@ TEST(SessionFaults, SaveAndSnapOnAFullDiskWriteNothing) {
     const Ended e = inspect(dir, command + " " + (disk.dir / args).string());
     EXPECT_TRUE(e.exited && e.status == 1) << e.output << " signal " << e.signal;
     EXPECT_TRUE(has(e.output, "script:2: " + command + ": cannot write")) << e.output;
+    EXPECT_TRUE(has(e.output, args.substr(0, args.find(' ')))) << e.output;
     EXPECT_TRUE(has(e.output, "No space left on device")) << e.output;
     EXPECT_TRUE(filesIn(disk.dir).empty()) << command << ": " << filesIn(disk.dir).front();
   }
@@ -125,6 +126,11 @@ TEST(StudyFaults, FullDiskLeavesOnlyWholeFiles) {
       ++failed;
       EXPECT_EQ(e.status, 1) << size << "\n" << e.output;
       EXPECT_TRUE(has(e.output, "No space left on device")) << size << "\n" << e.output;
+      // ... naming the file: the study's own output, or the case whose log could not be written.
+      EXPECT_TRUE(std::regex_search(
+          e.output, std::regex("cannot write '[^']*st/|case [0-9]+ \\([^)]*\\) failed")))
+          << size << "\n"
+          << e.output;
       // A case that could not write its message exits with its status, not SIGABRT (134:
       // fmt::print's exception on stderr, before messages.hpp).
       EXPECT_FALSE(std::regex_search(e.output, std::regex("failed with status 1[2-9][0-9]")))
@@ -134,4 +140,5 @@ TEST(StudyFaults, FullDiskLeavesOnlyWholeFiles) {
     expectStudyWholeOrAbsent(disk.dir / "st");
   }
   EXPECT_GE(failed, 1) << "no disk was small enough: the test checked nothing";
+  fs::remove_all(dir);
 }

@@ -38,19 +38,24 @@ TEST(ViewCli, ANameOrAMalformedBindAddressIsBadInput) {
   fs::remove_all(dir);
 }
 
-TEST(ViewCli, LocalhostListensOn127001) {
+// localhost is 127.0.0.1, and any address of 127.0.0.0/8 is this machine only: no warning.
+TEST(ViewCli, LocalhostListensOn127001AndLoopbackGetsNoWarning) {
   const fs::path dir = freshDir("view-localhost");
   fs::create_directories(dir);
-  const Child c = start({EFGSIM_BINARY, "view", scenepath("translational_joint.toml"), "--bind",
-                         "localhost", "--port", "0", "--size", "320x240"},
-                        dir / "log");
-  const bool listening = waitFor(c, [&] { return has(readAll(dir / "log"), "?token="); });
-  const std::string printed = readAll(dir / "log");
-  ::kill(c.pid, SIGTERM);
-  const Ended e = wait(c);
-  ASSERT_TRUE(listening) << e.output;
-  EXPECT_TRUE(has(printed, "http://127.0.0.1:")) << printed;
-  EXPECT_FALSE(has(printed, "warning: serving on")) << printed;  // loopback: no warning
-  EXPECT_TRUE(e.exited && e.status == 0) << e.output << " signal " << e.signal;
+  for (const auto& [bind, url] :
+       {std::pair{"localhost", "http://127.0.0.1:"}, std::pair{"127.0.0.2", "http://127.0.0.2:"}}) {
+    const fs::path log = dir / (std::string(bind) + ".log");
+    const Child c = start({EFGSIM_BINARY, "view", scenepath("translational_joint.toml"), "--bind",
+                           bind, "--port", "0", "--size", "320x240"},
+                          log);
+    const bool listening = waitFor(c, [&] { return has(readAll(log), "?token="); });
+    const std::string printed = readAll(log);
+    ::kill(c.pid, SIGTERM);
+    const Ended e = wait(c);
+    ASSERT_TRUE(listening) << bind << ": " << e.output;
+    EXPECT_TRUE(has(printed, url)) << printed;
+    EXPECT_FALSE(has(printed, "warning: serving on")) << printed;
+    EXPECT_TRUE(e.exited && e.status == 0) << e.output << " signal " << e.signal;
+  }
   fs::remove_all(dir);
 }

@@ -12,9 +12,13 @@
 namespace efgsim {
 
 template <class... Args>
-void printError(fmt::format_string<Args...> format, Args&&... args) {
-  const std::string text = fmt::format(format, std::forward<Args>(args)...);
-  std::fwrite(text.data(), 1, text.size(), stderr);
+void printError(fmt::format_string<Args...> format, Args&&... args) noexcept {
+  try {  // fmt::format can throw std::bad_alloc: in main's handler of bad_alloc, say, too
+    const std::string text = fmt::format(format, std::forward<Args>(args)...);
+    std::fwrite(text.data(), 1, text.size(), stderr);
+  } catch (...) {
+    std::fputs("efgsim: a message could not be formatted (out of memory)\n", stderr);
+  }
 }
 
 }  // namespace efgsim

@@ -155,11 +155,12 @@ pid_t spawnCase(const std::string& exe, const StudyPlan& p, long k, const fs::pa
 std::string caseLog(const std::string& log, const fs::path& cd) {
   if (!log.empty()) return log;
   struct statvfs v {};
-  if (::statvfs(cd.c_str(), &v) == 0 && v.f_bavail * v.f_frsize < 4096)
+  if (::statvfs(cd.c_str(), &v) == 0 && v.f_blocks > 0 && v.f_bavail * v.f_frsize < 4096)
     return fmt::format(
-        "its log.txt is empty: {} in {} ({} bytes free), so its messages could not be written\n",
-        std::strerror(ENOSPC), cd.string(), v.f_bavail * v.f_frsize);
-  return "its log.txt is empty\n";
+        "its log.txt is empty, and its file system is full ({}: {} bytes free in {}), which may "
+        "be why: the case's messages could not be written",
+        std::strerror(ENOSPC), v.f_bavail * v.f_frsize, cd.string());
+  return "its log.txt is empty";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 #include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sys/random.h>
 
 #include "render/gl_context.hpp"
@@ -70,6 +71,17 @@ std::string hostPart(const std::string& bind) {
   return bind.find(':') != std::string::npos ? "[" + bind + "]" : bind;
 }
 
+// Whether a numeric address (bindAddress) is this machine only: 127.0.0.0/8, ::1, or an
+// IPv4-mapped 127.x (::ffff:127.0.0.1).
+bool loopback(const std::string& bind) {
+  in_addr v4{};
+  in6_addr v6{};
+  if (::inet_pton(AF_INET, bind.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  if (::inet_pton(AF_INET6, bind.c_str(), &v6) != 1) return false;
+  if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;
+  return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
+}
+
 }  // namespace
 
 int runView(const ViewCommandOptions& o) {
@@ -91,7 +103,7 @@ int runView(const ViewCommandOptions& o) {
   }
   DriverLease lease;
   addViewRoutes(*server, loop, lease);
-  if (bind != "127.0.0.1" && bind != "::1")
+  if (!loopback(bind))
     printError(
         "efgsim view: warning: serving on {}, not only this machine: anyone who can reach "
         "it and learns the address with its token drives the session (prefer the "
