@@ -42,6 +42,7 @@ add_executable(efgsim_tests
   static_nonlinear_test.cpp
   static_stability_test.cpp
   step_limit_test.cpp
+  step_reference_test.cpp
   study_cli_test.cpp
   study_pivot_test.cpp
   study_reference_test.cpp
@@ -77,7 +78,7 @@ add_dependencies(efgsim_tests efgsim)
 #            HTTP layer (HttpRequest, HttpServer, FrameChannel) is unit this way, on purpose.
 set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghetti
     TranslationalJoint Cantilever PatchTest BoundaryMethods NonlinearStatics StaticStability
-    StepLimit Extremes JointExtremes PinJoint InitialMotion Pendulum PointMass Gravity Reactions
+    StepLimit StepReference Extremes JointExtremes PinJoint InitialMotion Pendulum PointMass Gravity Reactions
     DriveProfile Drive RunFailure LoadScale)
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
