@@ -1,0 +1,92 @@
+#include "engine/strain_force.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/sincos.hpp"
+
+namespace efgsim {
+
+void StrainWorkspace::reserve(int nodes, int points) {
+  const auto n = static_cast<std::size_t>(std::max<int>(nodes, static_cast<int>(u.size())));
+  const auto p = static_cast<std::size_t>(std::max<int>(points, static_cast<int>(theta.size())));
+  for (std::vector<double>* x : {&u, &v, &psi, &fu, &fv, &fpsi}) x->resize(n);
+  a.resize(4 * p);
+  for (std::vector<double>* x : {&theta, &sn, &cs}) x->resize(p);
+}
+
+namespace {
+
+// Stage 2: a = B d at every point (Eq. 41's u', v', psi, psi') and theta = phi0 + psi.
+void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
+  const int W = t.width;
+  for (int g = 0; g < t.points(); ++g) {
+    const double* N = t.Nw.data() + static_cast<std::ptrdiff_t>(g) * W;
+    const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
+    const int o = t.first[g];
+    const double *u = ws.u.data() + o, *v = ws.v.data() + o, *p = ws.psi.data() + o;
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    for (int k = 0; k < W; ++k) {
+      a0 += dN[k] * u[k];
+      a1 += dN[k] * v[k];
+      a2 += N[k] * p[k];
+      a3 += dN[k] * p[k];
+    }
+    double* a = ws.a.data() + 4 * g;
+    a[0] = a0, a[1] = a1, a[2] = a2, a[3] = a3;
+    ws.theta[g] = phi0 + a2;
+  }
+}
+
+// Stage 4: Eq. 39 and 41 at every point (as integrateStrain's pointForce), the weighted
+// gradient spread over the point's window: f += w B^T g. Returns the energy.
+double pointForces(const Section& sec, double phi0, const ShapeTable& t, StrainWorkspace& ws) {
+  const double c0 = std::cos(phi0), s0 = std::sin(phi0);
+  const int W = t.width;
+  double energy = 0.0;
+  for (int g = 0; g < t.points(); ++g) {
+    const double* a = ws.a.data() + 4 * g;
+    const double c = ws.cs[g], s = ws.sn[g];
+    const double p = c0 + a[0], q = s0 + a[1];
+    const double eps = p * c + q * s - 1.0, gam = q * c - p * s;
+    const double ne = sec.EA * eps, ng = sec.GA * gam;  // axial and shear force
+    const double w = t.weight[g];
+    energy += w * 0.5 * (ne * eps + ng * gam + sec.EI * a[3] * a[3]);
+    const double g0 = w * (ne * c - ng * s), g1 = w * (ne * s + ng * c);
+    const double g2 = w * (ne * gam - ng * (1.0 + eps)), g3 = w * sec.EI * a[3];
+    const double* N = t.Nw.data() + static_cast<std::ptrdiff_t>(g) * W;
+    const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
+    const int o = t.first[g];
+    double *fu = ws.fu.data() + o, *fv = ws.fv.data() + o, *fp = ws.fpsi.data() + o;
+    for (int k = 0; k < W; ++k) {
+      fu[k] += g0 * dN[k];
+      fv[k] += g1 * dN[k];
+      fp[k] += g2 * N[k] + g3 * dN[k];
+    }
+  }
+  return energy;
+}
+
+}  // namespace
+
+double strainForce(const Section& sec, double phi0, const ShapeTable& t, const double* d,
+                   double* f, StrainWorkspace& ws) {
+  const int n = t.nodes;
+  for (int i = 0; i < n; ++i) {  // stage 1: the parameters by kind
+    ws.u[i] = d[3 * i];
+    ws.v[i] = d[3 * i + 1];
+    ws.psi[i] = d[3 * i + 2];
+    ws.fu[i] = ws.fv[i] = ws.fpsi[i] = 0.0;
+  }
+  localVariables(t, phi0, ws);
+  sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
+  const double energy = pointForces(sec, phi0, t, ws);
+  for (int i = 0; i < n; ++i) {  // stage 5: back into the interleaved force
+    f[3 * i] += ws.fu[i];
+    f[3 * i + 1] += ws.fv[i];
+    f[3 * i + 2] += ws.fpsi[i];
+  }
+  return energy;
+}
+
+}  // namespace efgsim
