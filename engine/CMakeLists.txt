@@ -26,6 +26,8 @@ add_library(efgsim_engine STATIC
   quadrature.cpp
   reissner_beam.cpp
   runge_kutta.cpp
+  sincos.cpp
+  strain_force.cpp
   shape_table.cpp
   simulator.cpp
   stop_events.cpp

@@ -55,23 +55,28 @@ void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
   solveInPlace(x, 0, n_);
 }
 
-void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x, int lo, int hi) const {
-  // L y = b
-  for (int i = lo; i < hi; ++i) {
-    double s = x[i];
-    const double* l = band_.data() + static_cast<std::ptrdiff_t>(i) * (b_ + 1) + b_ - i;
-    for (int k = std::max(lo, i - b_); k < i; ++k) s -= l[k] * x[k];
-    x[i] = s;
+// Both triangular solves in column (axpy) form: once x_j is final, it is subtracted from every
+// later (forward) or earlier (backward) entry it couples to. The updates of one column are
+// independent, so they vectorize, where the row (dot product) form is one dependent chain of up
+// to b additions per entry (the solve was a quarter of an RK4 step with a full band, issue 20).
+// The forward sweep subtracts in the same order as the row form, so it is bit-identical to it;
+// the backward one sums in the opposite order (a round-off difference).
+void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> xv, int lo, int hi) const {
+  double* __restrict x = xv.data();
+  const int w = b_ + 1;
+  // L y = b, then z = D^-1 y: column j of L is row j of upper_ (L(j + m, j) at m).
+  for (int j = lo; j < hi; ++j) {
+    const double yj = x[j];
+    const double* __restrict u = upper_.data() + static_cast<std::ptrdiff_t>(j) * w - j;
+    const int iEnd = std::min(hi - 1, j + b_);
+    for (int i = j + 1; i <= iEnd; ++i) x[i] -= u[i] * yj;
+    x[j] = yj / d_[j];
   }
-  // D z = y
-  for (int i = lo; i < hi; ++i) x[i] /= d_[i];
-  // L^T x = z
-  for (int i = hi - 1; i >= lo; --i) {
-    double s = x[i];
-    const int kEnd = std::min(hi - 1, i + b_);
-    const double* u = upper_.data() + static_cast<std::ptrdiff_t>(i) * (b_ + 1);
-    for (int k = i + 1; k <= kEnd; ++k) s -= u[k - i] * x[k];
-    x[i] = s;
+  // L^T x = z: row k of L (L(k, i) for i in [k - b, k)) is column k of L^T.
+  for (int k = hi - 1; k > lo; --k) {
+    const double xk = x[k];
+    const double* __restrict l = band_.data() + static_cast<std::ptrdiff_t>(k) * w + b_ - k;
+    for (int i = std::max(lo, k - b_); i < k; ++i) x[i] -= l[i] * xk;
   }
 }
 

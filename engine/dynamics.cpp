@@ -259,6 +259,7 @@ DynamicsWorkspace Dynamics::workspace() const {
   ws.small = ws.small2 = Eigen::VectorXd::Zero(m);
   ws.qDriven = ws.vDriven = Eigen::VectorXd::Zero(drives_.empty() ? 0 : n);
   ws.driveReaction.assign(drives_.size(), 0.0);
+  ws.strain = reserveStrain(*model_);
   return ws;
 }
 
@@ -392,7 +393,10 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   expandVelocity(V, ws.fullVel, ws);
   // f_int = dPi_s/dd (Eq. 39) plus penalty forces.
   ws.fullForce.setZero();
-  efgsim::strainEnergy(m, ws.full, m.solver.linear, &ws.fullForce, nullptr);
+  if (m.solver.linear)
+    efgsim::strainEnergy(m, ws.full, true, &ws.fullForce, nullptr);
+  else
+    internalForce(m, ws.full, ws.fullForce, ws.strain);
   addPenalty(m, ws.full, &ws.fullForce);
   externalForce(t, side, ws.y);
   const double power = ws.y.dot(ws.fullVel);

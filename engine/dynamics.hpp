@@ -19,6 +19,7 @@
 #include "engine/banded_ldlt.hpp"
 #include "engine/end_stop.hpp"
 #include "engine/model.hpp"
+#include "engine/strain_force.hpp"
 #include "engine/translational_joint.hpp"
 
 namespace efgsim {
@@ -42,6 +43,7 @@ struct DynamicsWorkspace {
   Eigen::VectorXd small, small2;
   Eigen::VectorXd qDriven, vDriven;   // q, qdot with the drives' values at t (engine/drive.hpp)
   std::vector<double> driveReaction;  // per drive, of the last acceleration() [force or moment]
+  StrainWorkspace strain;             // the force integral's arrays (engine/strain_force.hpp)
 };
 
 // Scratch space of Dynamics::iterationMatrix, allocated once.

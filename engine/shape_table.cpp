@@ -1,5 +1,7 @@
 #include "engine/shape_table.hpp"
 
+#include <algorithm>
+
 #include "engine/quadrature.hpp"
 
 namespace efgsim {
@@ -27,7 +29,35 @@ ShapeTable ShapeTable::build(const ShapeProvider& shape, const std::vector<doubl
       t.start.push_back(static_cast<int>(t.index.size()));
     }
   }
+  t.buildWindows();
   return t;
+}
+
+void ShapeTable::buildWindows() {
+  const int P = points();
+  width = nodes = 0;
+  for (int g = 0; g < P; ++g) {
+    int lo = nodes, hi = -1;
+    for (int k = start[g]; k < start[g + 1]; ++k) {
+      lo = std::min(lo, index[k]);
+      hi = std::max(hi, index[k]);
+    }
+    for (int k = start[g]; k < start[g + 1]; ++k) nodes = std::max(nodes, index[k] + 1);
+    if (hi >= lo) width = std::max(width, hi - lo + 1);
+  }
+  first.assign(P, 0);
+  Nw.assign(static_cast<std::size_t>(P) * width, 0.0);
+  dNw.assign(Nw.size(), 0.0);
+  for (int g = 0; g < P; ++g) {
+    int lo = nodes;
+    for (int k = start[g]; k < start[g + 1]; ++k) lo = std::min(lo, index[k]);
+    first[g] = std::max(0, std::min(lo, nodes - width));
+    for (int k = start[g]; k < start[g + 1]; ++k) {
+      const std::size_t at = static_cast<std::size_t>(g) * width + (index[k] - first[g]);
+      Nw[at] += N[k];
+      dNw[at] += dN[k];
+    }
+  }
 }
 
 }  // namespace efgsim

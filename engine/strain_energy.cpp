@@ -28,6 +28,32 @@ double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, E
   return energy;
 }
 
+double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::VectorXd& f,
+                     StrainWorkspace& ws) {
+  double energy = 0.0;
+  for (const Beam& b : model.beams) {
+    const double* db = d.data() + b.offset;
+    double* fb = f.data() + b.offset;
+    if (b.membrane == b.bending) {
+      energy += strainForce(b.section, b.phi0, *b.bending, db, fb, ws);
+    } else {  // as strainEnergy: reduced integration of the axial and shear terms
+      const Section membrane{b.section.EA, b.section.GA, 0.0};
+      const Section bending{0.0, 0.0, b.section.EI};
+      energy += strainForce(membrane, b.phi0, *b.membrane, db, fb, ws);
+      energy += strainForce(bending, b.phi0, *b.bending, db, fb, ws);
+    }
+  }
+  return energy;
+}
+
+StrainWorkspace reserveStrain(const Model& model) {
+  StrainWorkspace ws;
+  for (const Beam& b : model.beams)
+    for (const ShapeTable* t : {b.membrane.get(), b.bending.get()})
+      if (t) ws.reserve(t->nodes, t->points());
+  return ws;
+}
+
 void strainTangent(const Model& model, const Eigen::VectorXd& d, bool linear, Eigen::MatrixXd& K) {
   for (const Beam& b : model.beams) {
     const auto db = d.segment(b.offset, b.params());

@@ -69,8 +69,8 @@ double pointForces(const Section& sec, double phi0, const ShapeTable& t, StrainW
 
 }  // namespace
 
-double strainForce(const Section& sec, double phi0, const ShapeTable& t, const double* d,
-                   double* f, StrainWorkspace& ws) {
+double strainForce(const Section& sec, double phi0, const ShapeTable& t, const double* d, double* f,
+                   StrainWorkspace& ws) {
   const int n = t.nodes;
   for (int i = 0; i < n; ++i) {  // stage 1: the parameters by kind
     ws.u[i] = d[3 * i];

@@ -36,6 +36,7 @@ add_executable(efgsim_tests
   render_formats_test.cpp
   scene_loader_test.cpp
   session_faults_test.cpp
+  sincos_test.cpp
   snapshot_test.cpp
   static_boundary_methods_test.cpp
   static_cantilever_test.cpp

@@ -154,3 +154,55 @@ TEST(ReissnerBeam, LinearisedFormIsTheTangentAtRest) {
     EXPECT_LT(std::abs(Wn - Wl), 50.0 * s * Wl) << "third-order remainder, s = " << s;
   }
 }
+
+// The windows of consecutive nodes hold exactly the compressed rows' N and N' (zeros
+// elsewhere), for EFG with its modified ends, plain EFG and FEM.
+TEST(ShapeTableWindows, HoldTheCompressedRowsAndNothingElse) {
+  for (const ShapeMethod method : {ShapeMethod::Efg, ShapeMethod::Fem})
+    for (const BoundaryMethod boundary : {BoundaryMethod::Modified, BoundaryMethod::Penalty}) {
+      if (method == ShapeMethod::Fem && boundary != BoundaryMethod::Modified) continue;
+      const Model m = oneBeam(method, boundary, 0.3, 21);
+      const ShapeTable& t = *m.beams[0].bending;
+      ASSERT_GT(t.width, 0);
+      EXPECT_LE(t.nodes, m.beams[0].nodes());
+      for (int g = 0; g < t.points(); ++g) {
+        ASSERT_GE(t.first[g], 0);
+        ASSERT_LE(t.first[g] + t.width, t.nodes);
+        Eigen::VectorXd N = Eigen::VectorXd::Zero(t.nodes), dN = N;
+        for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
+          N[t.index[k]] += t.N[k];
+          dN[t.index[k]] += t.dN[k];
+        }
+        Eigen::VectorXd Nw = Eigen::VectorXd::Zero(t.nodes), dNw = Nw;
+        for (int k = 0; k < t.width; ++k) {
+          Nw[t.first[g] + k] = t.Nw[static_cast<std::size_t>(g) * t.width + k];
+          dNw[t.first[g] + k] = t.dNw[static_cast<std::size_t>(g) * t.width + k];
+        }
+        EXPECT_EQ(N, Nw) << "point " << g;
+        EXPECT_EQ(dN, dNw) << "point " << g;
+      }
+    }
+}
+
+// The explicit step's staged force (engine/strain_force.hpp) against the integral of
+// integrateStrain, an independent order of the same sums with libm's sin and cos: the same to
+// round-off, for large deformations and rotations of many turns, and with the reduced
+// integration of FEM's axial and shear terms (two tables).
+TEST(ReissnerBeam, StagedInternalForceIsTheIntegralToRoundOff) {
+  for (const ShapeMethod method : {ShapeMethod::Efg, ShapeMethod::Fem}) {
+    const Model m = oneBeam(method, BoundaryMethod::Modified, 0.7, 15);
+    StrainWorkspace ws = reserveStrain(m);
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+      Eigen::VectorXd d = randomState(m.fullSize, 0.5, seed);
+      for (int i = 2; i < m.fullSize; i += 3) d[i] *= 40.0 * seed;  // psi of up to 400 rad
+      Eigen::VectorXd fStaged = Eigen::VectorXd::Zero(m.fullSize);
+      const double energyStaged = internalForce(m, d, fStaged, ws);
+      Eigen::VectorXd fRef = Eigen::VectorXd::Zero(m.fullSize);
+      const double energyRef = strainEnergy(m, d, false, &fRef, nullptr);
+      EXPECT_NEAR(energyStaged, energyRef, 1e-13 * energyRef) << "seed " << seed;
+      EXPECT_LE((fStaged - fRef).lpNorm<Eigen::Infinity>(), 1e-13 * fRef.lpNorm<Eigen::Infinity>())
+          << "seed " << seed;
+      EXPECT_GT(fRef.lpNorm<Eigen::Infinity>(), 0.0);
+    }
+  }
+}

@@ -60,8 +60,8 @@ TEST(SinCos, AccurateNextToMultiplesOfHalfPi) {
 }
 
 TEST(SinCos, SignedZeroLargeAndNonFiniteAnglesAreLibms) {
-  const std::vector<double> x{0.0, -0.0, 1e5, -1e5, 1e5 + 1.0, 1e300, -7e22, INFINITY, -INFINITY,
-                              NAN};
+  const std::vector<double> x{0.0,   -0.0,  1e5,      -1e5,      1e5 + 1.0,
+                              1e300, -7e22, INFINITY, -INFINITY, NAN};
   std::vector<double> s(x.size()), c(x.size());
   sinCos(x.data(), static_cast<int>(x.size()), s.data(), c.data());
   EXPECT_TRUE(std::signbit(s[1]) && s[1] == 0.0);
