@@ -59,25 +59,39 @@ void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
 // later (forward) or earlier (backward) entry it couples to. The updates of one column are
 // independent, so they vectorize, where the row (dot product) form is one dependent chain of up
 // to b additions per entry (the solve was a quarter of an RK4 step with a full band, issue 20).
-// The forward sweep subtracts in the same order as the row form, so it is bit-identical to it;
-// the backward one sums in the opposite order (a round-off difference).
+// Two columns go together, each entry loaded and stored once for both, subtracting in the same
+// order as one column at a time. The forward sweep subtracts in the same order as the row form
+// (bit-identical to it); the backward one in the opposite order (a round-off difference).
 void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> xv, int lo, int hi) const {
   double* __restrict x = xv.data();
-  const int w = b_ + 1;
-  // L y = b, then z = D^-1 y: column j of L is row j of upper_ (L(j + m, j) at m).
-  for (int j = lo; j < hi; ++j) {
-    const double yj = x[j];
-    const double* __restrict u = upper_.data() + static_cast<std::ptrdiff_t>(j) * w - j;
-    const int iEnd = std::min(hi - 1, j + b_);
-    for (int i = j + 1; i <= iEnd; ++i) x[i] -= u[i] * yj;
-    x[j] = yj / d_[j];
+  const std::ptrdiff_t w = b_ + 1;
+  // L y = b, then z = D^-1 y: column j of L is row j of upper_ (L(i, j) at u_j[i]).
+  auto column = [&](int j) { return upper_.data() + j * w - j; };
+  int j = lo;
+  for (; j + 1 < hi; j += 2) {
+    const double* __restrict u0 = column(j), * __restrict u1 = column(j + 1);
+    const int end0 = std::min(hi - 1, j + b_), end1 = std::min(hi - 1, j + 1 + b_);
+    const double y0 = x[j];
+    const double y1 = end0 > j ? x[j + 1] - u0[j + 1] * y0 : x[j + 1];
+    for (int i = j + 2; i <= end0; ++i) x[i] = (x[i] - u0[i] * y0) - u1[i] * y1;
+    for (int i = std::max(j + 2, end0 + 1); i <= end1; ++i) x[i] -= u1[i] * y1;
+    x[j] = y0 / d_[j];
+    x[j + 1] = y1 / d_[j + 1];
   }
+  if (j < hi) x[j] /= d_[j];  // the last, odd one: nothing below it
   // L^T x = z: row k of L (L(k, i) for i in [k - b, k)) is column k of L^T.
-  for (int k = hi - 1; k > lo; --k) {
-    const double xk = x[k];
-    const double* __restrict l = band_.data() + static_cast<std::ptrdiff_t>(k) * w + b_ - k;
-    for (int i = std::max(lo, k - b_); i < k; ++i) x[i] -= l[i] * xk;
+  auto row = [&](int k) { return band_.data() + k * w + b_ - k; };
+  int k = hi - 1;
+  for (; k - 1 > lo; k -= 2) {
+    const double* __restrict l0 = row(k), * __restrict l1 = row(k - 1);
+    const int start0 = std::max(lo, k - b_), start1 = std::max(lo, k - 1 - b_);
+    const double x0 = x[k];
+    const double x1 = start0 < k ? x[k - 1] - l0[k - 1] * x0 : x[k - 1];
+    x[k - 1] = x1;
+    for (int i = start0; i < k - 1; ++i) x[i] = (x[i] - l0[i] * x0) - l1[i] * x1;
+    for (int i = start1; i < std::min(start0, k - 1); ++i) x[i] -= l1[i] * x1;
   }
+  if (k == lo + 1 && b_ > 0) x[lo] -= row(k)[lo] * x[k];  // a last, odd one
 }
 
 }  // namespace efgsim

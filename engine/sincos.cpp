@@ -1,6 +1,7 @@
 #include "engine/sincos.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace efgsim {
 namespace {
@@ -16,11 +17,18 @@ constexpr double kP3 = 0x1.3198a2e037073p-69;
 constexpr double kRound = 0x1.8p52;  // (y + 1.5 2^52) - 1.5 2^52 rounds y to an integer
 constexpr double kFastLimit = 1e5;
 
+// Two angles at a time in GCC/Clang vector types (an SSE2 register on x86-64, NEON on
+// ARM, scalar code elsewhere), with selects instead of branches: element-wise operations only,
+// so the results do not depend on the vector width.
+using V = double __attribute__((vector_size(16)));
+using Mask = long long __attribute__((vector_size(16)));  // -1 where true, 0 where false
+constexpr int kLanes = 2;
+
 // Taylor series on |r| <= pi/4, in r^2 by Horner's rule: sin to r^17 and cos to r^18, whose
 // truncation errors (pi/4)^19/19! and (pi/4)^20/20! are far below half an ulp.
-inline double sinPoly(double r) {
-  const double z = r * r;
-  const double p =
+inline V sinPoly(V r) {
+  const V z = r * r;
+  const V p =
       -1.0 / 6 +
       z * (1.0 / 120 +
            z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
@@ -30,9 +38,9 @@ inline double sinPoly(double r) {
   return z == 0.0 ? r : r + r * z * p;  // sin(-0) = -0
 }
 
-inline double cosPoly(double r) {
-  const double z = r * r;
-  const double p =
+inline V cosPoly(V r) {
+  const V z = r * r;
+  const V p =
       1.0 / 24 +
       z * (-1.0 / 720 +
            z * (1.0 / 40320 +
@@ -43,34 +51,57 @@ inline double cosPoly(double r) {
   return 1.0 - 0.5 * z + z * z * p;
 }
 
+// sin and cos of the lanes of x; `fast` where |x| <= kFastLimit (the others come out as
+// sin 0, cos 0 and are redone with libm).
+inline void sinCos4(V x, V& s, V& c, Mask& fast) {
+  const V ax = (V)((Mask)x & 0x7fffffffffffffffLL);
+  fast = ax <= kFastLimit;  // false for NaN
+  const V xi = fast ? x : V{};
+  const V k = (xi * kTwoOverPi + kRound) - kRound;
+  const V r = ((xi - k * kP1) - k * kP2) - k * kP3;
+  const V sr = sinPoly(r), cr = cosPoly(r);
+  // The quadrant q = k mod 4 as m = k - 4 round(k / 4) in {-2, -1, 0, 1, 2}: (sin, cos) x =
+  // (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for q = 0, 1, 2, 3, that is m = 0, 1, +-2, -1.
+  const V m = k - 4.0 * ((0.25 * k + kRound) - kRound);
+  const Mask odd = (m == 1.0) | (m == -1.0), half = (m == 2.0) | (m == -2.0);
+  const V a = odd ? cr : sr, b = odd ? sr : cr;
+  s = (half | (m == -1.0)) ? -a : a;
+  c = (half | (m == 1.0)) ? -b : b;
+}
+
 }  // namespace
 
-// Two passes: the polynomial for every angle (one outside the fast range is reduced as 0, so
-// that the loop has no branch and vectorizes), then libm for those outside it.
 void sinCos(const double* __restrict x, int n, double* __restrict s, double* __restrict c) {
-  int slow = 0;
-  for (int i = 0; i < n; ++i) {
-    const bool fast = std::abs(x[i]) <= kFastLimit;  // false for NaN
-    slow |= !fast;
-    const double xi = fast ? x[i] : 0.0;
-    const double k = (xi * kTwoOverPi + kRound) - kRound;
-    const double r = ((xi - k * kP1) - k * kP2) - k * kP3;
-    const double sr = sinPoly(r), cr = cosPoly(r);
-    // The quadrant q = k mod 4 as m = k - 4 round(k / 4) in {-2, -1, 0, 1, 2} (doubles only, so
-    // that the loop vectorizes): (sin, cos) x = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for
-    // q = 0, 1, 2, 3, that is m = 0, 1, +-2, -1.
-    const double m = k - 4.0 * (((0.25 * k) + kRound) - kRound);
-    const bool odd = (m == 1.0) | (m == -1.0);
-    const bool half = (m == 2.0) | (m == -2.0);
-    const double a = odd ? cr : sr, b = odd ? sr : cr;
-    s[i] = (half | (m == -1.0)) ? -a : a;
-    c[i] = (half | (m == 1.0)) ? -b : b;
+  Mask slow{};
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    V xv, sv, cv;
+    Mask fast;
+    std::memcpy(&xv, x + i, sizeof xv);
+    sinCos4(xv, sv, cv, fast);
+    slow |= ~fast;
+    std::memcpy(s + i, &sv, sizeof sv);
+    std::memcpy(c + i, &cv, sizeof cv);
   }
-  if (!slow) return;
-  for (int i = 0; i < n; ++i)
-    if (!(std::abs(x[i]) <= kFastLimit)) {
-      s[i] = std::sin(x[i]);
-      c[i] = std::cos(x[i]);
+  if (i < n) {  // the tail, in a padded block
+    double xt[kLanes] = {}, st[kLanes], ct[kLanes];
+    for (int l = 0; l < n - i; ++l) xt[l] = x[i + l];
+    V xv, sv, cv;
+    Mask fast;
+    std::memcpy(&xv, xt, sizeof xv);
+    sinCos4(xv, sv, cv, fast);
+    slow |= ~fast;
+    std::memcpy(st, &sv, sizeof sv);
+    std::memcpy(ct, &cv, sizeof cv);
+    for (int l = 0; l < n - i; ++l) s[i + l] = st[l], c[i + l] = ct[l];
+  }
+  bool any = false;
+  for (int l = 0; l < kLanes; ++l) any = any || slow[l] != 0;
+  if (!any) return;
+  for (int j = 0; j < n; ++j)
+    if (!(std::abs(x[j]) <= kFastLimit)) {
+      s[j] = std::sin(x[j]);
+      c[j] = std::cos(x[j]);
     }
 }
 
