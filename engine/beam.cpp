@@ -51,6 +51,8 @@ Beam beamGeometry(const BeamSpec& spec, const std::string& k) {
   if (!(b.length > 0.0)) throw ModelError(k + ".end", "start and end coincide: zero length");
   if (!std::isfinite(b.length)) throw ModelError(k + ".end", "the beam's length is not finite");
   b.phi0 = std::atan2(axis.y(), axis.x());
+  b.cos0 = std::cos(b.phi0);
+  b.sin0 = std::sin(b.phi0);
   checkPositive(spec.section.EA, k + ".EA", "stretch rigidity EA");
   checkPositive(spec.section.GA, k + ".GA", "shear rigidity GA");
   checkPositive(spec.section.EI, k + ".EI", "bending rigidity EI");

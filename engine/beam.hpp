@@ -18,9 +18,10 @@ inline constexpr double kMaxTangentEntries = 2e8;
 
 struct Beam {
   std::string name;
-  Eigen::Vector2d start;  // undeformed start point [length]
-  double length = 0.0;    // undeformed length L [length]
-  double phi0 = 0.0;      // initial angle of the axis to the X axis [rad]
+  Eigen::Vector2d start;          // undeformed start point [length]
+  double length = 0.0;            // undeformed length L [length]
+  double phi0 = 0.0;              // initial angle of the axis to the X axis [rad]
+  double cos0 = 1.0, sin0 = 0.0;  // cos phi0, sin phi0 [-]
   Section section;
   double rhoA = 0.0;  // [mass/length]
   double rhoI = 0.0;  // [mass length]

@@ -35,12 +35,12 @@ double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::Vector
     const double* db = d.data() + b.offset;
     double* fb = f.data() + b.offset;
     if (b.membrane == b.bending) {
-      energy += strainForce(b.section, b.phi0, *b.bending, db, fb, ws);
+      energy += strainForce(b.section, b, *b.bending, db, fb, ws);
     } else {  // as strainEnergy: reduced integration of the axial and shear terms
       const Section membrane{b.section.EA, b.section.GA, 0.0};
       const Section bending{0.0, 0.0, b.section.EI};
-      energy += strainForce(membrane, b.phi0, *b.membrane, db, fb, ws);
-      energy += strainForce(bending, b.phi0, *b.bending, db, fb, ws);
+      energy += strainForce(membrane, b, *b.membrane, db, fb, ws);
+      energy += strainForce(bending, b, *b.bending, db, fb, ws);
     }
   }
   return energy;

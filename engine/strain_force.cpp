@@ -40,8 +40,8 @@ void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
 
 // Stage 4: Eq. 39 and 41 at every point (as integrateStrain's pointForce), the weighted
 // gradient spread over the point's window: f += w B^T g. Returns the energy.
-double pointForces(const Section& sec, double phi0, const ShapeTable& t, StrainWorkspace& ws) {
-  const double c0 = std::cos(phi0), s0 = std::sin(phi0);
+double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, StrainWorkspace& ws) {
+  const double c0 = beam.cos0, s0 = beam.sin0;
   const int W = t.width;
   double energy = 0.0;
   for (int g = 0; g < t.points(); ++g) {
@@ -67,10 +67,26 @@ double pointForces(const Section& sec, double phi0, const ShapeTable& t, StrainW
   return energy;
 }
 
+// Stage 4 of a table that integrates bending alone (EA = GA = 0: reduced integration of the
+// other terms elsewhere): W = EI/2 kappa^2 needs no rotation, g = (0, 0, 0, EI kappa).
+double bendingForces(const Section& sec, const ShapeTable& t, StrainWorkspace& ws) {
+  const int W = t.width;
+  double energy = 0.0;
+  for (int g = 0; g < t.points(); ++g) {
+    const double kappa = ws.a[4 * static_cast<std::size_t>(g) + 3], w = t.weight[g];
+    energy += w * 0.5 * sec.EI * kappa * kappa;
+    const double g3 = w * sec.EI * kappa;
+    const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
+    double* fp = ws.fpsi.data() + t.first[g];
+    for (int k = 0; k < W; ++k) fp[k] += g3 * dN[k];
+  }
+  return energy;
+}
+
 }  // namespace
 
-double strainForce(const Section& sec, double phi0, const ShapeTable& t, const double* d, double* f,
-                   StrainWorkspace& ws) {
+double strainForce(const Section& sec, const Beam& beam, const ShapeTable& t, const double* d,
+                   double* f, StrainWorkspace& ws) {
   const int n = t.nodes;
   for (int i = 0; i < n; ++i) {  // stage 1: the parameters by kind
     ws.u[i] = d[3 * i];
@@ -78,9 +94,14 @@ double strainForce(const Section& sec, double phi0, const ShapeTable& t, const d
     ws.psi[i] = d[3 * i + 2];
     ws.fu[i] = ws.fv[i] = ws.fpsi[i] = 0.0;
   }
-  localVariables(t, phi0, ws);
-  sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
-  const double energy = pointForces(sec, phi0, t, ws);
+  localVariables(t, beam.phi0, ws);
+  double energy = 0.0;
+  if (sec.EA == 0.0 && sec.GA == 0.0) {
+    energy = bendingForces(sec, t, ws);
+  } else {
+    sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
+    energy = pointForces(sec, beam, t, ws);
+  }
   for (int i = 0; i < n; ++i) {  // stage 5: back into the interleaved force
     f[3 * i] += ws.fu[i];
     f[3 * i + 1] += ws.fv[i];

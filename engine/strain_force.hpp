@@ -7,6 +7,7 @@
 // round-off (tests/reissner_beam_test.cpp).
 #include <vector>
 
+#include "engine/beam.hpp"
 #include "engine/reissner_beam.hpp"
 #include "engine/shape_table.hpp"
 
@@ -22,10 +23,12 @@ struct StrainWorkspace {
 };
 
 // Adds f_int = dPi_s/dd of one table to f (3 per node, beam-local numbering: u_0, v_0, psi_0,
-// u_1, ...) and returns Pi_s; d as for integrateStrain. Geometrically exact beam only (the
-// linearised one and tangents go through integrateStrain). `ws` reserved for at least the
-// table's nodes and points.
-double strainForce(const Section& s, double phi0, const ShapeTable& table, const double* d,
+// u_1, ...) and returns Pi_s; d as for integrateStrain. `s` the rigidities this table
+// integrates (all three, or those of the axial and shear terms or of bending alone), `beam`
+// gives phi0 and its cosine and sine. Geometrically exact beam only (the linearised one and
+// tangents go through integrateStrain). `ws` reserved for at least the table's nodes and
+// points.
+double strainForce(const Section& s, const Beam& beam, const ShapeTable& table, const double* d,
                    double* f, StrainWorkspace& ws);
 
 }  // namespace efgsim
