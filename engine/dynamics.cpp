@@ -59,6 +59,9 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
   Dynamics dyn;
   dyn.model_ = std::move(shared);
   dyn.exact_ = model.solver.jointMass == SolverSpec::JointMass::Exact;
+  dyn.identity_ = model.joints.empty() && model.fullSize == model.freeSize;  // d = q, if:
+  for (int i = 0; i < model.fullSize && dyn.identity_; ++i)
+    dyn.identity_ = model.freeIndex[i] == i && model.freeScale[i] == 1.0;
   for (const Beam& b : model.beams) {
     if (!(b.rhoA > 0.0))
       throw ModelError("beam." + b.name + ".rhoA", "a dynamic scene needs rhoA > 0 on every beam");
@@ -267,6 +270,10 @@ DynamicsWorkspace Dynamics::workspace() const {
 void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full,
                       DynamicsWorkspace& ws) const {
   const Model& m = *model_;
+  if (identity_) {  // no support, joint or skew roller: the same numbers, copied at once
+    full = q;
+    return;
+  }
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
     full[i] = f >= 0 ? m.freeScale[i] * q[f] : 0.0;
@@ -277,6 +284,10 @@ void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full,
 void Dynamics::expandVelocity(const Eigen::VectorXd& qdot, Eigen::VectorXd& fullVel,
                               const DynamicsWorkspace& ws) const {
   const Model& m = *model_;
+  if (identity_) {
+    fullVel = qdot;
+    return;
+  }
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
     fullVel[i] = f >= 0 ? m.freeScale[i] * qdot[f] : 0.0;
@@ -302,6 +313,10 @@ Eigen::VectorXd Dynamics::fullVelocity(const Eigen::VectorXd& q,
 void Dynamics::applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q,
                        const DynamicsWorkspace& ws) const {
   const Model& m = *model_;
+  if (identity_) {
+    Q += F;
+    return;
+  }
   for (int i = 0; i < m.fullSize; ++i) {
     const int f = m.freeIndex[i];
     if (f >= 0) Q[f] += m.freeScale[i] * F[i];
@@ -396,7 +411,7 @@ double Dynamics::acceleration(double t, int side, const Eigen::VectorXd& q,
   if (m.solver.linear)
     efgsim::strainEnergy(m, ws.full, true, &ws.fullForce, nullptr);
   else
-    internalForce(m, ws.full, ws.fullForce, ws.strain);
+    internalForce(m, ws.full, &ws.fullForce, ws.strain);
   addPenalty(m, ws.full, &ws.fullForce);
   externalForce(t, side, ws.y);
   const double power = ws.y.dot(ws.fullVel);
@@ -460,8 +475,10 @@ double Dynamics::mechanicalEnergy(const Eigen::VectorXd& q, const Eigen::VectorX
   expandVelocity(qdot, ws.fullVel, ws);
   ws.fullForce.noalias() = fullMass_ * ws.fullVel;
   const double kinetic = 0.5 * ws.fullVel.dot(ws.fullForce);
-  return kinetic + efgsim::strainEnergy(*model_, ws.full, model_->solver.linear, nullptr, nullptr) +
-         addPenalty(*model_, ws.full, nullptr) + stopEnergy(q);
+  const double strain = model_->solver.linear
+                            ? efgsim::strainEnergy(*model_, ws.full, true, nullptr, nullptr)
+                            : internalForce(*model_, ws.full, nullptr, ws.strain);
+  return kinetic + strain + addPenalty(*model_, ws.full, nullptr) + stopEnergy(q);
 }
 
 double Dynamics::gravityEnergy(const Eigen::VectorXd& q) const {

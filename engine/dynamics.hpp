@@ -197,6 +197,7 @@ class Dynamics {
   Eigen::VectorXd initialQ_;     // q at t = 0: 0, or the static start's equilibrium
   Eigen::VectorXd initialQdot_;  // qdot at t = 0: 0, or [initial]'s rigid motion
   bool exact_ = true;
+  bool identity_ = false;                 // d = q: every parameter free, unscaled, and no joint
   Eigen::SparseMatrix<double> fullMass_;  // full x full
   Eigen::SparseMatrix<double> mass0_;     // q x q: the constant part (+ mu at each xi)
   BandedLdlt massFactor_;

@@ -28,12 +28,12 @@ double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, E
   return energy;
 }
 
-double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::VectorXd& f,
+double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::VectorXd* f,
                      StrainWorkspace& ws) {
   double energy = 0.0;
   for (const Beam& b : model.beams) {
     const double* db = d.data() + b.offset;
-    double* fb = f.data() + b.offset;
+    double* fb = f ? f->data() + b.offset : nullptr;
     if (b.membrane == b.bending) {
       energy += strainForce(b.section, b, *b.bending, db, fb, ws);
     } else {  // as strainEnergy: reduced integration of the axial and shear terms

@@ -16,9 +16,10 @@ double strainEnergy(const Model& model, const Eigen::VectorXd& d, bool linear, E
                     std::vector<Eigen::Triplet<double>>* K);
 
 // The explicit step's force path, allocation-free: adds f_int = dPi_s/dd of the geometrically
-// exact beams (not the linearised ones) to f through strainForce (engine/strain_force.hpp) and
-// returns Pi_s; the same as strainEnergy to round-off. `ws` from reserveStrain(model).
-double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::VectorXd& f,
+// exact beams (not the linearised ones) to *f through strainForce (engine/strain_force.hpp) and
+// returns Pi_s (f null: the energy alone); the same as strainEnergy to round-off. `ws` from
+// reserveStrain(model).
+double internalForce(const Model& model, const Eigen::VectorXd& d, Eigen::VectorXd* f,
                      StrainWorkspace& ws);
 StrainWorkspace reserveStrain(const Model& model);
 

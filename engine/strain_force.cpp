@@ -40,7 +40,8 @@ void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
 
 // Stage 4: Eq. 39 and 41 at every point (as integrateStrain's pointForce), the weighted
 // gradient spread over the point's window: f += w B^T g. Returns the energy.
-double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, StrainWorkspace& ws) {
+double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, bool spread,
+                   StrainWorkspace& ws) {
   const double c0 = beam.cos0, s0 = beam.sin0;
   const int W = t.width;
   double energy = 0.0;
@@ -52,6 +53,7 @@ double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, St
     const double ne = sec.EA * eps, ng = sec.GA * gam;  // axial and shear force
     const double w = t.weight[g];
     energy += w * 0.5 * (ne * eps + ng * gam + sec.EI * a[3] * a[3]);
+    if (!spread) continue;
     const double g0 = w * (ne * c - ng * s), g1 = w * (ne * s + ng * c);
     const double g2 = w * (ne * gam - ng * (1.0 + eps)), g3 = w * sec.EI * a[3];
     const double* N = t.Nw.data() + static_cast<std::ptrdiff_t>(g) * W;
@@ -69,12 +71,13 @@ double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, St
 
 // Stage 4 of a table that integrates bending alone (EA = GA = 0: reduced integration of the
 // other terms elsewhere): W = EI/2 kappa^2 needs no rotation, g = (0, 0, 0, EI kappa).
-double bendingForces(const Section& sec, const ShapeTable& t, StrainWorkspace& ws) {
+double bendingForces(const Section& sec, const ShapeTable& t, bool spread, StrainWorkspace& ws) {
   const int W = t.width;
   double energy = 0.0;
   for (int g = 0; g < t.points(); ++g) {
     const double kappa = ws.a[4 * static_cast<std::size_t>(g) + 3], w = t.weight[g];
     energy += w * 0.5 * sec.EI * kappa * kappa;
+    if (!spread) continue;
     const double g3 = w * sec.EI * kappa;
     const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
     double* fp = ws.fpsi.data() + t.first[g];
@@ -97,11 +100,12 @@ double strainForce(const Section& sec, const Beam& beam, const ShapeTable& t, co
   localVariables(t, beam.phi0, ws);
   double energy = 0.0;
   if (sec.EA == 0.0 && sec.GA == 0.0) {
-    energy = bendingForces(sec, t, ws);
+    energy = bendingForces(sec, t, f != nullptr, ws);
   } else {
     sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
-    energy = pointForces(sec, beam, t, ws);
+    energy = pointForces(sec, beam, t, f != nullptr, ws);
   }
+  if (!f) return energy;
   for (int i = 0; i < n; ++i) {  // stage 5: back into the interleaved force
     f[3 * i] += ws.fu[i];
     f[3 * i + 1] += ws.fv[i];

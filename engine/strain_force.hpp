@@ -23,10 +23,10 @@ struct StrainWorkspace {
 };
 
 // Adds f_int = dPi_s/dd of one table to f (3 per node, beam-local numbering: u_0, v_0, psi_0,
-// u_1, ...) and returns Pi_s; d as for integrateStrain. `s` the rigidities this table
-// integrates (all three, or those of the axial and shear terms or of bending alone), `beam`
-// gives phi0 and its cosine and sine. Geometrically exact beam only (the linearised one and
-// tangents go through integrateStrain). `ws` reserved for at least the table's nodes and
+// u_1, ...) and returns Pi_s (f null: the energy alone); d as for integrateStrain. `s` the
+// rigidities this table integrates (all three, or those of the axial and shear terms or of bending
+// alone), `beam` gives phi0 and its cosine and sine. Geometrically exact beam only (the linearised
+// one and tangents go through integrateStrain). `ws` reserved for at least the table's nodes and
 // points.
 double strainForce(const Section& s, const Beam& beam, const ShapeTable& table, const double* d,
                    double* f, StrainWorkspace& ws);

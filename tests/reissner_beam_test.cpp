@@ -196,7 +196,8 @@ TEST(ReissnerBeam, StagedInternalForceIsTheIntegralToRoundOff) {
       Eigen::VectorXd d = randomState(m.fullSize, 0.5, seed);
       for (int i = 2; i < m.fullSize; i += 3) d[i] *= 40.0 * seed;  // psi of up to 400 rad
       Eigen::VectorXd fStaged = Eigen::VectorXd::Zero(m.fullSize);
-      const double energyStaged = internalForce(m, d, fStaged, ws);
+      const double energyStaged = internalForce(m, d, &fStaged, ws);
+      EXPECT_EQ(internalForce(m, d, nullptr, ws), energyStaged);  // the energy alone
       Eigen::VectorXd fRef = Eigen::VectorXd::Zero(m.fullSize);
       const double energyRef = strainEnergy(m, d, false, &fRef, nullptr);
       EXPECT_NEAR(energyStaged, energyRef, 1e-13 * energyRef) << "seed " << seed;
