@@ -99,7 +99,9 @@ TEST(BandedLdlt, BlockSolveTouchesOnlyItsBlock) {
       const Eigen::VectorXd ref = block.ldlt().solve(rhs);
       EXPECT_LT((x.segment(lo, size) - ref).norm(), 1e-13 * ref.norm()) << lo << " " << size;
       for (int i = 0; i < n; ++i) {
-        if (i < lo || i >= hi) EXPECT_EQ(x[i], 99.0) << "entry " << i;
+        if (i < lo || i >= hi) {
+          EXPECT_EQ(x[i], 99.0) << "entry " << i;
+        }
       }
     }
 }
