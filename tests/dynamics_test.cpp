@@ -140,15 +140,15 @@ TEST(Rk4, EnergyDecayOfAModeIsTheStabilityFunction) {
   // Discrete eigenmodes of K0 x = w^2 M x on the free unknowns.
   const Eigen::MatrixXd K = test::freeStiffness(m);
   const Eigen::MatrixXd M = dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize));
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
+  const test::Modes eig = test::generalizedModes(K, M);
   const int mode = m.freeSize - 3;  // a high mode, so that the decay is measurable
-  const double w = std::sqrt(eig.eigenvalues()[mode]);
+  const double w = std::sqrt(eig.values[mode]);
   const double dt = 0.8 / w;
   spec.solver.dt = dt;
   spec.solver.tEnd = 1e9;
   Simulator sim(dynamics, spec.solver);
   State s = dyn.initialState();
-  s.q = 1e-7 * eig.eigenvectors().col(mode);  // tiny: the nonlinear terms are O(1e-14)
+  s.q = 1e-7 * eig.vectors.col(mode);  // tiny: the nonlinear terms are O(1e-14)
   const double E0 = dyn.kineticEnergy(s.q, s.qdot) + dyn.potentialEnergy(s.q);
   const int steps = 400;
   for (int k = 0; k < steps; ++k) ASSERT_TRUE(sim.advance(s));

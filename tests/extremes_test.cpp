@@ -195,10 +195,10 @@ struct SlenderSpan {
 // Lowest nonzero frequency of K0 x = w^2 M x on the free unknowns (the model's own matrices).
 double firstFrequency(const Model& m, const Dynamics& dyn) {
   const Eigen::MatrixXd K = test::freeStiffness(m);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-      K, dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize)));
-  for (int k = 0; k < eig.eigenvalues().size(); ++k)
-    if (eig.eigenvalues()[k] > 1e-12) return std::sqrt(eig.eigenvalues()[k]);
+  const Eigen::VectorXd w2 =
+      test::generalizedEigenvalues(K, dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize)));
+  for (int k = 0; k < w2.size(); ++k)
+    if (w2[k] > 1e-12) return std::sqrt(w2[k]);
   return NAN;
 }
 

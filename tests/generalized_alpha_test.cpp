@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -40,7 +39,7 @@ Eigen::Matrix3d amplificationMatrix(double rhoInf, double wh) {
 }
 
 double spectralRadius(const Eigen::Matrix3d& A) {
-  return A.eigenvalues().cwiseAbs().maxCoeff();
+  return test::spectralRadius(A);
 }
 
 // A clamped linear Timoshenko cantilever (solver.linear): its energy is the exact quadratic
@@ -68,10 +67,9 @@ struct LinearCantilever {
 };
 
 // The modes of (K, M) of a linear model at q = 0: K from the test's own assembly.
-Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(const Model& m,
-                                                                const Dynamics& dyn) {
+test::Modes modes(const Model& m, const Dynamics& dyn) {
   const Eigen::MatrixXd M = dyn.generalizedMass(Eigen::VectorXd::Zero(m.freeSize));
-  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(test::freeStiffness(m), M);
+  return test::generalizedModes(test::freeStiffness(m), M);
 }
 
 // Runs `steps` steps of `sim` from s, calling at(s) after each.
@@ -95,8 +93,8 @@ TEST(GeneralizedAlpha, OneStepInAModeIsChungAndHulbertsAmplificationMatrix) {
     for (int mode : {0, 10, 25}) {
       const Model probe = c.model(21, 1.0, rho);
       const auto eig = modes(probe, Dynamics::build(probe));
-      const Eigen::VectorXd phi = eig.eigenvectors().col(mode);  // phi' M phi = 1
-      const double omega = std::sqrt(eig.eigenvalues()[mode]);
+      const Eigen::VectorXd phi = eig.vectors.col(mode);  // phi' M phi = 1
+      const double omega = std::sqrt(eig.values[mode]);
       for (double wh : {0.3, 3.0, 1e3}) {
         const double h = wh / omega;
         const Model m = c.model(21, h, rho);
@@ -139,7 +137,7 @@ std::vector<double> linearEnergies(double rho, double whMax, int steps) {
   const LinearCantilever c;
   const Model probe = c.model(21, 1.0, rho);
   const auto eig = modes(probe, Dynamics::build(probe));
-  const double h = whMax / std::sqrt(eig.eigenvalues().maxCoeff());
+  const double h = whMax / std::sqrt(eig.values.maxCoeff());
   const Model m = c.model(21, h, rho);
   const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
   Simulator sim(dyn, m.solver);

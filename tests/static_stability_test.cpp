@@ -59,9 +59,7 @@ int eigenvalueCount(const Model& m, const Eigen::VectorXd& d) {
   }
   const Eigen::MatrixXd R = Z.transpose() * K * Z;
   const Eigen::VectorXd s = R.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
-  const Eigen::VectorXd lambda =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.asDiagonal() * R * s.asDiagonal())
-          .eigenvalues();
+  const Eigen::VectorXd lambda = test::symmetricEigenvalues(s.asDiagonal() * R * s.asDiagonal());
   EXPECT_GT(lambda.cwiseAbs().minCoeff(), 1e-10 * lambda.cwiseAbs().maxCoeff());
   return static_cast<int>((lambda.array() < 0.0).count());
 }

@@ -48,8 +48,7 @@ double denseMaxEigenvalue(const Dynamics& dyn, const Eigen::VectorXd& q) {
     J.col(i) = dyn.fullVelocity(q, Eigen::VectorXd::Unit(m.freeSize, i));
   const Eigen::MatrixXd Kq = J.transpose() * K * J;
   const Eigen::MatrixXd Kh = 0.5 * (Kq + Kq.transpose());
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kh, dyn.generalizedMass(q));
-  return eig.eigenvalues().maxCoeff();
+  return test::generalizedEigenvalues(Kh, dyn.generalizedMass(q)).maxCoeff();
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 
 #include "engine/strain_energy.hpp"
@@ -42,6 +43,24 @@ Eigen::MatrixXd freeStiffness(const Model& m) {
     if (i >= 0 && j >= 0) K(i, j) += t.value();
   }
   return K;
+}
+
+Modes generalizedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M) {
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
+  return {eig.eigenvalues(), eig.eigenvectors()};
+}
+
+Eigen::VectorXd generalizedEigenvalues(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M) {
+  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(K, M, Eigen::EigenvaluesOnly)
+      .eigenvalues();
+}
+
+Eigen::VectorXd symmetricEigenvalues(const Eigen::MatrixXd& A) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+double spectralRadius(const Eigen::MatrixXd& A) {
+  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace efgsim::test
