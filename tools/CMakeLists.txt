@@ -56,6 +56,9 @@ target_compile_definitions(efgsim_bench PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOU
 add_executable(efgsim_accuracy bench/accuracy_vs_speed.cpp)
 target_link_libraries(efgsim_accuracy PRIVATE efgsim_scene efgsim_warnings)
 target_compile_definitions(efgsim_accuracy PRIVATE EFGSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# At -O1 as the tests: what it times is the engine's (-O3); its own code (the eigen solvers of
+# its references) took 32 s to compile at -O3, the longest file of the build.
+target_compile_options(efgsim_accuracy PRIVATE -O1)
 # Issue 15's targets for efgsim view (frames/s, click-to-frame latency, watchers).
 add_executable(efgsim_bench_view bench/bench_view.cpp)
 target_link_libraries(efgsim_bench_view PRIVATE efgsim_view efgsim_warnings)
