@@ -1,6 +1,7 @@
 #include "engine/shape_table.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "engine/quadrature.hpp"
 
@@ -36,13 +37,18 @@ ShapeTable ShapeTable::build(const ShapeProvider& shape, const std::vector<doubl
 void ShapeTable::buildWindows() {
   const int P = points();
   width = nodes = 0;
+  // Entries that are exact zeros (the modified shape function lists the far end's node with
+  // N = N' = 0 at points near the other end) add nothing to any sum and are left out: they
+  // would widen a window to the whole beam.
+  auto zero = [&](int k) { return N[k] == 0.0 && dN[k] == 0.0; };
   for (int g = 0; g < P; ++g) {
-    int lo = nodes, hi = -1;
-    for (int k = start[g]; k < start[g + 1]; ++k) {
-      lo = std::min(lo, index[k]);
-      hi = std::max(hi, index[k]);
-    }
-    for (int k = start[g]; k < start[g + 1]; ++k) nodes = std::max(nodes, index[k] + 1);
+    int lo = std::numeric_limits<int>::max(), hi = -1;
+    for (int k = start[g]; k < start[g + 1]; ++k)
+      if (!zero(k)) {
+        lo = std::min(lo, index[k]);
+        hi = std::max(hi, index[k]);
+      }
+    nodes = std::max(nodes, hi + 1);
     if (hi >= lo) width = std::max(width, hi - lo + 1);
   }
   first.assign(P, 0);
@@ -50,9 +56,11 @@ void ShapeTable::buildWindows() {
   dNw.assign(Nw.size(), 0.0);
   for (int g = 0; g < P; ++g) {
     int lo = nodes;
-    for (int k = start[g]; k < start[g + 1]; ++k) lo = std::min(lo, index[k]);
+    for (int k = start[g]; k < start[g + 1]; ++k)
+      if (!zero(k)) lo = std::min(lo, index[k]);
     first[g] = std::max(0, std::min(lo, nodes - width));
     for (int k = start[g]; k < start[g + 1]; ++k) {
+      if (zero(k)) continue;
       const std::size_t at = static_cast<std::size_t>(g) * width + (index[k] - first[g]);
       Nw[at] += N[k];
       dNw[at] += dN[k];

@@ -17,8 +17,9 @@ struct ShapeTable {
 
   // The same rows as windows of `width` consecutive nodes, for loops without indirection that
   // vectorize (engine/strain_force.hpp): point g's window is nodes first[g] .. first[g] + width
-  // - 1, with zeros for the nodes of the window outside its support. `nodes`: the largest node
-  // index + 1, so that every window lies in [0, nodes).
+  // - 1, with zeros for the nodes of the window outside its support (entries that are exact
+  // zeros are not part of it). `nodes`: the largest node index + 1 of a nonzero entry, so that
+  // every window lies in [0, nodes).
   int width = 0;
   int nodes = 0;
   std::vector<int> first;

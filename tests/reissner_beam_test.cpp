@@ -164,16 +164,17 @@ TEST(ShapeTableWindows, HoldTheCompressedRowsAndNothingElse) {
       const Model m = oneBeam(method, boundary, 0.3, 21);
       const ShapeTable& t = *m.beams[0].bending;
       ASSERT_GT(t.width, 0);
-      EXPECT_LE(t.nodes, m.beams[0].nodes());
+      const int n = m.beams[0].nodes();
+      EXPECT_LE(t.nodes, n);
       for (int g = 0; g < t.points(); ++g) {
         ASSERT_GE(t.first[g], 0);
         ASSERT_LE(t.first[g] + t.width, t.nodes);
-        Eigen::VectorXd N = Eigen::VectorXd::Zero(t.nodes), dN = N;
+        Eigen::VectorXd N = Eigen::VectorXd::Zero(n), dN = N;
         for (int k = t.start[g]; k < t.start[g + 1]; ++k) {
           N[t.index[k]] += t.N[k];
           dN[t.index[k]] += t.dN[k];
         }
-        Eigen::VectorXd Nw = Eigen::VectorXd::Zero(t.nodes), dNw = Nw;
+        Eigen::VectorXd Nw = Eigen::VectorXd::Zero(n), dNw = Nw;
         for (int k = 0; k < t.width; ++k) {
           Nw[t.first[g] + k] = t.Nw[static_cast<std::size_t>(g) * t.width + k];
           dNw[t.first[g] + k] = t.dNw[static_cast<std::size_t>(g) * t.width + k];
@@ -182,6 +183,20 @@ TEST(ShapeTableWindows, HoldTheCompressedRowsAndNothingElse) {
         EXPECT_EQ(dN, dNw) << "point " << g;
       }
     }
+}
+
+// The windows stay as wide as a point's support, however many nodes the beam has (the cost
+// per step linear in nodes): the modified shape function's exact zeros at the far end's node
+// once made every window the whole beam, a step quadratic in nodes.
+TEST(ShapeTableWindows, AreAsWideAsASupportNotTheBeam) {
+  for (const int nodes : {21, 161}) {
+    const Model m = oneBeam(ShapeMethod::Efg, BoundaryMethod::Modified, 0.0, nodes);
+    const ShapeTable& t = *m.beams[0].bending;
+    int most = 0;
+    for (int g = 0; g < t.points(); ++g) most = std::max(most, t.start[g + 1] - t.start[g]);
+    EXPECT_LE(t.width, most) << nodes << " nodes";
+    EXPECT_EQ(t.nodes, nodes);
+  }
 }
 
 // The explicit step's staged force (engine/strain_force.hpp) against the integral of
