@@ -53,6 +53,13 @@ const ButcherTable& dormandPrince54() {
   return t;
 }
 
+bool ButcherTable::firstSameAsLast() const {
+  if (stages < 2 || c[stages - 1] != 1.0) return false;
+  for (int j = 0; j < stages; ++j)
+    if (aij(stages - 1, j) != b[j]) return false;
+  return b[stages - 1] == 0.0;
+}
+
 RungeKutta::RungeKutta(const ButcherTable& table, std::shared_ptr<const Dynamics> dynamics)
     : table_(table), owner_(std::move(dynamics)), dyn_(shared(owner_)) {
   const int n = dyn_.size();
@@ -61,16 +68,28 @@ RungeKutta::RungeKutta(const ButcherTable& table, std::shared_ptr<const Dynamics
   kw_.assign(table_.stages, 0.0);
   q0_ = v0_ = qi_ = vi_ = Eigen::VectorXd::Zero(n);
   ws_ = dyn_.workspace();
+  fsal_ = table_.firstSameAsLast();
 }
 
 double RungeKutta::step(State& s, double h, double rtol, double atol) {
   const int S = table_.stages;
+  // FSAL: this step starts exactly where the last stage was taken (qi_, vi_ still hold it).
+  const std::vector<double>& jumps = dyn_.breakpoints();
+  const bool reuse = fsal_ && lastValid_ && holds_ == nullptr && s.t == lastT_ &&
+                     !std::binary_search(jumps.begin(), jumps.end(), s.t) && s.q == qi_ &&
+                     s.qdot == vi_;
   q0_ = s.q;
   v0_ = s.qdot;
   t0_ = s.t;
   w0_ = s.work;
   stopStages_ = 0;
-  for (int i = 0; i < S; ++i) {
+  if (reuse) {
+    kq_[0] = kq_[S - 1];
+    kv_[0] = kv_[S - 1];
+    kw_[0] = kw_[S - 1];
+    stopStages_ += lastStops_ != 0;
+  }
+  for (int i = reuse ? 1 : 0; i < S; ++i) {
     // Stage values q_i = q + h sum_j a_ij kq_j, v_i = v + h sum_j a_ij kv_j.
     qi_ = q0_;
     vi_ = v0_;
@@ -88,6 +107,11 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
     kw_[i] = dyn_.acceleration(t0_ + c * h, side, qi_, vi_, kv_[i], ws_, true, &stops, holds_);
     stopStages_ += stops != 0;
     ++rhsEvals_;
+    if (i == S - 1) {
+      lastValid_ = fsal_ && holds_ == nullptr;
+      lastT_ = t0_ + c * h;
+      lastStops_ = stops;
+    }
   }
   for (int i = 0; i < S; ++i) {
     const double b = table_.b[i];
@@ -115,7 +139,8 @@ double RungeKutta::step(State& s, double h, double rtol, double atol) {
   return n > 0 ? std::sqrt(sum / (2.0 * n)) : 0.0;
 }
 
-void RungeKutta::restore(State& s) const {
+void RungeKutta::restore(State& s) {
+  lastValid_ = false;
   s.q = q0_;
   s.qdot = v0_;
   s.t = t0_;

@@ -20,6 +20,8 @@ struct ButcherTable {
   std::vector<double> c;  // nodes
   std::vector<double> e;  // b - b_hat of the embedded estimate (empty: none)
   double aij(int i, int j) const { return a[i * stages + j]; }
+  // The last stage is at c = 1 with the weights b (it is f at the step's result).
+  bool firstSameAsLast() const;
 };
 
 const ButcherTable& classicalRk4();     // the paper's integrator
@@ -35,7 +37,7 @@ class RungeKutta {
   // Returns the weighted RMS error estimate (0 without an embedded pair). No allocation.
   double step(State& s, double h, double rtol = 0.0, double atol = 0.0);
   // Undo the last step (the adaptive controller rejects steps).
-  void restore(State& s) const;
+  void restore(State& s);
 
   long rhsEvaluations() const { return rhsEvals_; }
   void countEvaluations(long n) { rhsEvals_ += n; }  // evaluations made outside the loop
@@ -47,6 +49,14 @@ class RungeKutta {
   // Holds the end stops in a phase in the steps that follow (one per joint; null: all Auto).
   // The array must outlive those steps.
   void holdStops(const StopHold* holds) { holds_ = holds; }
+  // First same as last (Dormand-Prince): the last stage is f(t + h, y_n+1), so the next step's
+  // first stage reuses it when that step starts where this one ended (same t, q and qdot, bit
+  // for bit: not after a rejection, a landing that moved t, the drives' imposed values or
+  // held stops) and t is no breakpoint of a load or drive (the stage was taken from the left
+  // of a jump there). The results
+  // are the same as without; one evaluation a step fewer. On by default for such tables.
+  bool reusesLastStage() const { return fsal_; }
+  void reuseLastStage(bool on) { fsal_ = on && table_.firstSameAsLast(); }
 
  private:
   const ButcherTable& table_;
@@ -60,6 +70,10 @@ class RungeKutta {
   long rhsEvals_ = 0;
   int stopStages_ = 0;
   const StopHold* holds_ = nullptr;
+  bool fsal_ = false;       // reuse the last stage as the next first one
+  bool lastValid_ = false;  // the last stage of the last step is f(lastT_, qi_, vi_)
+  double lastT_ = 0.0;
+  int lastStops_ = 0;  // end stops acting in that stage
 };
 
 }  // namespace efgsim

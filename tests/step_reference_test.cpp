@@ -203,3 +203,38 @@ TEST(StepReference, JointDormandPrinceAgreesWithTheRecordedHistory) {
 TEST(StepReference, SliderCrankAgreesWithTheRecordedHistory) {
   expectSameHistory({"slider_crank", "slider_crank.toml", {}, 3.0, 250, 1.0, 1e-9});
 }
+
+// Dormand-Prince's first-same-as-last reuse changes nothing but the count of evaluations: the
+// same steps bit for bit as evaluating every stage, one evaluation a step fewer, except where
+// a step starts on a breakpoint of a load (the spaghetti's pulse ends at t = 2.5: a stage
+// taken from the left of a jump is not the one from its right) and after a restore.
+TEST(StepReference, DormandPrinceReusesItsLastStageWithoutChangingAStep) {
+  const Model model = buildModel(loadScene(test::scenepath("flying_spaghetti.toml"), {}));
+  const auto dynamics = std::make_shared<const Dynamics>(Dynamics::build(model));
+  RungeKutta reusing(dormandPrince54(), dynamics), plain(dormandPrince54(), dynamics);
+  ASSERT_TRUE(reusing.reusesLastStage());
+  plain.reuseLastStage(false);
+  State a = dynamics->initialState(), b = a;
+  a.t = b.t = 2.4;
+  auto stepBoth = [&](double h) {
+    reusing.step(a, h);
+    plain.step(b, h);
+    ASSERT_EQ(a.t, b.t);
+    ASSERT_TRUE(a.q == b.q && a.qdot == b.qdot && a.work == b.work) << "t = " << a.t;
+  };
+  for (int k = 0; k < 50; ++k) stepBoth(1e-3);
+  EXPECT_EQ(plain.rhsEvaluations(), 7 * 50);
+  EXPECT_EQ(reusing.rhsEvaluations(), 7 + 6 * 49);
+  stepBoth(2.5 - a.t);  // lands on the jump
+  stepBoth(1e-3);       // starts on it: all seven stages
+  stepBoth(1e-3);
+  EXPECT_EQ(reusing.rhsEvaluations(), 7 + 6 * 49 + 6 + 7 + 6);
+  // A rejected step is undone: the next one starts where the last stage was not taken.
+  const long before = reusing.rhsEvaluations();
+  reusing.step(a, 1e-3);
+  reusing.restore(a);
+  plain.step(b, 1e-3);
+  plain.restore(b);
+  stepBoth(5e-4);
+  EXPECT_EQ(reusing.rhsEvaluations(), before + 6 + 7);
+}
