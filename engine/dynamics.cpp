@@ -331,7 +331,8 @@ void Dynamics::fillWoodbury(DynamicsWorkspace& ws) const {
   for (int k = 0; k < J; ++k)
     joints_[k].fillColumns(ws.joints[k], massFactor_, ws.U.middleCols(kCols * k, kCols),
                            ws.Z.middleCols(kCols * k, kCols));
-  ws.capacitance.noalias() = ws.U.transpose() * ws.Z;
+  // Coefficient by coefficient: a (5J x n) (n x 5J) product is too small for the blocked one.
+  ws.capacitance.noalias() = ws.U.transpose().lazyProduct(ws.Z);
   for (int k = 0; k < J; ++k)
     joints_[k].addInverseS(ws.capacitance.block(kCols * k, kCols * k, kCols, kCols));
   ws.lu.compute(ws.capacitance);
