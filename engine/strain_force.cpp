@@ -91,6 +91,9 @@ double bendingForces(const Section& sec, const ShapeTable& t, bool spread, Strai
 double strainForce(const Section& sec, const Beam& beam, const ShapeTable& t, const double* d,
                    double* f, StrainWorkspace& ws) {
   const int n = t.nodes;
+  // A workspace not from reserveStrain is sized here (allocating once) rather than overrun.
+  if (static_cast<int>(ws.u.size()) < n || static_cast<int>(ws.theta.size()) < t.points())
+    ws.reserve(n, t.points());
   for (int i = 0; i < n; ++i) {  // stage 1: the parameters by kind
     ws.u[i] = d[3 * i];
     ws.v[i] = d[3 * i + 1];

@@ -213,6 +213,10 @@ TEST(ReissnerBeam, StagedInternalForceIsTheIntegralToRoundOff) {
       Eigen::VectorXd fStaged = Eigen::VectorXd::Zero(m.fullSize);
       const double energyStaged = internalForce(m, d, &fStaged, ws);
       EXPECT_EQ(internalForce(m, d, nullptr, ws), energyStaged);  // the energy alone
+      StrainWorkspace unsized;  // not from reserveStrain: sized on first use, never overrun
+      Eigen::VectorXd fUnsized = Eigen::VectorXd::Zero(m.fullSize);
+      EXPECT_EQ(internalForce(m, d, &fUnsized, unsized), energyStaged);
+      EXPECT_EQ(fUnsized, fStaged);
       Eigen::VectorXd fRef = Eigen::VectorXd::Zero(m.fullSize);
       const double energyRef = strainEnergy(m, d, false, &fRef, nullptr);
       EXPECT_NEAR(energyStaged, energyRef, 1e-13 * energyRef) << "seed " << seed;
