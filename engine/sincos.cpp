@@ -14,7 +14,9 @@ constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
 constexpr double kP1 = 0x1.921fb544p+0;
 constexpr double kP2 = 0x1.0b4611a6p-34;
 constexpr double kP3 = 0x1.3198a2e037073p-69;
-constexpr double kRound = 0x1.8p52;  // (y + 1.5 2^52) - 1.5 2^52 rounds y to an integer
+// (y + 1.5 2^52) - 1.5 2^52 rounds y to an integer: needs IEEE round-to-nearest and no
+// -ffast-math (which would fold it to y; the build sets neither, and the tests would catch it).
+constexpr double kRound = 0x1.8p52;
 constexpr double kFastLimit = 1e5;
 
 // Two angles at a time in GCC/Clang vector types (an SSE2 register on x86-64, NEON on

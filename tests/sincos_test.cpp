@@ -75,3 +75,23 @@ TEST(SinCos, SignedZeroLargeAndNonFiniteAnglesAreLibms) {
   EXPECT_LE(ulps(c[3], std::cos(x[3])), 2);
   for (std::size_t i = 7; i < x.size(); ++i) EXPECT_TRUE(std::isnan(s[i]) && std::isnan(c[i]));
 }
+
+// An odd count whose last angle, in the padded tail block, is one for libm: the tail is redone
+// like any other element, and the fast ones before it are kept.
+TEST(SinCos, TailWithALibmAngleIsRedone) {
+  for (const double last : {NAN, 3e5, -INFINITY}) {
+    const std::vector<double> x{0.25, -1.5, 7.0, 100.0, last};
+    std::vector<double> s(x.size()), c(x.size());
+    sinCos(x.data(), static_cast<int>(x.size()), s.data(), c.data());
+    for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+      EXPECT_LE(ulps(s[i], std::sin(x[i])), 2) << x[i];
+      EXPECT_LE(ulps(c[i], std::cos(x[i])), 2) << x[i];
+    }
+    if (std::isnan(std::sin(last))) {
+      EXPECT_TRUE(std::isnan(s.back()) && std::isnan(c.back()));
+    } else {
+      EXPECT_EQ(s.back(), std::sin(last));
+      EXPECT_EQ(c.back(), std::cos(last));
+    }
+  }
+}
