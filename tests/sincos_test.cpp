@@ -79,7 +79,7 @@ TEST(SinCos, SignedZeroLargeAndNonFiniteAnglesAreLibms) {
 // An odd count whose last angle, in the padded tail block, is one for libm: the tail is redone
 // like any other element, and the fast ones before it are kept.
 TEST(SinCos, TailWithALibmAngleIsRedone) {
-  for (const double last : {NAN, 3e5, -INFINITY}) {
+  for (const double last : std::vector<double>{NAN, 3e5, -INFINITY}) {
     const std::vector<double> x{0.25, -1.5, 7.0, 100.0, last};
     std::vector<double> s(x.size()), c(x.size());
     sinCos(x.data(), static_cast<int>(x.size()), s.data(), c.data());
