@@ -2,43 +2,22 @@
 
 #include <cmath>
 
+#include "engine/reissner_point.hpp"
+
 namespace efgsim {
 
 namespace {
 
-// Eq. 41 at a point, the one place it is coded: with p = cos phi0 + u', q = sin phi0 + v' and
-// theta = phi0 + psi, eps = p cos theta + q sin theta - 1, gamma = q cos theta - p sin theta.
-// c0, s0 = cos phi0, sin phi0.
-struct Eq41 {
-  double c = 0.0, s = 0.0;  // cos theta, sin theta
-  double eps = 0.0, gam = 0.0;
-};
-inline Eq41 eq41(double c0, double s0, double phi0, const LocalVars& a) {
-  const double p = c0 + a[0], q = s0 + a[1];
+// theta = phi0 + psi, its cosine and sine from libm.
+inline Eq41 eq41Of(double c0, double s0, double phi0, const LocalVars& a) {
   const double th = phi0 + a[2];
-  Eq41 k;
-  k.c = std::cos(th);
-  k.s = std::sin(th);
-  k.eps = p * k.c + q * k.s - 1.0;
-  k.gam = q * k.c - p * k.s;
-  return k;
-}
-
-// Eq. 39 at a point: W = (N eps + Q gamma + EI kappa^2) / 2 with N = EA eps, Q = GA gamma, and
-// g = dW/da from d eps/da = (c, s, gamma, 0), d gamma/da = (-s, c, -(1 + eps), 0).
-inline double pointForce(const Section& sec, const Eq41& k, double kappa, double g[4]) {
-  const double ne = sec.EA * k.eps, ng = sec.GA * k.gam;  // axial and shear force
-  g[0] = ne * k.c - ng * k.s;
-  g[1] = ne * k.s + ng * k.c;
-  g[2] = ne * k.gam - ng * (1.0 + k.eps);
-  g[3] = sec.EI * kappa;
-  return 0.5 * (ne * k.eps + ng * k.gam + sec.EI * kappa * kappa);
+  return eq41(c0, s0, a[0], a[1], std::cos(th), std::sin(th));
 }
 
 }  // namespace
 
 Strains reissnerStrains(double phi0, const LocalVars& a) {
-  const Eq41 k = eq41(std::cos(phi0), std::sin(phi0), phi0, a);
+  const Eq41 k = eq41Of(std::cos(phi0), std::sin(phi0), phi0, a);
   return {k.eps, k.gam, a[3]};
 }
 
@@ -47,7 +26,7 @@ Strains reissnerStrains(double phi0, const LocalVars& a) {
 PointResponse reissnerPoint(const Section& sec, double phi0, const LocalVars& a, bool linear,
                             bool hessian) {
   const LocalVars at = linear ? LocalVars::Zero() : a;
-  const Eq41 k = eq41(std::cos(phi0), std::sin(phi0), phi0, at);
+  const Eq41 k = eq41Of(std::cos(phi0), std::sin(phi0), phi0, at);
   PointResponse r;
   if (!linear) {
     double g[4];
@@ -130,7 +109,7 @@ double integrateStrain(const Section& sec, double phi0, const ShapeTable& t,
     double gv[4];
     PointResponse r;
     if (fast) {
-      energy += w * pointForce(sec, eq41(c0, s0, phi0, a), a[3], gv);
+      energy += w * pointForce(sec, eq41Of(c0, s0, phi0, a), a[3], gv);
     } else {
       r = reissnerPoint(sec, phi0, a, linear, K != nullptr);
       energy += w * r.W;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/reissner_point.hpp"
 #include "engine/sincos.hpp"
 
 namespace efgsim {
@@ -38,7 +39,7 @@ void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
   }
 }
 
-// Stage 4: Eq. 39 and 41 at every point (as integrateStrain's pointForce), the weighted
+// Stage 4: Eq. 39 and 41 at every point (engine/reissner_point.hpp), the weighted
 // gradient spread over the point's window: f += w B^T g. Returns the energy.
 double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, bool spread,
                    StrainWorkspace& ws) {
@@ -47,15 +48,11 @@ double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, bo
   double energy = 0.0;
   for (int g = 0; g < t.points(); ++g) {
     const double* a = ws.a.data() + 4 * g;
-    const double c = ws.cs[g], s = ws.sn[g];
-    const double p = c0 + a[0], q = s0 + a[1];
-    const double eps = p * c + q * s - 1.0, gam = q * c - p * s;
-    const double ne = sec.EA * eps, ng = sec.GA * gam;  // axial and shear force
+    double gv[4];
     const double w = t.weight[g];
-    energy += w * 0.5 * (ne * eps + ng * gam + sec.EI * a[3] * a[3]);
+    energy += w * pointForce(sec, eq41(c0, s0, a[0], a[1], ws.cs[g], ws.sn[g]), a[3], gv);
     if (!spread) continue;
-    const double g0 = w * (ne * c - ng * s), g1 = w * (ne * s + ng * c);
-    const double g2 = w * (ne * gam - ng * (1.0 + eps)), g3 = w * sec.EI * a[3];
+    const double g0 = w * gv[0], g1 = w * gv[1], g2 = w * gv[2], g3 = w * gv[3];
     const double* N = t.Nw.data() + static_cast<std::ptrdiff_t>(g) * W;
     const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
     const int o = t.first[g];
