@@ -45,10 +45,35 @@ bool BandedLdlt::factor(const Eigen::SparseMatrix<double>& A) {
     }
   }
   pivotRatio_ = n_ > 0 ? dmin / dmax : 1.0;
+  findEnvelope(a);
   upper_ = RowMatrix::Zero(n_, b_ + 1);
   for (int i = 0; i < n_; ++i)
     for (int k = i; k <= std::min(n_ - 1, i + b_); ++k) upper_(i, k - i) = band_(k, i - k + b_);
   return true;
+}
+
+// Row i of A's lower band starts at its first nonzero; the factor fills in nothing before it
+// (L(i, j) is a(i, j) minus products of L(i, k), k < j, all zero by induction). Taken as the
+// smallest start of row i and every row below (a nondecreasing envelope, never narrower), so
+// that two neighbouring columns or rows nest, as the two-at-a-time sweeps need.
+void BandedLdlt::findEnvelope(const RowMatrix& a) {
+  first_.assign(n_, 0);
+  last_.assign(n_, 0);
+  int start = n_;
+  for (int i = n_ - 1; i >= 0; --i) {
+    int f = i;
+    for (int j = std::max(0, i - b_); j < i; ++j)
+      if (a(i, j - i + b_) != 0.0) {
+        f = j;
+        break;
+      }
+    start = std::min(start, f);
+    first_[i] = start;
+  }
+  for (int i = 0, j = 0; j < n_; ++j) {  // last_[j] = max { i : first_[i] <= j }
+    while (i + 1 < n_ && first_[i + 1] <= j) ++i;
+    last_[j] = std::max(i, j);
+  }
 }
 
 void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> x) const {
@@ -70,7 +95,7 @@ void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> xv, int lo, int hi) co
   int j = lo;
   for (; j + 1 < hi; j += 2) {
     const double* __restrict u0 = column(j), * __restrict u1 = column(j + 1);
-    const int end0 = std::min(hi - 1, j + b_), end1 = std::min(hi - 1, j + 1 + b_);
+    const int end0 = std::min(hi - 1, last_[j]), end1 = std::min(hi - 1, last_[j + 1]);
     const double y0 = x[j];
     const double y1 = end0 > j ? x[j + 1] - u0[j + 1] * y0 : x[j + 1];
     for (int i = j + 2; i <= end0; ++i) x[i] = (x[i] - u0[i] * y0) - u1[i] * y1;
@@ -84,14 +109,14 @@ void BandedLdlt::solveInPlace(Eigen::Ref<Eigen::VectorXd> xv, int lo, int hi) co
   int k = hi - 1;
   for (; k - 1 > lo; k -= 2) {
     const double* __restrict l0 = row(k), * __restrict l1 = row(k - 1);
-    const int start0 = std::max(lo, k - b_), start1 = std::max(lo, k - 1 - b_);
+    const int start0 = std::max(lo, first_[k]), start1 = std::max(lo, first_[k - 1]);
     const double x0 = x[k];
     const double x1 = start0 < k ? x[k - 1] - l0[k - 1] * x0 : x[k - 1];
     x[k - 1] = x1;
     for (int i = start0; i < k - 1; ++i) x[i] = (x[i] - l0[i] * x0) - l1[i] * x1;
     for (int i = start1; i < std::min(start0, k - 1); ++i) x[i] -= l1[i] * x1;
   }
-  if (k == lo + 1 && b_ > 0) x[lo] -= row(k)[lo] * x[k];  // a last, odd one
+  if (k == lo + 1 && first_[k] <= lo) x[lo] -= row(k)[lo] * x[k];  // a last, odd one
 }
 
 }  // namespace efgsim

@@ -4,6 +4,7 @@
 // with the factor costs O(n b) and allocates nothing, and no inverse is ever formed.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 namespace efgsim {
 
@@ -29,8 +30,13 @@ class BandedLdlt {
  private:
   // L(i, j) for j in [i - b, i) at band_(i, b - (i - j)); D(i) in d_.
   int n_ = 0, b_ = 0;
+  // The envelope inside the band: L(i, j) = 0 for j < first_[i] and for i > last_[j], both
+  // nondecreasing (beams that share no mass make M block diagonal: the band of the widest
+  // block covers the others' zeros, which the sweeps skip).
+  std::vector<int> first_, last_;
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  RowMatrix band_;   // n x (b + 1): row i holds L(i, i-b .. i)
+  void findEnvelope(const RowMatrix& a);  // first_, last_ from A's lower band
+  RowMatrix band_;                        // n x (b + 1): row i holds L(i, i-b .. i)
   RowMatrix upper_;  // n x (b + 1): row i holds L(i .. i+b, i), for the L^T solve
   Eigen::VectorXd d_;
   double pivotRatio_ = 0.0;

@@ -105,3 +105,43 @@ TEST(BandedLdlt, BlockSolveTouchesOnlyItsBlock) {
       }
     }
 }
+
+// Blocks of different sizes and bandwidths on one diagonal (beams that share no mass): the
+// sweeps skip the zeros the widest block's band covers in the others (the envelope), and the
+// solution is still the dense one, for the whole matrix and for each block alone.
+TEST(BandedLdlt, BlocksOfDifferentBandwidthsSolveAsDense) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> size(1, 7);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Eigen::Triplet<double>> t;
+    std::vector<std::pair<int, int>> blocks;
+    int n = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int s = size(rng), b = std::uniform_int_distribution<int>(0, s - 1)(rng);
+      const Eigen::SparseMatrix<double> B = randomBand(s, b, rng);
+      for (int c = 0; c < B.outerSize(); ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(B, c); it; ++it)
+          t.emplace_back(n + it.row(), n + it.col(), it.value());
+      blocks.emplace_back(n, n + s);
+      n += s;
+    }
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    BandedLdlt f;
+    ASSERT_TRUE(f.factor(A));
+    const Eigen::MatrixXd dense(A);
+    const Eigen::VectorXd rhs = Eigen::VectorXd::Random(n);
+    Eigen::VectorXd x = rhs;
+    f.solveInPlace(x);
+    const Eigen::VectorXd ref = dense.ldlt().solve(rhs);
+    EXPECT_LT((x - ref).norm(), 1e-13 * ref.norm()) << "trial " << trial;
+    for (auto [lo, hi] : blocks) {
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+      y.segment(lo, hi - lo) = rhs.segment(lo, hi - lo);
+      f.solveInPlace(y, lo, hi);
+      const Eigen::VectorXd r =
+          dense.block(lo, lo, hi - lo, hi - lo).ldlt().solve(rhs.segment(lo, hi - lo));
+      EXPECT_LT((y.segment(lo, hi - lo) - r).norm(), 1e-13 * r.norm()) << "trial " << trial;
+    }
+  }
+}
