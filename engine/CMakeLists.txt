@@ -27,6 +27,7 @@ add_library(efgsim_engine STATIC
   reissner_beam.cpp
   runge_kutta.cpp
   sincos.cpp
+  small_lu.cpp
   strain_force.cpp
   shape_table.cpp
   simulator.cpp

@@ -45,6 +45,11 @@ double addPenalty(const Model& m, const Eigen::VectorXd& d, Eigen::VectorXd* f) 
 }
 
 constexpr int kCols = TranslationalJoint::kRank;  // Woodbury columns per joint
+// Column a of U is a q-dependent g_x or g_y (columns 2, 3 of each joint's c_x, c_y, g_x, g_y,
+// e_xi), filled per evaluation; the others are constant.
+bool isGColumn(int a) {
+  return a % kCols == 2 || a % kCols == 3;
+}
 
 }  // namespace
 
@@ -204,8 +209,28 @@ void Dynamics::buildWoodburyColumns() {
   const int n = model_->freeSize, J = static_cast<int>(joints_.size());
   constU_ = Eigen::MatrixXd::Zero(n, kCols * J);
   for (int k = 0; k < J; ++k) joints_[k].constantColumns(constU_.middleCols(kCols * k, kCols));
+  for (TranslationalJoint& j : joints_) j.keepRailInverse(massFactor_);
   constZ_ = constU_;
   for (int c = 0; c < constZ_.cols(); ++c) massFactor_.solveInPlace(constZ_.col(c));
+  const int m = kCols * J;
+  constNonzeros_.assign(m, {});
+  for (int a = 0; a < m; ++a)
+    if (!isGColumn(a))
+      for (int i = 0; i < n; ++i)
+        if (constU_(i, a) != 0.0) constNonzeros_[a].emplace_back(i, constU_(i, a));
+  constCapacitance_ = Eigen::MatrixXd::Zero(m, m);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m && !isGColumn(a); ++b)
+      if (!isGColumn(b))
+        for (auto [i, v] : constNonzeros_[a]) constCapacitance_(a, b) += v * constZ_(i, b);
+}
+
+double Dynamics::columnDot(int a, const DynamicsWorkspace& w,
+                           const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  if (isGColumn(a)) return joints_[a / kCols].gDot(w.joints[a / kCols], a % kCols - 2, x);
+  double sum = 0.0;
+  for (auto [i, v] : constNonzeros_[a]) sum += v * x[i];
+  return sum;
 }
 
 // External loads as full vectors with a unit factor, and their histories' breakpoints.
@@ -258,7 +283,7 @@ DynamicsWorkspace Dynamics::workspace() const {
   ws.U = constU_;
   ws.Z = constZ_;
   ws.capacitance = Eigen::MatrixXd::Zero(m, m);
-  ws.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(m);
+  ws.lu = SmallLu(m);
   ws.small = ws.small2 = Eigen::VectorXd::Zero(m);
   ws.qDriven = ws.vDriven = Eigen::VectorXd::Zero(drives_.empty() ? 0 : n);
   ws.driveReaction.assign(drives_.size(), 0.0);
@@ -331,11 +356,20 @@ void Dynamics::fillWoodbury(DynamicsWorkspace& ws) const {
   for (int k = 0; k < J; ++k)
     joints_[k].fillColumns(ws.joints[k], massFactor_, ws.U.middleCols(kCols * k, kCols),
                            ws.Z.middleCols(kCols * k, kCols));
-  // Coefficient by coefficient: a (5J x n) (n x 5J) product is too small for the blocked one.
-  ws.capacitance.noalias() = ws.U.transpose().lazyProduct(ws.Z);
+  // C = U' Z from the sparse columns of U: the constant pairs once, at build; the rows of the
+  // g columns here, and their columns by the symmetry of U' M0^-1 U.
+  const int m = kCols * J;
+  ws.capacitance = constCapacitance_;
+  for (int a = 0; a < m; ++a)
+    if (isGColumn(a))
+      for (int b = 0; b < m; ++b) ws.capacitance(a, b) = columnDot(a, ws, ws.Z.col(b));
+  for (int a = 0; a < m; ++a)
+    if (isGColumn(a))
+      for (int b = 0; b < m; ++b)
+        if (!isGColumn(b)) ws.capacitance(b, a) = ws.capacitance(a, b);
   for (int k = 0; k < J; ++k)
     joints_[k].addInverseS(ws.capacitance.block(kCols * k, kCols * k, kCols, kCols));
-  ws.lu.compute(ws.capacitance);
+  ws.lu.factor(ws.capacitance);
 }
 
 void Dynamics::prepareMass(DynamicsWorkspace& ws) const {
@@ -347,8 +381,8 @@ void Dynamics::solveMass(Eigen::VectorXd& x, DynamicsWorkspace& ws, bool frozen)
   if (joints_.empty()) return;
   // Woodbury: M^-1 b = y - Z C^-1 U' y, y = M0^-1 b, Z = M0^-1 U, C = S^-1 + U' Z.
   const DynamicsWorkspace& w = frozen ? frozen_ : ws;
-  ws.small.noalias() = w.U.transpose() * x;
-  ws.small2 = w.lu.solve(ws.small);
+  for (int a = 0; a < ws.small.size(); ++a) ws.small[a] = columnDot(a, w, x);
+  w.lu.solve(ws.small, ws.small2);
   x.noalias() -= w.Z * ws.small2;
 }
 

@@ -10,7 +10,6 @@
 // map d(q), of J and of the low-rank term is in its own file (translational_joint.hpp), its
 // end stop in end_stop.hpp; this class composes them.
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <Eigen/SparseCore>
 #include <memory>
 #include <optional>
@@ -19,6 +18,7 @@
 #include "engine/banded_ldlt.hpp"
 #include "engine/end_stop.hpp"
 #include "engine/model.hpp"
+#include "engine/small_lu.hpp"
 #include "engine/strain_force.hpp"
 #include "engine/translational_joint.hpp"
 
@@ -39,7 +39,7 @@ struct DynamicsWorkspace {
   std::vector<JointKinematics> joints;
   Eigen::MatrixXd U, Z;         // Woodbury columns and M0^-1 U (n x 5 per joint)
   Eigen::MatrixXd capacitance;  // S^-1 + U' Z
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  SmallLu lu;                   // of the capacitance (engine/small_lu.hpp)
   Eigen::VectorXd small, small2;
   Eigen::VectorXd qDriven, vDriven;   // q, qdot with the drives' values at t (engine/drive.hpp)
   std::vector<double> driveReaction;  // per drive, of the last acceleration() [force or moment]
@@ -205,6 +205,15 @@ class Dynamics {
   std::vector<std::optional<EndStop>> stops_;  // per joint
   Eigen::MatrixXd constZ_;  // M0^-1 of the constant Woodbury columns (c_x, c_y, e_xi per joint)
   Eigen::MatrixXd constU_;
+  // The Woodbury columns' sparsity (J6): per column of U, the nonzeros of a constant column
+  // (c_x, c_y, e_xi; empty for the q-dependent g_x, g_y, which TranslationalJoint::gDot
+  // reads), and U' Z between constant columns (zero elsewhere): the capacitance and U' x
+  // from a few entries instead of whole columns.
+  std::vector<std::vector<std::pair<int, double>>> constNonzeros_;
+  Eigen::MatrixXd constCapacitance_;
+  // U_a' x for column a of the Woodbury data w (joint w.joints' kinematics for a g column).
+  double columnDot(int a, const DynamicsWorkspace& w,
+                   const Eigen::Ref<const Eigen::VectorXd>& x) const;
   DynamicsWorkspace frozen_;                  // the constant-M option: the Woodbury data at q0
   std::vector<Eigen::VectorXd> loadVectors_;  // unit-factor load on the full parameters
   Eigen::VectorXd gravity_;                   // f_g on the full parameters, or empty

@@ -56,7 +56,13 @@ TranslationalJoint::TranslationalJoint(const Model& model, int index,
 
 JointKinematics TranslationalJoint::kinematics() const {
   JointKinematics k;
-  k.rail.reserve(model_->beams[spec().rail].shape->evaluationCapacity());
+  const std::size_t capacity = model_->beams[spec().rail].shape->evaluationCapacity();
+  k.rail.reserve(capacity);
+  for (int c = 0; c < 2; ++c) {
+    k.gIndex[c].reserve(capacity + 1);
+    k.gValue[c].reserve(capacity + 1);
+  }
+  k.weights = Eigen::VectorXd::Zero(model_->beams[spec().rail].params() / 3);
   return k;
 }
 
@@ -128,8 +134,32 @@ void TranslationalJoint::constantColumns(Eigen::Ref<Eigen::MatrixXd> U) const {
   U(xi(), 4) = 1.0;
 }
 
+void TranslationalJoint::keepRailInverse(const BandedLdlt& m0) {
+  const Beam& N = model_->beams[spec().rail];
+  const int B = railHi_ - railLo_, nodes = N.params() / 3;
+  railInverse_[0].resize(0, 0);
+  railInverse_[1].resize(0, 0);
+  if (B <= 0 || static_cast<long>(B) * 2 * nodes > kRailInverseLimit) return;
+  Eigen::VectorXd e(model_->freeSize);
+  for (int c = 0; c < 2; ++c) {
+    railInverse_[c] = Eigen::MatrixXd::Zero(B, nodes);
+    for (int i = 0; i < nodes; ++i) {
+      const int p = N.offset + 3 * i + c, f = model_->freeIndex[p];
+      if (f < 0) continue;
+      e.setZero();
+      e[f] = model_->freeScale[p];
+      m0.solveInPlace(e, railLo_, railHi_);
+      railInverse_[c].col(i) = e.segment(railLo_, B);
+    }
+  }
+}
+
 // J6: g = G', the slider rows of J on (xi, rail): the tangent on xi, N*_i on the rail's u, v.
-void TranslationalJoint::fillColumns(const JointKinematics& jk, const BandedLdlt& m0,
+// M0 is block diagonal (beams share mass only through pins, xi sits alone on the diagonal),
+// so only the rail's block and xi need solving: z = M0^-1 g by a solve on the block, or as
+// sum_i N*_i M0^-1 e_i from the kept columns, one matrix-vector product over the support's
+// nodes (the same up to round-off).
+void TranslationalJoint::fillColumns(JointKinematics& jk, const BandedLdlt& m0,
                                      Eigen::Ref<Eigen::MatrixXd> U,
                                      Eigen::Ref<Eigen::MatrixXd> Z) const {
   const Joint& j = spec();
@@ -137,19 +167,47 @@ void TranslationalJoint::fillColumns(const JointKinematics& jk, const BandedLdlt
   for (int c = 0; c < 2; ++c) {
     auto col = U.col(2 + c);
     col.setZero();
-    col[j.xi] = jk.tangent[c];
+    jk.gIndex[c].assign(1, j.xi);
+    jk.gValue[c].assign(1, jk.tangent[c]);
     for (std::size_t e = 0; e < jk.rail.size(); ++e) {
-      const int i = N.offset + 3 * jk.rail.index[e] + c;
-      if (model_->freeIndex[i] >= 0)
-        col[model_->freeIndex[i]] += model_->freeScale[i] * jk.rail.N[e];
+      const int i = N.offset + 3 * jk.rail.index[e] + c, f = model_->freeIndex[i];
+      if (f < 0) continue;
+      jk.gIndex[c].push_back(f);
+      jk.gValue[c].push_back(model_->freeScale[i] * jk.rail.N[e]);
     }
-    // M0 is block diagonal (beams share mass only through pins, xi sits alone on the
-    // diagonal), so only the rail's block and xi need solving.
+    for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e) col[jk.gIndex[c][e]] += jk.gValue[c][e];
+  }
+  const int B = railHi_ - railLo_;
+  if (railInverse_[0].size() > 0 && jk.rail.size() > 0) {
+    const auto [lo, hi] = std::minmax_element(jk.rail.index.begin(), jk.rail.index.end());
+    jk.weightsFirst = *lo;
+    jk.weightsCount = *hi - *lo + 1;
+    jk.weights.head(jk.weightsCount).setZero();
+    for (std::size_t e = 0; e < jk.rail.size(); ++e)
+      jk.weights[jk.rail.index[e] - jk.weightsFirst] = jk.rail.N[e];
+  }
+  for (int c = 0; c < 2; ++c) {
     auto z = Z.col(2 + c);
-    z = col;
-    if (railHi_ > railLo_) m0.solveInPlace(z, railLo_, railHi_);
+    if (railInverse_[c].size() > 0) {
+      z.setZero();
+      if (jk.rail.size() > 0)
+        z.segment(railLo_, B).noalias() =
+            railInverse_[c].middleCols(jk.weightsFirst, jk.weightsCount) *
+            jk.weights.head(jk.weightsCount);
+      z[j.xi] = jk.tangent[c];
+    } else {
+      z = U.col(2 + c);
+      if (B > 0) m0.solveInPlace(z, railLo_, railHi_);
+    }
     z[j.xi] /= mu_;
   }
+}
+
+double TranslationalJoint::gDot(const JointKinematics& jk, int c,
+                                const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  double sum = 0.0;
+  for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e) sum += jk.gValue[c][e] * x[jk.gIndex[c][e]];
+  return sum;
 }
 
 // S^-1 = [[-m, I, 0], [I, 0, 0], [0, 0, -1/mu]] for the ordering (c, g, e_xi).

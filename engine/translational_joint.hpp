@@ -24,6 +24,13 @@ struct JointKinematics {
   double s = 0.0;  // x_B^N + xi [length]
   Eigen::Vector2d tangent = Eigen::Vector2d::Zero();
   Eigen::Vector2d curvature = Eigen::Vector2d::Zero();
+  // Filled by TranslationalJoint::fillColumns (J6): the nonzeros of g_x (c = 0) and g_y
+  // (c = 1) as generalized coordinate and value, xi first; and N*_i(s) for the rail's nodes
+  // i in [weightsFirst, weightsFirst + weightsCount) (zero between the support's nodes).
+  std::vector<int> gIndex[2];
+  std::vector<double> gValue[2];
+  Eigen::VectorXd weights;
+  int weightsFirst = 0, weightsCount = 0;
 };
 
 class TranslationalJoint {
@@ -56,9 +63,18 @@ class TranslationalJoint {
 
   // J6: the constant columns c_x, c_y, e_xi into this joint's kRank columns of U.
   void constantColumns(Eigen::Ref<Eigen::MatrixXd> U) const;
+  // J6: M0^-1 of each rail parameter's unit vector on the rail's block, kept where it is
+  // small (the block's size times twice the rail's nodes at most kRailInverseLimit doubles):
+  // then fillColumns gathers Z's g columns from it instead of solving. Call once, after M0 is
+  // factored.
+  static constexpr long kRailInverseLimit = 1L << 18;  // 2 MiB
+  void keepRailInverse(const BandedLdlt& m0);
   // J6: the q-dependent columns g_x, g_y into U and Z = M0^-1 U (rail block and xi only).
-  void fillColumns(const JointKinematics& jk, const BandedLdlt& m0, Eigen::Ref<Eigen::MatrixXd> U,
+  void fillColumns(JointKinematics& jk, const BandedLdlt& m0, Eigen::Ref<Eigen::MatrixXd> U,
                    Eigen::Ref<Eigen::MatrixXd> Z) const;
+  // g_c' x for the q-dependent column g_c (c = 0: x, 1: y) that fillColumns wrote into U, from
+  // its few nonzeros (xi and the rail's parameters at s) instead of a whole column.
+  double gDot(const JointKinematics& jk, int c, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   // J6: adds S^-1 to this joint's diagonal block of the capacitance U' Z.
   void addInverseS(Eigen::Ref<Eigen::MatrixXd> C) const;
   // J6: S itself (the dense M(q) of tests and diagnostics).
@@ -78,6 +94,10 @@ class TranslationalJoint {
   // The block of M0 that holds the rail's free parameters: the rail alone, or with the beams
   // pinned to it (no coupling between [railLo_, railHi_) and the other coordinates).
   int railLo_ = 0, railHi_ = 0;
+  // railInverse_[c] column i: M0^-1 e_f on [railLo_, railHi_) for f the generalized
+  // coordinate of rail node i's u (c = 0) or v (c = 1), times its freeScale; zero where that
+  // parameter is not free. Empty where the rail is too long to keep it (kRailInverseLimit).
+  Eigen::MatrixXd railInverse_[2];
 };
 
 // Shape functions of a rail at s; beyond the rail's ends they are continued linearly (C1),

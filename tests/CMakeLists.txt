@@ -37,6 +37,7 @@ add_executable(efgsim_tests
   scene_loader_test.cpp
   session_faults_test.cpp
   sincos_test.cpp
+  small_lu_test.cpp
   snapshot_test.cpp
   static_boundary_methods_test.cpp
   static_cantilever_test.cpp
