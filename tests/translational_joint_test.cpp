@@ -388,3 +388,31 @@ TEST(TranslationalJoint, ImpulseStopIntegrationIsStableAtBaseStep) {
     EXPECT_LT(residual, 1e-13);
   }
 }
+
+// M(q)^-1 through the Woodbury update (kept rail columns of M0^-1, sparse capacitance, small
+// LU; issue 20) solves the exact M(q) = J' M_full J as assembled densely: with the paper's
+// 9-node rail (columns kept) and with a 300-node rail, too long to keep them (the rail's
+// block solved per evaluation instead). Columns of xi, of a rail node near s, and of beam M.
+TEST(TranslationalJoint, InverseMassSolvesTheExactMassWithKeptOrSolvedRailColumns) {
+  for (const char* nodes : {"9", "300"}) {
+    const auto b = build({std::string("beam.N.discretization.nodes=") + nodes});
+    const Model& m = b->model;
+    // The rail's block holds about its 3 x nodes parameters; kept: block x 2 nodes doubles.
+    const long railNodes = m.beams[1].params() / 3;
+    ASSERT_EQ(std::string(nodes) == "300",
+              3 * railNodes * 2 * railNodes > TranslationalJoint::kRailInverseLimit);
+    const Eigen::VectorXd q = randomQ(m, 0.05, 7.3, 5);
+    const Eigen::MatrixXd M = b->dyn->generalizedMass(q);
+    DynamicsWorkspace ws = b->dyn->workspace();
+    const int xi = m.joints[0].xi;
+    const int railNode = m.freeIndex[m.beams[1].offset + 3 * (m.beams[1].params() / 3) / 2];
+    for (int i : {xi, railNode, 0}) {
+      ASSERT_GE(i, 0);
+      Eigen::VectorXd z(m.freeSize);
+      b->dyn->inverseMassColumn(i, q, z, ws);
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(m.freeSize);
+      e[i] = 1.0;
+      EXPECT_LT((M * z - e).cwiseAbs().maxCoeff(), 1e-10) << nodes << " nodes, column " << i;
+    }
+  }
+}
