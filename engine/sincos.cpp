@@ -26,30 +26,29 @@ using V = double __attribute__((vector_size(16)));
 using Mask = long long __attribute__((vector_size(16)));  // -1 where true, 0 where false
 constexpr int kLanes = 2;
 
-// Taylor series on |r| <= pi/4, in r^2 by Horner's rule: sin to r^17 and cos to r^18, whose
-// truncation errors (pi/4)^19/19! and (pi/4)^20/20! are far below half an ulp.
+// Polynomials on |r| <= pi/4 in z = r^2, by Horner's rule: sin r = r + r z P(z), cos r =
+// 1 - z/2 + z^2 Q(z), P and Q of degree 5, the minimax ones for the relative error of sin and
+// cos over the interval (a Remez exchange in 60-digit arithmetic,
+// tools/scripts/sincos_minimax.py; coefficients rounded to double). Their approximation
+// errors, 3.6e-18 and 5.6e-20 relative, are far below half an ulp (1.1e-16); the Taylor
+// series needs two more terms each for the same (issue 20).
 inline V sinPoly(V r) {
   const V z = r * r;
-  const V p =
-      -1.0 / 6 +
-      z * (1.0 / 120 +
-           z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
-                                                       z * (1.0 / 6227020800 +
-                                                            z * (-1.0 / 1307674368000 +
-                                                                 z * (1.0 / 355687428096000)))))));
+  const V p = -0x1.5555555555548p-3 +
+              z * (0x1.111111110f7d0p-7 +
+                   z * (-0x1.a01a019bfdee1p-13 +
+                        z * (0x1.71de3567d2a1fp-19 +
+                             z * (-0x1.ae5e5a9106770p-26 + z * 0x1.5d8fd186cf87ap-33))));
   return z == 0.0 ? r : r + r * z * p;  // sin(-0) = -0
 }
 
 inline V cosPoly(V r) {
   const V z = r * r;
-  const V p =
-      1.0 / 24 +
-      z * (-1.0 / 720 +
-           z * (1.0 / 40320 +
-                z * (-1.0 / 3628800 +
-                     z * (1.0 / 479001600 +
-                          z * (-1.0 / 87178291200 +
-                               z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))));
+  const V p = 0x1.555555555554bp-5 +
+              z * (-0x1.6c16c16c14f91p-10 +
+                   z * (0x1.a01a019c844d6p-16 +
+                        z * (-0x1.27e4f7eac34b9p-22 +
+                             z * (0x1.1ee9d7b3e3884p-29 + z * -0x1.8fa49980ba081p-37))));
   return 1.0 - 0.5 * z + z * z * p;
 }
 
