@@ -81,9 +81,15 @@ std::optional<double> MlsShape::singularPoint(const std::vector<double>& nodes, 
 void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   out.clear();
   const auto first = std::upper_bound(nodes_.begin(), nodes_.end(), x - r_);
+  // The weights of the nodes in the support, kept for the second pass where they fit (a
+  // support of r = 5 h holds 11 nodes); beyond, the second pass evaluates them again.
+  constexpr int kKept = 32;
+  WeightValue kept[kKept];
   double a00 = 0, a01 = 0, a11 = 0, d00 = 0, d01 = 0, d11 = 0, e00 = 0, e01 = 0, e11 = 0;
-  for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
+  int count = 0;
+  for (auto it = first; it != nodes_.end() && *it < x + r_; ++it, ++count) {
     const WeightValue w = quarticWeight(x, *it, r_);
+    if (count < kKept) kept[count] = w;
     const double s = (*it - x) / scale_;
     a00 += w.w;
     a01 += w.w * s;
@@ -111,8 +117,9 @@ void MlsShape::compute(double x, ShapeEval& out, bool second) const {
   if (second)  // gamma'' = A^-1 (-2 A' gamma' - A'' gamma)
     solve(-2.0 * (d00 * h0 + d01 * h1) - (e00 * g0 + e01 * g1),
           -2.0 * (d01 * h0 + d11 * h1) - (e01 * g0 + e11 * g1), k0, k1);
-  for (auto it = first; it != nodes_.end() && *it < x + r_; ++it) {
-    const WeightValue w = quarticWeight(x, *it, r_);
+  int k = 0;
+  for (auto it = first; k < count; ++it, ++k) {
+    const WeightValue w = k < kKept ? kept[k] : quarticWeight(x, *it, r_);
     if (w.w == 0.0 && w.dwdx == 0.0 && w.d2wdx2 == 0.0) continue;
     const double s = (*it - x) / scale_;
     const double gp = g0 + g1 * s;
