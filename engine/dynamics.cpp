@@ -383,7 +383,9 @@ void Dynamics::solveMass(Eigen::VectorXd& x, DynamicsWorkspace& ws, bool frozen)
   const DynamicsWorkspace& w = frozen ? frozen_ : ws;
   for (int a = 0; a < ws.small.size(); ++a) ws.small[a] = columnDot(a, w, x);
   w.lu.solve(ws.small, ws.small2);
-  x.noalias() -= w.Z * ws.small2;
+  // Column by column: Eigen's general matrix-vector kernel costs more to set up than a
+  // product of n x 5J does.
+  for (int a = 0; a < ws.small2.size(); ++a) x -= ws.small2[a] * w.Z.col(a);
 }
 
 void Dynamics::externalForce(double t, int side, Eigen::VectorXd& f) const {

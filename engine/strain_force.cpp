@@ -18,9 +18,14 @@ void StrainWorkspace::reserve(int nodes, int points) {
 
 namespace {
 
+// Each stage is a template on the window's width: FW > 0 is t.width known at compile time
+// (the common supports, dispatched in strainForce), so that the loops over a window are
+// unrolled; FW = 0 reads it at run time. The same operations in the same order either way.
+
 // Stage 2: a = B d at every point (Eq. 41's u', v', psi, psi') and theta = phi0 + psi.
+template <int FW>
 void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
-  const int W = t.width;
+  const int W = FW > 0 ? FW : t.width;
   for (int g = 0; g < t.points(); ++g) {
     const double* N = t.Nw.data() + static_cast<std::ptrdiff_t>(g) * W;
     const double* dN = t.dNw.data() + static_cast<std::ptrdiff_t>(g) * W;
@@ -41,10 +46,11 @@ void localVariables(const ShapeTable& t, double phi0, StrainWorkspace& ws) {
 
 // Stage 4: Eq. 39 and 41 at every point (engine/reissner_point.hpp), the weighted
 // gradient spread over the point's window: f += w B^T g. Returns the energy.
+template <int FW>
 double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, bool spread,
                    StrainWorkspace& ws) {
   const double c0 = beam.cos0, s0 = beam.sin0;
-  const int W = t.width;
+  const int W = FW > 0 ? FW : t.width;
   double energy = 0.0;
   for (int g = 0; g < t.points(); ++g) {
     const double* a = ws.a.data() + 4 * g;
@@ -68,8 +74,9 @@ double pointForces(const Section& sec, const Beam& beam, const ShapeTable& t, bo
 
 // Stage 4 of a table that integrates bending alone (EA = GA = 0: reduced integration of the
 // other terms elsewhere): W = EI/2 kappa^2 needs no rotation, g = (0, 0, 0, EI kappa).
+template <int FW>
 double bendingForces(const Section& sec, const ShapeTable& t, bool spread, StrainWorkspace& ws) {
-  const int W = t.width;
+  const int W = FW > 0 ? FW : t.width;
   double energy = 0.0;
   for (int g = 0; g < t.points(); ++g) {
     const double kappa = ws.a[4 * static_cast<std::size_t>(g) + 3], w = t.weight[g];
@@ -81,6 +88,31 @@ double bendingForces(const Section& sec, const ShapeTable& t, bool spread, Strai
     for (int k = 0; k < W; ++k) fp[k] += g3 * dN[k];
   }
   return energy;
+}
+
+// Stages 2 to 4 for one width.
+template <int FW>
+double pointStages(const Section& sec, const Beam& beam, const ShapeTable& t, bool spread,
+                   StrainWorkspace& ws) {
+  localVariables<FW>(t, beam.phi0, ws);
+  if (sec.EA == 0.0 && sec.GA == 0.0) return bendingForces<FW>(sec, t, spread, ws);
+  sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
+  return pointForces<FW>(sec, beam, t, spread, ws);
+}
+
+// FEM's elements (2 or 3 nodes) unrolled. Not EFG's wider windows: unrolled, their sums
+// (in order, one chain per local variable) ran slower than the loop (spaghetti 220k -> 191k
+// steps/s with widths up to 12 unrolled).
+double pointStagesOfWidth(const Section& sec, const Beam& beam, const ShapeTable& t, bool spread,
+                          StrainWorkspace& ws) {
+  switch (t.width) {
+    case 2:
+      return pointStages<2>(sec, beam, t, spread, ws);
+    case 3:
+      return pointStages<3>(sec, beam, t, spread, ws);
+    default:
+      return pointStages<0>(sec, beam, t, spread, ws);
+  }
 }
 
 }  // namespace
@@ -97,14 +129,7 @@ double strainForce(const Section& sec, const Beam& beam, const ShapeTable& t, co
     ws.psi[i] = d[3 * i + 2];
     ws.fu[i] = ws.fv[i] = ws.fpsi[i] = 0.0;
   }
-  localVariables(t, beam.phi0, ws);
-  double energy = 0.0;
-  if (sec.EA == 0.0 && sec.GA == 0.0) {
-    energy = bendingForces(sec, t, f != nullptr, ws);
-  } else {
-    sinCos(ws.theta.data(), t.points(), ws.sn.data(), ws.cs.data());  // stage 3
-    energy = pointForces(sec, beam, t, f != nullptr, ws);
-  }
+  const double energy = pointStagesOfWidth(sec, beam, t, f != nullptr, ws);
   if (!f) return energy;
   for (int i = 0; i < n; ++i) {  // stage 5: back into the interleaved force
     f[3 * i] += ws.fu[i];
