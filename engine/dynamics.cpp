@@ -67,6 +67,16 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
   dyn.identity_ = model.joints.empty() && model.fullSize == model.freeSize;  // d = q, if:
   for (int i = 0; i < model.fullSize && dyn.identity_; ++i)
     dyn.identity_ = model.freeIndex[i] == i && model.freeScale[i] == 1.0;
+  for (int i = 0; i < model.fullSize; ++i) {
+    const int f = model.freeIndex[i];
+    if (f < 0) continue;
+    Run* last = dyn.runs_.empty() ? nullptr : &dyn.runs_.back();
+    if (last && last->full + last->length == i && last->free + last->length == f &&
+        last->scale == model.freeScale[i])
+      ++last->length;
+    else
+      dyn.runs_.push_back({i, f, 1, model.freeScale[i]});
+  }
   for (const Beam& b : model.beams) {
     if (!(b.rhoA > 0.0))
       throw ModelError("beam." + b.name + ".rhoA", "a dynamic scene needs rhoA > 0 on every beam");
@@ -294,29 +304,24 @@ DynamicsWorkspace Dynamics::workspace() const {
 // J2: d = P q + the joints' rows (Eq. 26 / 31-32: each slider point on its deformed rail).
 void Dynamics::expand(const Eigen::VectorXd& q, Eigen::VectorXd& full,
                       DynamicsWorkspace& ws) const {
-  const Model& m = *model_;
   if (identity_) {  // no support, joint or skew roller: the same numbers, copied at once
     full = q;
     return;
   }
-  for (int i = 0; i < m.fullSize; ++i) {
-    const int f = m.freeIndex[i];
-    full[i] = f >= 0 ? m.freeScale[i] * q[f] : 0.0;
-  }
+  full.setZero();
+  for (const Run& r : runs_) full.segment(r.full, r.length) = r.scale * q.segment(r.free, r.length);
   for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].expand(q, full, ws.joints[k]);
 }
 
 void Dynamics::expandVelocity(const Eigen::VectorXd& qdot, Eigen::VectorXd& fullVel,
                               const DynamicsWorkspace& ws) const {
-  const Model& m = *model_;
   if (identity_) {
     fullVel = qdot;
     return;
   }
-  for (int i = 0; i < m.fullSize; ++i) {
-    const int f = m.freeIndex[i];
-    fullVel[i] = f >= 0 ? m.freeScale[i] * qdot[f] : 0.0;
-  }
+  fullVel.setZero();
+  for (const Run& r : runs_)
+    fullVel.segment(r.full, r.length) = r.scale * qdot.segment(r.free, r.length);
   for (std::size_t k = 0; k < joints_.size(); ++k)
     joints_[k].expandVelocity(qdot, fullVel, ws.joints[k]);
 }
@@ -337,15 +342,11 @@ Eigen::VectorXd Dynamics::fullVelocity(const Eigen::VectorXd& q,
 
 void Dynamics::applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q,
                        const DynamicsWorkspace& ws) const {
-  const Model& m = *model_;
   if (identity_) {
     Q += F;
     return;
   }
-  for (int i = 0; i < m.fullSize; ++i) {
-    const int f = m.freeIndex[i];
-    if (f >= 0) Q[f] += m.freeScale[i] * F[i];
-  }
+  for (const Run& r : runs_) Q.segment(r.free, r.length) += r.scale * F.segment(r.full, r.length);
   for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].applyJT(F, Q, ws.joints[k]);
 }
 

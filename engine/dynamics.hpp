@@ -197,7 +197,14 @@ class Dynamics {
   Eigen::VectorXd initialQ_;     // q at t = 0: 0, or the static start's equilibrium
   Eigen::VectorXd initialQdot_;  // qdot at t = 0: 0, or [initial]'s rigid motion
   bool exact_ = true;
-  bool identity_ = false;                 // d = q: every parameter free, unscaled, and no joint
+  bool identity_ = false;  // d = q: every parameter free, unscaled, and no joint
+  // P as runs: full[full + k] = scale q[free + k] for k < length (consecutive free
+  // parameters with one scale); the other entries of d are zero in P q.
+  struct Run {
+    int full = 0, free = 0, length = 0;
+    double scale = 1.0;
+  };
+  std::vector<Run> runs_;
   Eigen::SparseMatrix<double> fullMass_;  // full x full
   Eigen::SparseMatrix<double> mass0_;     // q x q: the constant part (+ mu at each xi)
   BandedLdlt massFactor_;
