@@ -15,13 +15,21 @@ void factorRows(double* a, int runtimeN, int* perm) {
   const int n = Fixed > 0 ? Fixed : runtimeN;
   for (int k = 0; k < n; ++k) perm[k] = k;
   for (int k = 0; k < n; ++k) {
+    // Branch-free: the pivot's row by selects, and swapped even with itself (which way the
+    // comparisons go depends on the data, and mispredicted branches cost more than the swap).
     int p = k;
-    for (int i = k + 1; i < n; ++i)
-      if (std::abs(a[i * n + k]) > std::abs(a[p * n + k])) p = i;
-    if (p != k) {
-      for (int j = 0; j < n; ++j) std::swap(a[k * n + j], a[p * n + j]);
-      std::swap(perm[k], perm[p]);
+    double big = std::abs(a[k * n + k]);
+    for (int i = k + 1; i < n; ++i) {
+      const double v = std::abs(a[i * n + k]);
+      p = v > big ? i : p;
+      big = v > big ? v : big;
     }
+    for (int j = 0; j < n; ++j) {
+      const double t = a[k * n + j];
+      a[k * n + j] = a[p * n + j];
+      a[p * n + j] = t;
+    }
+    std::swap(perm[k], perm[p]);
     const double pivot = a[k * n + k];
     for (int i = k + 1; i < n; ++i) {
       const double l = a[i * n + k] / pivot;
