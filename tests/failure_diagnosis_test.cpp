@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/load_scale.hpp"
 #include "engine/simulator.hpp"
@@ -46,6 +47,18 @@ name = "pull"
 beam = "arm"
 )" + load;
   return buildModel(parseScene(text, "cantilever.toml"));
+}
+
+// Runs a dynamic scene until it fails; false in *failed if it ran to its end.
+StepFailure runUntilFailure(const char* scene, const std::vector<std::string>& sets, bool* failed) {
+  const Model m = buildModel(loadScene(test::scenepath(scene), sets));
+  const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
+  Simulator sim(dyn, m.solver);
+  State s = dyn->initialState();
+  bool ok = true;
+  while (ok && !sim.finished(s)) ok = sim.advance(s);
+  *failed = !ok;
+  return sim.failure();
 }
 
 }  // namespace
@@ -98,16 +111,10 @@ TEST(LoadScale, FollowsTheLoadHistory) {
 // and suggests no step.
 TEST(RunFailure, BlowUpWithTheStepWellInsideItsLimitBlamesTheLoads) {
   for (const char* dt : {"solver.dt=1e-3", "solver.dt=1e-5"}) {
-    const Scene scene = loadScene(test::scenepath("translational_joint.toml"),
-                                  {"load.torque.moment=1e12", dt, "solver.t_end=0.01"});
-    const Model m = buildModel(scene);
-    const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
-    Simulator sim(dyn, m.solver);
-    State s = dyn->initialState();
-    bool ok = true;
-    while (ok && !sim.finished(s)) ok = sim.advance(s);
-    ASSERT_FALSE(ok) << dt;
-    const StepFailure& f = sim.failure();
+    bool failed = false;
+    const StepFailure f = runUntilFailure(
+        "translational_joint.toml", {"load.torque.moment=1e12", dt, "solver.t_end=0.01"}, &failed);
+    ASSERT_TRUE(failed) << dt;
     const std::string& msg = f.message;
     EXPECT_TRUE(std::isnan(f.suggestedDt)) << msg;
     EXPECT_EQ(msg.find("try solver.dt"), std::string::npos) << msg;
@@ -124,15 +131,9 @@ TEST(RunFailure, BlowUpWithTheStepWellInsideItsLimitBlamesTheLoads) {
 // A step beyond the limit still gets a smaller step suggested: the diagnosis above is only for
 // a step well inside the limit (the flying spaghetti at dt = 0.05, 7 times its limit).
 TEST(RunFailure, StepBeyondTheLimitStillGetsASmallerStepSuggested) {
-  const Scene scene = loadScene(test::scenepath("flying_spaghetti.toml"), {"solver.dt=0.05"});
-  const Model m = buildModel(scene);
-  const auto dyn = std::make_shared<const Dynamics>(Dynamics::build(m));
-  Simulator sim(dyn, m.solver);
-  State s = dyn->initialState();
-  bool ok = true;
-  while (ok && !sim.finished(s)) ok = sim.advance(s);
-  ASSERT_FALSE(ok);
-  const StepFailure& f = sim.failure();
+  bool failed = false;
+  const StepFailure f = runUntilFailure("flying_spaghetti.toml", {"solver.dt=0.05"}, &failed);
+  ASSERT_TRUE(failed);
   EXPECT_NE(f.message.find("try solver.dt"), std::string::npos) << f.message;
   EXPECT_LT(f.suggestedDt, 0.05);
   EXPECT_EQ(f.message.find("not the likely cause"), std::string::npos) << f.message;

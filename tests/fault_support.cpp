@@ -18,21 +18,17 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-std::vector<std::string> leftovers(const fs::path& dir) {
+std::vector<std::string> leftovers(const fs::path& dir, bool below) {
   std::vector<std::string> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string()[0] == '.') out.push_back(e.path().filename().string());
-  return out;
-}
-
-std::vector<std::string> leftoversBelow(const fs::path& dir) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
+  auto note = [&](const fs::directory_entry& e) {
     if (e.path().filename().string()[0] == '.') out.push_back(fs::relative(e.path(), dir).string());
+  };
+  if (below)
+    for (const auto& e : fs::recursive_directory_iterator(dir)) note(e);
+  else
+    for (const auto& e : fs::directory_iterator(dir)) note(e);
   return out;
 }
 

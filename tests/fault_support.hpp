@@ -12,10 +12,9 @@ namespace efgsim::test {
 // $TMPDIR/efgsim-fault-NAME-PID, removed if it exists.
 std::filesystem::path freshDir(const std::string& name);
 
-// Files a run must never leave in `dir`: temporaries (all start with '.').
-std::vector<std::string> leftovers(const std::filesystem::path& dir);
-// The same in `dir` and every directory below it, as paths relative to `dir`.
-std::vector<std::string> leftoversBelow(const std::filesystem::path& dir);
+// Files a run must never leave in `dir`: temporaries (all start with '.'), as paths relative
+// to `dir`; with `below`, in every directory below it too.
+std::vector<std::string> leftovers(const std::filesystem::path& dir, bool below = false);
 // The names in `dir`, sorted (none if it is not a directory).
 std::vector<std::string> filesIn(const std::filesystem::path& dir);
 

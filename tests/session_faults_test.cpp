@@ -83,7 +83,7 @@ Ended study(const fs::path& out, const fs::path& log, long limitKiB = 0) {
 // After a failed study: no temporary anywhere in it, every JSON file whole, and the tables
 // committed together (study.csv and study.md both or neither).
 void expectStudyWholeOrAbsent(const fs::path& out) {
-  EXPECT_TRUE(leftoversBelow(out).empty()) << leftoversBelow(out).front();
+  EXPECT_TRUE(leftovers(out, true).empty()) << leftovers(out, true).front();
   std::error_code ec;
   if (fs::is_directory(out, ec))
     for (const auto& f : fs::recursive_directory_iterator(out))
