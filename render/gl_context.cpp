@@ -1,5 +1,7 @@
 #include "render/gl_context.hpp"
 
+#include <cstdlib>
+
 #include "render/gl_api.hpp"
 
 namespace efgsim::render {
@@ -29,6 +31,10 @@ std::string GlContext::renderer() const {
     return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
   };
   return text(GL_RENDERER) + ", OpenGL " + text(GL_VERSION);
+}
+
+void preferInlineRasterizer() {
+  ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
 }
 
 std::unique_ptr<GlContext> makeGlContext(GlBackend b, int width, int height) {

@@ -50,6 +50,14 @@ class GlContext {
   std::string description_;
 };
 
+// llvmpipe rasterises in the drawing thread (LP_NUM_THREADS=0) unless the environment already
+// sets LP_NUM_THREADS: efgsim's frames are a few thousand triangles, for which handing tiles
+// to rasteriser threads (one per core by default) costs more than it saves, and those threads
+// take the cores from ffmpeg's encoder (docs/results/performance.md, "llvmpipe's threads";
+// GPU drivers ignore the variable). Mesa reads it when the first context is made: call this
+// from main() before any other thread starts (setenv is not thread-safe).
+void preferInlineRasterizer();
+
 // Each throws GlUnavailable naming the backend and the step that failed.
 std::unique_ptr<GlContext> makeEglContext();
 std::unique_ptr<GlContext> makeOsMesaContext(int width, int height);

@@ -148,6 +148,10 @@ void MovieWriter::start(const std::string& ffmpeg, int movieFd, double fps, Movi
     ::unlink(tmp_.c_str());
     throw RenderError("cannot start ffmpeg: " + std::string(std::strerror(err)));
   }
+  // A 1 MiB pipe instead of Linux's 64 KiB: a 1280x720 RGBA frame (3.7 MB) passes in 4 writes
+  // and reads, not 57, so the writer and ffmpeg switch less often. Best effort: an
+  // unprivileged limit below it (/proc/sys/fs/pipe-max-size) leaves the default.
+  (void)::fcntl(fds[1], F_SETPIPE_SZ, 1 << 20);
   const int readEnd = highFd(fds[0]);
   std::ostringstream size, rate;
   size << w_ << "x" << h_;

@@ -20,6 +20,7 @@
 
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
+#include "render/gl_context.hpp"
 #include "render/async_writer.hpp"
 #include "render/gl_api.hpp"
 #include "render/image_output.hpp"
@@ -277,7 +278,8 @@ void printFigures(const Args& a, const Drawer& d, const Simulated& sim, const Br
   fmt::print("frames {} at {}x{}, gl {}: {}\n", a.frames, W, H, d.gl.context().description(),
              d.gl.context().renderer());
   const char* lp = std::getenv("LP_NUM_THREADS");
-  fmt::print("LP_NUM_THREADS {}\n", lp ? lp : "unset (llvmpipe: one thread per core)");
+  fmt::print("LP_NUM_THREADS {}\n",
+             lp ? lp : "unset (llvmpipe: one thread per core)");  // 0 unless set
   fmt::print(
       "per frame, each stage ended by glFinish: clear {:.2f} ms + scene {:.2f} ms + overlay "
       "{:.2f} ms + read back {:.2f} ms = {:.2f} ms (that loop: {:.2f} ms a frame)\n",
@@ -304,6 +306,7 @@ void printFigures(const Args& a, const Drawer& d, const Simulated& sim, const Br
 }  // namespace
 
 int main(int argc, char** argv) {
+  efgsim::render::preferInlineRasterizer();  // as efgsim does, before any thread
   Args a;
   if (!parseArgs(argc, argv, a)) return efgsim::kExitInput;
   Simulated sim;

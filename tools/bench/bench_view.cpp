@@ -20,6 +20,7 @@
 #include <turbojpeg.h>
 #include <vector>
 
+#include "render/gl_context.hpp"
 #include "tools/view/driver_lease.hpp"
 #include "tools/view/http_client.hpp"
 #include "tools/view/http_server.hpp"
@@ -159,6 +160,7 @@ Rate readFor(int port, double seconds, bool decode) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  efgsim::render::preferInlineRasterizer();  // as efgsim does, before any thread
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
   if (!(seconds >= 1.0 && seconds <= 600.0)) {
     std::fprintf(stderr, "usage: efgsim_bench_view [SECONDS per phase, 1 to 600]\n");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "render/gl_context.hpp"
 #include "render/offscreen_gl.hpp"
 #include "tools/common/exit_status.hpp"
 #include "tools/common/input_error.hpp"
@@ -248,6 +249,7 @@ int dispatch(const Commands& cmd, CommandLine& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  render::preferInlineRasterizer();  // before any thread: it sets an environment variable
   installInterruptHandlers();
   CLI::App app{
       "efgsim: planar flexible beams by the element free Galerkin method (EFG) with the modified "
