@@ -27,6 +27,7 @@ add_library(efgsim_render STATIC
   gl_context.cpp
   image_output.cpp
   movie_format.cpp
+  yuv420.cpp
   offscreen_gl.cpp
   osmesa_context.cpp
   overlay.cpp

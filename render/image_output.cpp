@@ -15,6 +15,7 @@
 
 #include "io/output_path.hpp"
 #include "render/offscreen_gl.hpp"
+#include "render/yuv420.hpp"
 
 extern char** environ;
 
@@ -161,10 +162,27 @@ void MovieWriter::start(const std::string& ffmpeg, int movieFd, double fps, Movi
   // fd 3, reopened by ffmpeg through /proc (file: so that no name is read as a protocol): a
   // regular file, seekable, so +faststart (MP4) and the cues and duration (WebM) are written
   // as for a named file; the muxer is named (-f), never guessed from a name.
-  std::vector<std::string> args{ffmpeg,    "-nostdin", "-hide_banner", "-loglevel", "error",
-                                "-xerror", "-y",       "-f",           "rawvideo",  "-pix_fmt",
-                                "rgba",    "-s",       size.str(),     "-r",        rate.str(),
-                                "-i",      "-"};
+  // MP4 and WebM are encoded from yuv420p, converted on this side (render/yuv420.hpp); GIF's
+  // palette is made from the RGBA frames.
+  yuv_ = format != MovieFormat::Gif;
+  if (yuv_) yuv420_.resize(yuv420Size(w_, h_));
+  std::vector<std::string> args{ffmpeg,
+                                "-nostdin",
+                                "-hide_banner",
+                                "-loglevel",
+                                "error",
+                                "-xerror",
+                                "-y",
+                                "-f",
+                                "rawvideo",
+                                "-pix_fmt",
+                                yuv_ ? "yuv420p" : "rgba",
+                                "-s",
+                                size.str(),
+                                "-r",
+                                rate.str(),
+                                "-i",
+                                "-"};
   for (std::string& a : encodeArguments(format)) args.push_back(std::move(a));
   args.emplace_back("file:/proc/self/fd/3");
   std::vector<char*> argv;
@@ -223,10 +241,15 @@ void MovieWriter::fail(const std::string& what) {
 }
 
 void MovieWriter::write(const std::vector<std::uint8_t>& rgba) {
-  // Top row first for ffmpeg: the rows are written in reverse (no copy, no filter).
+  // Top row first for ffmpeg: the rows are written in reverse (no copy, no filter), or
+  // converted top row first into yuv420p.
   const std::size_t row = static_cast<std::size_t>(w_) * 4;
   bool ok = rgba.size() == row * static_cast<std::size_t>(h_);
-  for (int y = h_ - 1; ok && y >= 0; --y)
+  if (ok && yuv_) {
+    rgbaToYuv420(rgba.data(), w_, h_, yuv420_.data());
+    ok = std::fwrite(yuv420_.data(), 1, yuv420_.size(), pipe_) == yuv420_.size();
+  }
+  for (int y = h_ - 1; ok && !yuv_ && y >= 0; --y)
     ok = std::fwrite(rgba.data() + static_cast<std::size_t>(y) * row, 1, row, pipe_) == row;
   if (!ok) {
     std::fclose(pipe_);

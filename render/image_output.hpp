@@ -1,10 +1,11 @@
 #pragma once
-// Frames to files: PNG (libpng) and movies through ffmpeg (raw RGBA frames on a pipe): MP4
-// (libx264, yuv420p, +faststart), WebM (VP9) or GIF (render/movie_format). ffmpeg is started with
-// an argument vector, never through a shell, and writes to a file descriptor, never to a name it
-// could read as a protocol. Where a file goes (a symlink's target; never over a FIFO, device or
-// directory) is io/output_path: files are written under an exclusive temporary name next to it and
-// renamed when complete; a failed movie is removed and ffmpeg's own error output is shown.
+// Frames to files: PNG (libpng) and movies through ffmpeg (raw frames on a pipe: yuv420p
+// converted here for MP4 (libx264, +faststart) and WebM (VP9), RGBA for GIF; render/movie_format).
+// ffmpeg is started with an argument vector, never through a shell, and writes to a file
+// descriptor, never to a name it could read as a protocol. Where a file goes (a symlink's target;
+// never over a FIFO, device or directory) is io/output_path: files are written under an exclusive
+// temporary name next to it and renamed when complete; a failed movie is removed and ffmpeg's own
+// error output is shown.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -48,6 +49,8 @@ class MovieWriter {
   int logFd_ = -1;  // ffmpeg's stderr: an unlinked file, read back on failure
   long frames_ = 0;
   int w_ = 0, h_ = 0;
+  bool yuv_ = false;                  // frames go to ffmpeg as yuv420p (MP4, WebM)
+  std::vector<std::uint8_t> yuv420_;  // one converted frame
 };
 
 }  // namespace efgsim::render

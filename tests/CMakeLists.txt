@@ -38,6 +38,7 @@ add_executable(efgsim_tests
   session_faults_test.cpp
   sincos_test.cpp
   small_lu_test.cpp
+  yuv420_test.cpp
   snapshot_test.cpp
   static_boundary_methods_test.cpp
   static_cantilever_test.cpp
@@ -90,7 +91,7 @@ set(efgsim_physics_suites FreeVibration RigidRotation Rk4 Simulator FlyingSpaghe
 set(efgsim_cli_suites Cli Compare StudyCli StudyPivot OutputFaults OutputPath OutputPaths
     Movies/RenderFormats RenderFormatsRefusal RenderFormatsFrameTimes RenderFormatsParaView
     SceneMovies SessionFaults StudyFaults)
-set(efgsim_render_suites Snapshot PngRead GlBackend)
+set(efgsim_render_suites Snapshot PngRead GlBackend Yuv420)
 # The longest physics tests (7-21 s each under AddressSanitizer, 1-3 s in Release) are labelled
 # `long` instead (ctest -L 'physics|long' runs all physics): the sanitizer run skips them (tools/scripts/sanitize-and-fuzz.sh). Each is a
 # convergence or accuracy check whose code paths shorter tests of the same suites run under

@@ -90,6 +90,33 @@ TEST_P(RenderFormats, ExtensionDecidesContainerCodecFramesAndSize) {
   fs::remove_all(dir);
 }
 
+// The movie shows the frames: decoded, it matches the PNG frames of the same render to within
+// the codec's loss, channel by channel (ffmpeg's psnr filter; at 160x96 MP4 and WebM reach
+// 29.7-40 dB, GIF over 60). Swapping Cb and Cr in the conversion to yuv420p gave 22.8 dB in
+// blue, upside-down frames less still.
+TEST_P(RenderFormats, DecodedMovieMatchesThePngFrames) {
+  const Format f = GetParam();
+  const fs::path dir = freshDir(std::string("psnr-") + (f.extension + 1));
+  const fs::path movie = dir / (std::string("m") + f.extension), frames = dir / "frames";
+  ASSERT_TRUE(render(movie, dir).status == 0);
+  const Ended e = render(frames, dir);
+  ASSERT_TRUE(e.exited && e.status == 0) << e.output;
+  const Ended p = run({"/usr/bin/ffmpeg", "-nostdin", "-hide_banner", "-i", movie.string(),
+                       "-framerate", "20", "-i", (frames / "frame_%06d.png").string(), "-lavfi",
+                       "[0:v]format=rgb24[a];[1:v]format=rgb24[b];[a][b]psnr", "-f", "null", "-"},
+                      dir);
+  ASSERT_TRUE(p.exited && p.status == 0) << p.output;
+  const std::size_t at = p.output.find("PSNR r:");
+  ASSERT_NE(at, std::string::npos) << p.output;
+  double r = 0, g = 0, b = 0;
+  ASSERT_EQ(std::sscanf(p.output.c_str() + at, "PSNR r:%lf g:%lf b:%lf", &r, &g, &b), 3)
+      << p.output;
+  EXPECT_GT(r, 27.0) << p.output.substr(at);
+  EXPECT_GT(g, 27.0) << p.output.substr(at);
+  EXPECT_GT(b, 27.0) << p.output.substr(at);
+  fs::remove_all(dir);
+}
+
 INSTANTIATE_TEST_SUITE_P(Movies, RenderFormats,
                          testing::Values(Format{".mp4", "mov,mp4,m4a,3gp,3g2,mj2", "h264"},
                                          Format{".webm", "matroska,webm", "vp9"},
