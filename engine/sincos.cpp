@@ -29,9 +29,10 @@ constexpr int kLanes = 2;
 // Polynomials on |r| <= pi/4 in z = r^2, by Horner's rule: sin r = r + r z P(z), cos r =
 // 1 - z/2 + z^2 Q(z), P and Q of degree 5, the minimax ones for the relative error of sin and
 // cos over the interval (a Remez exchange in 60-digit arithmetic,
-// tools/scripts/sincos_minimax.py; coefficients rounded to double). Their approximation
-// errors, 3.6e-18 and 5.6e-20 relative, are far below half an ulp (1.1e-16); the Taylor
-// series needs two more terms each for the same (issue 20).
+// tools/scripts/sincos_minimax.py: 3.6e-18 and 5.6e-20 relative with exact coefficients).
+// Rounded to double, their errors are 1.1e-17 and 1.1e-18 relative (measured by a reviewer on
+// |r| <= pi/4), far below half an ulp (1.1e-16); the Taylor series needs two more terms each
+// for the same (issue 20).
 inline V sinPoly(V r) {
   const V z = r * r;
   const V p = -0x1.5555555555548p-3 +
