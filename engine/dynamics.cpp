@@ -45,10 +45,10 @@ double addPenalty(const Model& m, const Eigen::VectorXd& d, Eigen::VectorXd* f) 
 }
 
 constexpr int kCols = TranslationalJoint::kRank;  // Woodbury columns per joint
-// Column a of U is a q-dependent g_x or g_y (columns 2, 3 of each joint's c_x, c_y, g_x, g_y,
-// e_xi), filled per evaluation; the others are constant.
+// Column a of U is a q-dependent g_x or g_y, filled per evaluation; the others are constant.
 bool isGColumn(int a) {
-  return a % kCols == 2 || a % kCols == 3;
+  const int c = a % kCols - TranslationalJoint::kFirstG;
+  return c == 0 || c == 1;
 }
 
 }  // namespace
@@ -237,7 +237,8 @@ void Dynamics::buildWoodburyColumns() {
 
 double Dynamics::columnDot(int a, const DynamicsWorkspace& w,
                            const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  if (isGColumn(a)) return joints_[a / kCols].gDot(w.joints[a / kCols], a % kCols - 2, x);
+  if (isGColumn(a))
+    return joints_[a / kCols].gDot(w.joints[a / kCols], a % kCols - TranslationalJoint::kFirstG, x);
   double sum = 0.0;
   for (auto [i, v] : constNonzeros_[a]) sum += v * x[i];
   return sum;
@@ -358,16 +359,14 @@ void Dynamics::fillWoodbury(DynamicsWorkspace& ws) const {
     joints_[k].fillColumns(ws.joints[k], massFactor_, ws.U.middleCols(kCols * k, kCols),
                            ws.Z.middleCols(kCols * k, kCols));
   // C = U' Z from the sparse columns of U: the constant pairs once, at build; the rows of the
-  // g columns here, and their columns by the symmetry of U' M0^-1 U.
+  // g columns here, and their entries in the constant rows by the symmetry of U' M0^-1 U.
   const int m = kCols * J;
   ws.capacitance = constCapacitance_;
   for (int a = 0; a < m; ++a)
-    if (isGColumn(a))
-      for (int b = 0; b < m; ++b) ws.capacitance(a, b) = columnDot(a, ws, ws.Z.col(b));
-  for (int a = 0; a < m; ++a)
-    if (isGColumn(a))
-      for (int b = 0; b < m; ++b)
-        if (!isGColumn(b)) ws.capacitance(b, a) = ws.capacitance(a, b);
+    for (int b = 0; b < m && isGColumn(a); ++b) {
+      ws.capacitance(a, b) = columnDot(a, ws, ws.Z.col(b));
+      if (!isGColumn(b)) ws.capacitance(b, a) = ws.capacitance(a, b);
+    }
   for (int k = 0; k < J; ++k)
     joints_[k].addInverseS(ws.capacitance.block(kCols * k, kCols * k, kCols, kCols));
   ws.lu.factor(ws.capacitance);

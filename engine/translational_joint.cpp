@@ -165,7 +165,7 @@ void TranslationalJoint::fillColumns(JointKinematics& jk, const BandedLdlt& m0,
   const Joint& j = spec();
   const Beam& N = model_->beams[j.rail];
   for (int c = 0; c < 2; ++c) {
-    auto col = U.col(2 + c);
+    auto col = U.col(kFirstG + c);
     col.setZero();
     jk.gIndex[c].assign(1, j.xi);
     jk.gValue[c].assign(1, jk.tangent[c]);
@@ -187,7 +187,7 @@ void TranslationalJoint::fillColumns(JointKinematics& jk, const BandedLdlt& m0,
       jk.weights[jk.rail.index[e] - jk.weightsFirst] = jk.rail.N[e];
   }
   for (int c = 0; c < 2; ++c) {
-    auto z = Z.col(2 + c);
+    auto z = Z.col(kFirstG + c);
     if (railInverse_[c].size() > 0) {
       z.setZero();
       if (jk.rail.size() > 0)
@@ -196,7 +196,7 @@ void TranslationalJoint::fillColumns(JointKinematics& jk, const BandedLdlt& m0,
             jk.weights.head(jk.weightsCount);
       z[j.xi] = jk.tangent[c];
     } else {
-      z = U.col(2 + c);
+      z = U.col(kFirstG + c);
       if (B > 0) m0.solveInPlace(z, railLo_, railHi_);
     }
     z[j.xi] /= mu_;

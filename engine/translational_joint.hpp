@@ -37,6 +37,7 @@ class TranslationalJoint {
  public:
   // Woodbury columns of the mass update (J6): c_x, c_y, g_x, g_y, e_xi.
   static constexpr int kRank = 5;
+  static constexpr int kFirstG = 2;  // g_x, g_y are columns kFirstG, kFirstG + 1; the rest constant
 
   // `model` must outlive the joint (the Dynamics holding both shares its ownership).
   // mass0: the constant part of M on the generalized coordinates, whose block holding the

@@ -166,23 +166,11 @@ void MovieWriter::start(const std::string& ffmpeg, int movieFd, double fps, Movi
   // palette is made from the RGBA frames.
   yuv_ = format != MovieFormat::Gif;
   if (yuv_) yuv420_.resize(yuv420Size(w_, h_));
-  std::vector<std::string> args{ffmpeg,
-                                "-nostdin",
-                                "-hide_banner",
-                                "-loglevel",
-                                "error",
-                                "-xerror",
-                                "-y",
-                                "-f",
-                                "rawvideo",
-                                "-pix_fmt",
-                                yuv_ ? "yuv420p" : "rgba",
-                                "-s",
-                                size.str(),
-                                "-r",
-                                rate.str(),
-                                "-i",
-                                "-"};
+  const std::string pixFmt = yuv_ ? "yuv420p" : "rgba";
+  std::vector<std::string> args{ffmpeg,    "-nostdin", "-hide_banner", "-loglevel", "error",
+                                "-xerror", "-y",       "-f",           "rawvideo",  "-pix_fmt",
+                                pixFmt,    "-s",       size.str(),     "-r",        rate.str(),
+                                "-i",      "-"};
   for (std::string& a : encodeArguments(format)) args.push_back(std::move(a));
   args.emplace_back("file:/proc/self/fd/3");
   std::vector<char*> argv;
@@ -248,9 +236,10 @@ void MovieWriter::write(const std::vector<std::uint8_t>& rgba) {
   if (ok && yuv_) {
     rgbaToYuv420(rgba.data(), w_, h_, yuv420_.data());
     ok = std::fwrite(yuv420_.data(), 1, yuv420_.size(), pipe_) == yuv420_.size();
+  } else {
+    for (int y = h_ - 1; ok && y >= 0; --y)
+      ok = std::fwrite(rgba.data() + static_cast<std::size_t>(y) * row, 1, row, pipe_) == row;
   }
-  for (int y = h_ - 1; ok && !yuv_ && y >= 0; --y)
-    ok = std::fwrite(rgba.data() + static_cast<std::size_t>(y) * row, 1, row, pipe_) == row;
   if (!ok) {
     std::fclose(pipe_);
     pipe_ = nullptr;
