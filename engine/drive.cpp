@@ -59,8 +59,8 @@ void numberDrives(Model& m) {
         throw ModelError(d.key, "redundant: drive '" + m.drives[j].name +
                                     "' already prescribes this component (directly or through a "
                                     "pin, weld or roller)");
-    // A translational joint's mass update (J6) couples every parameter of its rail and slider
-    // beams; a drive there would need its rows in the Woodbury columns.
+    // A translational joint's mass update (J6, J7) couples every parameter of its rail and
+    // slider beams; a drive there would need its rows taken out of that update.
     for (const Joint& j : m.joints)
       for (int beam : {j.rail, j.slider}) {
         const Beam& b = m.beams[beam];

@@ -44,12 +44,7 @@ double addPenalty(const Model& m, const Eigen::VectorXd& d, Eigen::VectorXd* f) 
   return energy;
 }
 
-constexpr int kCols = TranslationalJoint::kRank;  // Woodbury columns per joint
-// Column a of U is a q-dependent g_x or g_y, filled per evaluation; the others are constant.
-bool isGColumn(int a) {
-  const int c = a % kCols - TranslationalJoint::kFirstG;
-  return c == 0 || c == 1;
-}
+constexpr int kCols = TranslationalJoint::kRank;  // columns of U per joint (J6)
 
 }  // namespace
 
@@ -57,8 +52,8 @@ Dynamics Dynamics::build(Model model) {
   return build(std::make_shared<const Model>(std::move(model)));
 }
 
-// The stages of the build: M_full, M0 and the joints' constant parts; the constant Woodbury
-// columns; the loads; the Lagrange rows; the paper's frozen M for joint_mass = "constant".
+// The stages of the build: M_full, M0, M1 and the joints' constant parts; their data for the
+// solve; the loads; the Lagrange rows; the paper's frozen M for joint_mass = "constant".
 Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
   const Model& model = *shared;
   Dynamics dyn;
@@ -88,7 +83,7 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
                      "Lagrange multiplier supports cannot be combined with joints; use "
                      "boundary = \"modified\" or \"penalty\"");
   dyn.buildMass();
-  dyn.buildWoodburyColumns();
+  dyn.buildJointSolve();
   dyn.buildLoads();
   dyn.buildLagrange();
   // [initial]: the static start (refused with a rigid motion; the drives' coordinates held at
@@ -99,17 +94,19 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
       model.initial.isStatic ? staticStart(model, held) : Eigen::VectorXd::Zero(model.freeSize);
   dyn.initialQdot_ = initialVelocity(model);
   startDrives(model, dyn.initialQdot_);  // engine/drive.cpp
-  // The paper's constant mass matrix: the Woodbury data frozen at q0 = 0.
+  // The paper's constant mass matrix: the mass data frozen at q0 = 0.
   if (!model.joints.empty()) {
     dyn.frozen_ = dyn.workspace();
     Eigen::VectorXd full(model.fullSize);
     dyn.expand(Eigen::VectorXd::Zero(model.freeSize), full, dyn.frozen_);
-    dyn.fillWoodbury(dyn.frozen_);
+    dyn.fillSolve(dyn.frozen_);
+    dyn.fillMassColumns(dyn.frozen_);
   }
   return dyn;
 }
 
-// M_full (Eq. 38), M0 = P' M_full P with mu on each xi diagonal (J6), factored once.
+// M_full (Eq. 38), M0 = P' M_full P with mu on each xi diagonal (J6), and M1 = M0 - the
+// joints' c m^-1 c' (J7), factored once.
 void Dynamics::buildMass() {
   const Model& model = *model_;
   fullMass_ = massMatrix(model);
@@ -124,7 +121,15 @@ void Dynamics::buildMass() {
       stops_.emplace_back(std::nullopt);
   }
   buildDrives();
-  if (!massFactor_.factor(mass0_))
+  Eigen::SparseMatrix<double> mass1 = mass0_;
+  if (!joints_.empty()) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (const TranslationalJoint& j : joints_) j.addCondensation(t);
+    Eigen::SparseMatrix<double> condensation(mass0_.rows(), mass0_.cols());
+    condensation.setFromTriplets(t.begin(), t.end());
+    mass1 += condensation;
+  }
+  if (!massFactor_.factor(mass1))
     throw ModelError("beam", "the mass matrix is not positive definite");
 }
 
@@ -213,35 +218,13 @@ double Dynamics::driveReactions(double t, const Eigen::VectorXd& qdd, DynamicsWo
   return power;
 }
 
-// J6: the constant Woodbury columns c_x, c_y (M_full's slider columns on the other
-// coordinates) and e_xi, and their images under M0^-1.
-void Dynamics::buildWoodburyColumns() {
+// J6: the constant columns c_x, c_y (M_full's slider columns on the other coordinates) and
+// e_xi of the dense form; J7: each joint's constant data for the solve with M1.
+void Dynamics::buildJointSolve() {
   const int n = model_->freeSize, J = static_cast<int>(joints_.size());
   constU_ = Eigen::MatrixXd::Zero(n, kCols * J);
   for (int k = 0; k < J; ++k) joints_[k].constantColumns(constU_.middleCols(kCols * k, kCols));
-  for (TranslationalJoint& j : joints_) j.keepRailInverse(massFactor_);
-  constZ_ = constU_;
-  for (int c = 0; c < constZ_.cols(); ++c) massFactor_.solveInPlace(constZ_.col(c));
-  const int m = kCols * J;
-  constNonzeros_.assign(m, {});
-  for (int a = 0; a < m; ++a)
-    if (!isGColumn(a))
-      for (int i = 0; i < n; ++i)
-        if (constU_(i, a) != 0.0) constNonzeros_[a].emplace_back(i, constU_(i, a));
-  constCapacitance_ = Eigen::MatrixXd::Zero(m, m);
-  for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m && !isGColumn(a); ++b)
-      if (!isGColumn(b))
-        for (auto [i, v] : constNonzeros_[a]) constCapacitance_(a, b) += v * constZ_(i, b);
-}
-
-double Dynamics::columnDot(int a, const DynamicsWorkspace& w,
-                           const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  if (isGColumn(a))
-    return joints_[a / kCols].gDot(w.joints[a / kCols], a % kCols - TranslationalJoint::kFirstG, x);
-  double sum = 0.0;
-  for (auto [i, v] : constNonzeros_[a]) sum += v * x[i];
-  return sum;
+  for (TranslationalJoint& j : joints_) j.prepareSolve(massFactor_);
 }
 
 // External loads as full vectors with a unit factor, and their histories' breakpoints.
@@ -290,12 +273,12 @@ DynamicsWorkspace Dynamics::workspace() const {
   ws.rhs = Eigen::VectorXd::Zero(n);
   ws.lambda = ws.lambda2 = Eigen::VectorXd::Zero(model_->lagrangeCount());
   for (const TranslationalJoint& j : joints_) ws.joints.push_back(j.kinematics());
-  const int m = kCols * static_cast<int>(joints_.size());
+  const int J = static_cast<int>(joints_.size());
   ws.U = constU_;
-  ws.Z = constZ_;
-  ws.capacitance = Eigen::MatrixXd::Zero(m, m);
-  ws.lu = SmallLu(m);
-  ws.small = ws.small2 = Eigen::VectorXd::Zero(m);
+  ws.Z = Eigen::MatrixXd::Zero(n, J);
+  ws.capacitance = Eigen::MatrixXd::Zero(J, J);
+  ws.lu = SmallLu(J);
+  ws.small = ws.small2 = ws.xiRhs = Eigen::VectorXd::Zero(J);
   ws.qDriven = ws.vDriven = Eigen::VectorXd::Zero(drives_.empty() ? 0 : n);
   ws.driveReaction.assign(drives_.size(), 0.0);
   ws.strain = reserveStrain(*model_);
@@ -351,41 +334,44 @@ void Dynamics::applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q,
   for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].applyJT(F, Q, ws.joints[k]);
 }
 
-// M(q) = M0 + sum_j W_j S_j W_j^T (J6, docs/joint-dynamics.md): each joint fills its
-// q-dependent columns, then C = U' Z + the S_j^-1 blocks is factored.
-void Dynamics::fillWoodbury(DynamicsWorkspace& ws) const {
+// J7 (docs/joint-dynamics.md): with each xi eliminated, M(q)'s Schur complement on the other
+// coordinates is M1 + sum_j beta_j w_j w_j'; each joint fills w_j's data and z_j = M1^-1 w_j,
+// then the capacitance C = diag(1 / beta_j) + W' Z is factored.
+void Dynamics::fillSolve(DynamicsWorkspace& ws) const {
   const int J = static_cast<int>(joints_.size());
-  for (int k = 0; k < J; ++k)
-    joints_[k].fillColumns(ws.joints[k], massFactor_, ws.U.middleCols(kCols * k, kCols),
-                           ws.Z.middleCols(kCols * k, kCols));
-  // C = U' Z from the sparse columns of U: the constant pairs once, at build; the rows of the
-  // g columns here, and their entries in the constant rows by the symmetry of U' M0^-1 U.
-  const int m = kCols * J;
-  ws.capacitance = constCapacitance_;
-  for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m && isGColumn(a); ++b) {
-      ws.capacitance(a, b) = columnDot(a, ws, ws.Z.col(b));
-      if (!isGColumn(b)) ws.capacitance(b, a) = ws.capacitance(a, b);
-    }
-  for (int k = 0; k < J; ++k)
-    joints_[k].addInverseS(ws.capacitance.block(kCols * k, kCols * k, kCols, kCols));
+  for (int k = 0; k < J; ++k) joints_[k].fillSolve(ws.joints[k], massFactor_, ws.Z.col(k));
+  for (int a = 0; a < J; ++a) {
+    for (int b = 0; b < J; ++b) ws.capacitance(a, b) = joints_[a].wDot(ws.joints[a], ws.Z.col(b));
+    ws.capacitance(a, a) += 1.0 / ws.joints[a].beta;
+  }
   ws.lu.factor(ws.capacitance);
 }
 
-void Dynamics::prepareMass(DynamicsWorkspace& ws) const {
-  if (exact_ && !joints_.empty()) fillWoodbury(ws);
+void Dynamics::fillMassColumns(DynamicsWorkspace& ws) const {
+  for (std::size_t k = 0; k < joints_.size(); ++k)
+    joints_[k].fillColumns(ws.joints[k], ws.U.middleCols(kCols * static_cast<int>(k), kCols));
 }
 
+void Dynamics::prepareMass(DynamicsWorkspace& ws) const {
+  if (exact_ && !joints_.empty()) fillSolve(ws);
+}
+
+void Dynamics::prepareMassColumns(DynamicsWorkspace& ws) const {
+  if (exact_ && !joints_.empty()) fillMassColumns(ws);
+}
+
+// J7: M(q) x = b with each xi eliminated (its row gives x_xi from the rest), the rest solved
+// by Woodbury on M1: x_r = y - Z C^-1 W' y, y = M1^-1 (b_r - sum_j h_j a_j b_xi_j / tau_j).
 void Dynamics::solveMass(Eigen::VectorXd& x, DynamicsWorkspace& ws, bool frozen) const {
-  massFactor_.solveInPlace(x);
-  if (joints_.empty()) return;
-  // Woodbury: M^-1 b = y - Z C^-1 U' y, y = M0^-1 b, Z = M0^-1 U, C = S^-1 + U' Z.
   const DynamicsWorkspace& w = frozen ? frozen_ : ws;
-  for (int a = 0; a < ws.small.size(); ++a) ws.small[a] = columnDot(a, w, x);
+  const int J = static_cast<int>(joints_.size());
+  for (int k = 0; k < J; ++k) ws.xiRhs[k] = joints_[k].eliminateXi(w.joints[k], x);
+  massFactor_.solveInPlace(x);
+  if (J == 0) return;
+  for (int k = 0; k < J; ++k) ws.small[k] = joints_[k].wDot(w.joints[k], x);
   w.lu.solve(ws.small, ws.small2);
-  // Column by column: Eigen's general matrix-vector kernel costs more to set up than a
-  // product of n x 5J does.
-  for (int a = 0; a < ws.small2.size(); ++a) x -= ws.small2[a] * w.Z.col(a);
+  for (int k = 0; k < J; ++k) x -= ws.small2[k] * w.Z.col(k);
+  for (int k = 0; k < J; ++k) joints_[k].recoverXi(w.joints[k], ws.xiRhs[k], x);
 }
 
 void Dynamics::externalForce(double t, int side, Eigen::VectorXd& f) const {
@@ -626,7 +612,7 @@ double Dynamics::maxEigenvalue(const Eigen::VectorXd& q, int iterations, bool en
 Eigen::MatrixXd Dynamics::generalizedMass(const Eigen::VectorXd& q) const {
   DynamicsWorkspace ws = workspace();
   expand(q, ws.full, ws);
-  prepareMass(ws);
+  prepareMassColumns(ws);
   const DynamicsWorkspace& w = exact_ ? ws : frozen_;
   Eigen::MatrixXd M = Eigen::MatrixXd(mass0_);
   for (std::size_t k = 0; k < joints_.size(); ++k) {

@@ -5,8 +5,9 @@
 // selection, M is constant and factored once (banded LDL^T), never inverted. A translational
 // joint makes the slider point's parameters depend on xi and the rail's parameters (Eq. 31-32):
 // then M(q) = J^T M_full J is not constant (the paper says it is; see docs/joint-dynamics.md).
-// It differs from a constant matrix by a low-rank term, solved exactly with the
-// Sherman-Morrison-Woodbury identity on top of the constant factor. Each joint's part of the
+// It is a constant matrix M1 plus a rank-two term per joint; with each xi eliminated first,
+// a rank-one term per joint remains, solved exactly with the Sherman-Morrison-Woodbury
+// identity on top of M1's factor (docs/joint-dynamics.md, J6-J7). Each joint's part of the
 // map d(q), of J and of the low-rank term is in its own file (translational_joint.hpp), its
 // end stop in end_stop.hpp; this class composes them.
 #include <Eigen/Core>
@@ -37,20 +38,21 @@ struct State {
 struct DynamicsWorkspace {
   Eigen::VectorXd full, fullVel, fullForce, rhs, lambda, lambda2, y;
   std::vector<JointKinematics> joints;
-  Eigen::MatrixXd U, Z;         // Woodbury columns and M0^-1 U (n x 5 per joint)
-  Eigen::MatrixXd capacitance;  // S^-1 + U' Z
-  SmallLu lu;                   // of the capacitance (engine/small_lu.hpp)
-  Eigen::VectorXd small, small2;
-  Eigen::VectorXd qDriven, vDriven;   // q, qdot with the drives' values at t (engine/drive.hpp)
-  std::vector<double> driveReaction;  // per drive, of the last acceleration() [force or moment]
-  StrainWorkspace strain;             // the force integral's arrays (engine/strain_force.hpp)
+  Eigen::MatrixXd U;                     // the dense form's columns (J6; n x 5 per joint)
+  Eigen::MatrixXd Z;                     // z_j = M1^-1 w_j (J7; n x 1 per joint)
+  Eigen::MatrixXd capacitance;           // diag(1 / beta_j) + W' Z (J7; joints x joints, SPD)
+  SmallLu lu;                            // of the capacitance (engine/small_lu.hpp)
+  Eigen::VectorXd small, small2, xiRhs;  // per joint
+  Eigen::VectorXd qDriven, vDriven;      // q, qdot with the drives' values at t (engine/drive.hpp)
+  std::vector<double> driveReaction;     // per drive, of the last acceleration() [force or moment]
+  StrainWorkspace strain;                // the force integral's arrays (engine/strain_force.hpp)
 };
 
 // Scratch space of Dynamics::iterationMatrix, allocated once.
 struct TangentWorkspace {
   Eigen::MatrixXd K;             // K_full: the beams' and penalty rows' tangent (dense)
   Eigen::MatrixXd J, KJ;         // with joints: J = dd/dq (full x n) and K J
-  Eigen::MatrixXd W;             // with joints: a Woodbury block times S_j (n x 5)
+  Eigen::MatrixXd W;             // with joints: a block of U times S_j (n x 5)
   Eigen::VectorXd unit, column;  // with joints: e_c and J e_c
 };
 
@@ -175,7 +177,7 @@ class Dynamics {
 
  private:
   void buildMass();
-  void buildWoodburyColumns();
+  void buildJointSolve();
   void buildLoads();
   void buildLagrange();
   void buildDrives();
@@ -189,9 +191,13 @@ class Dynamics {
   void applyJT(const Eigen::VectorXd& F, Eigen::VectorXd& Q, const DynamicsWorkspace& ws) const;
   // x = M(q)^-1 b, in place.
   void solveMass(Eigen::VectorXd& x, DynamicsWorkspace& ws, bool frozen) const;
-  void fillWoodbury(DynamicsWorkspace& ws) const;
-  // The Woodbury data for M(q) in ws: expand(q) first (the constant-M option keeps frozen_).
+  void fillSolve(DynamicsWorkspace& ws) const;
+  void fillMassColumns(DynamicsWorkspace& ws) const;
+  // The data solveMass needs for M(q) in ws: expand(q) first (the constant-M option keeps
+  // frozen_).
   void prepareMass(DynamicsWorkspace& ws) const;
+  // The columns U of the dense form M(q) = M0 + sum U_j S_j U_j' (J6) in ws: expand(q) first.
+  void prepareMassColumns(DynamicsWorkspace& ws) const;
 
   std::shared_ptr<const Model> model_;
   Eigen::VectorXd initialQ_;     // q at t = 0: 0, or the static start's equilibrium
@@ -207,21 +213,11 @@ class Dynamics {
   std::vector<Run> runs_;
   Eigen::SparseMatrix<double> fullMass_;  // full x full
   Eigen::SparseMatrix<double> mass0_;     // q x q: the constant part (+ mu at each xi)
-  BandedLdlt massFactor_;
+  BandedLdlt massFactor_;  // of M1 = M0 - sum_j c_j m_j^-1 c_j' (J7; M0 without joints)
   std::vector<TranslationalJoint> joints_;     // the elimination map's joint parts, in order
   std::vector<std::optional<EndStop>> stops_;  // per joint
-  Eigen::MatrixXd constZ_;  // M0^-1 of the constant Woodbury columns (c_x, c_y, e_xi per joint)
-  Eigen::MatrixXd constU_;
-  // The Woodbury columns' sparsity (J6): per column of U, the nonzeros of a constant column
-  // (c_x, c_y, e_xi; empty for the q-dependent g_x, g_y, which TranslationalJoint::gDot
-  // reads), and U' Z between constant columns (zero elsewhere): the capacitance and U' x
-  // from a few entries instead of whole columns.
-  std::vector<std::vector<std::pair<int, double>>> constNonzeros_;
-  Eigen::MatrixXd constCapacitance_;
-  // U_a' x for column a of the Woodbury data w (joint w.joints' kinematics for a g column).
-  double columnDot(int a, const DynamicsWorkspace& w,
-                   const Eigen::Ref<const Eigen::VectorXd>& x) const;
-  DynamicsWorkspace frozen_;                  // the constant-M option: the Woodbury data at q0
+  Eigen::MatrixXd constU_;    // the constant columns of U (c_x, c_y, e_xi per joint)
+  DynamicsWorkspace frozen_;  // the constant-M option: the mass data at q0
   std::vector<Eigen::VectorXd> loadVectors_;  // unit-factor load on the full parameters
   Eigen::VectorXd gravity_;                   // f_g on the full parameters, or empty
   std::vector<const LoadHistory*> histories_;

@@ -82,8 +82,8 @@ void Dynamics::iterationMatrix(const Eigen::VectorXd& q, double cK, Eigen::Matri
     }
     return;
   }
-  // With joints: M(q) = M0 + sum_j W_j S_j W_j' (J6), K = J' K_full J densely.
-  prepareMass(ws);
+  // With joints: M(q) = M0 + sum_j U_j S_j U_j' (J6), K = J' K_full J densely.
+  prepareMassColumns(ws);
   const DynamicsWorkspace& w = exact_ ? ws : frozen_;
   for (std::size_t k = 0; k < joints_.size(); ++k) {
     const auto W = w.U.middleCols(kCols * static_cast<int>(k), kCols);
@@ -107,13 +107,12 @@ void Dynamics::massTimes(const Eigen::VectorXd& q, const Eigen::VectorXd& x, Eig
   y.noalias() = mass0_ * x;
   if (joints_.empty()) return;
   expand(q, ws.full, ws);
-  prepareMass(ws);
+  prepareMassColumns(ws);
   const DynamicsWorkspace& w = exact_ ? ws : frozen_;
-  ws.small.noalias() = w.U.transpose() * x;
   for (std::size_t k = 0; k < joints_.size(); ++k) {
-    const int c = kCols * static_cast<int>(k);
-    const Eigen::Matrix<double, kCols, 1> u = joints_[k].S() * ws.small.segment<kCols>(c);
-    y.noalias() += w.U.middleCols(c, kCols) * u;
+    const auto U = w.U.middleCols(kCols * static_cast<int>(k), kCols);
+    const Eigen::Matrix<double, kCols, 1> u = joints_[k].S() * (U.transpose() * x);
+    y.noalias() += U * u;
   }
 }
 

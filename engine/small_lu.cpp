@@ -8,11 +8,8 @@ namespace {
 
 // Doolittle elimination by columns on a row-major n x n array: for each k, the pivot row
 // swapped up, the multipliers l_ik = a_ik / a_kk stored in place, and the trailing block
-// updated a_ij -= l_ik a_kj. `Fixed` > 0 is n known at compile time (one joint: 5), which
-// lets the compiler unroll the loops and keep the matrix in registers; 0 reads n at run time.
-template <int Fixed>
-void factorRows(double* a, int runtimeN, int* perm) {
-  const int n = Fixed > 0 ? Fixed : runtimeN;
+// updated a_ij -= l_ik a_kj.
+void factorRows(double* a, int n, int* perm) {
   for (int k = 0; k < n; ++k) perm[k] = k;
   for (int k = 0; k < n; ++k) {
     // Branch-free: the pivot's row by selects, and swapped even with itself (which way the
@@ -40,9 +37,7 @@ void factorRows(double* a, int runtimeN, int* perm) {
 }
 
 // P A x = P b: x = P b, then L z = x forward and U x = z backward, in place.
-template <int Fixed>
-void solveRows(const double* a, int runtimeN, const int* perm, const double* b, double* x) {
-  const int n = Fixed > 0 ? Fixed : runtimeN;
+void solveRows(const double* a, int n, const int* perm, const double* b, double* x) {
   for (int k = 0; k < n; ++k) x[k] = b[perm[k]];
   for (int i = 1; i < n; ++i)
     for (int k = 0; k < i; ++k) x[i] -= a[i * n + k] * x[k];
@@ -52,8 +47,6 @@ void solveRows(const double* a, int runtimeN, const int* perm, const double* b, 
   }
 }
 
-constexpr int kOneJoint = 5;  // TranslationalJoint::kRank
-
 }  // namespace
 
 SmallLu::SmallLu(int n)
@@ -62,18 +55,12 @@ SmallLu::SmallLu(int n)
 void SmallLu::factor(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   for (int i = 0; i < n_; ++i)
     for (int j = 0; j < n_; ++j) lu_[i * n_ + j] = A(i, j);
-  if (n_ == kOneJoint)
-    factorRows<kOneJoint>(lu_.data(), n_, perm_.data());
-  else
-    factorRows<0>(lu_.data(), n_, perm_.data());
+  factorRows(lu_.data(), n_, perm_.data());
 }
 
 void SmallLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b,
                     Eigen::Ref<Eigen::VectorXd> x) const {
-  if (n_ == kOneJoint)
-    solveRows<kOneJoint>(lu_.data(), n_, perm_.data(), b.data(), x.data());
-  else
-    solveRows<0>(lu_.data(), n_, perm_.data(), b.data(), x.data());
+  solveRows(lu_.data(), n_, perm_.data(), b.data(), x.data());
 }
 
 }  // namespace efgsim

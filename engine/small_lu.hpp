@@ -1,10 +1,11 @@
 #pragma once
-// LU factorisation with partial pivoting, P A = L U, of a small dense matrix: the Woodbury
-// capacitance of the joints (5 x 5 per joint, factored once per right-hand side; issue 20:
-// Eigen's general LU spent more on its blocking and dispatch than on the 40-odd flops of a
-// 5 x 5). Plain loops; storage is allocated by the constructor only, so factor and solve
-// allocate nothing. A zero pivot is not reported: it gives inf or NaN in the solution, as
-// Eigen's PartialPivLU does (the capacitance is invertible exactly when M(q) is).
+// LU factorisation with partial pivoting, P A = L U, of a small dense matrix: the joints'
+// capacitance (one row per joint, factored once per right-hand side, J7 of
+// docs/joint-dynamics.md; issue 20: Eigen's general LU spent more on its blocking and dispatch
+// than on the few flops of a matrix this small). Plain loops; storage is allocated by the
+// constructor only, so factor and solve allocate nothing. A zero pivot is not reported: it
+// gives inf or NaN in the solution, as Eigen's PartialPivLU does (the capacitance is symmetric
+// positive definite when M(q) is).
 #include <Eigen/Core>
 #include <vector>
 

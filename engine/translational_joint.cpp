@@ -17,7 +17,7 @@ void railShape(const Beam& rail, double s, ShapeEval& e) {
   }
 }
 
-// The constant data of J6: the columns of M_full at the slider point (c = P' M_full E_k and
+// The constant data of J6/J7: the columns of M_full at the slider point (c = P' M_full E_k and
 // m = E_k' M_full E_k), mu = m_xx, and the rail's block among the coordinates.
 TranslationalJoint::TranslationalJoint(const Model& model, int index,
                                        const Eigen::SparseMatrix<double>& fullMass,
@@ -30,6 +30,15 @@ TranslationalJoint::TranslationalJoint(const Model& model, int index,
   mkk_ << fullMass.coeff(j.uFull, j.uFull), fullMass.coeff(j.uFull, j.vFull),
       fullMass.coeff(j.vFull, j.uFull), fullMass.coeff(j.vFull, j.vFull);
   mu_ = mkk_(0, 0);
+  detM_ = mkk_(0, 0) * mkk_(1, 1) - mkk_(0, 1) * mkk_(1, 0);
+  mInv_ << mkk_(1, 1) / detM_, -mkk_(0, 1) / detM_, -mkk_(1, 0) / detM_, mkk_(0, 0) / detM_;
+  // c = P' M_full E_k, its rows merged where P maps several parameters to one coordinate.
+  Eigen::MatrixXd cols = Eigen::MatrixXd::Zero(model.freeSize, 2);
+  for (auto [col, k] : {std::pair{&colU_, 0}, std::pair{&colV_, 1}})
+    for (auto [i, v] : *col)
+      if (model.freeIndex[i] >= 0) cols(model.freeIndex[i], k) += model.freeScale[i] * v;
+  for (int i = 0; i < model.freeSize; ++i)
+    if (cols(i, 0) != 0.0 || cols(i, 1) != 0.0) c_.push_back({i, cols(i, 0), cols(i, 1)});
   const Beam& M = model.beams[j.slider];
   const Beam& N = model.beams[j.rail];
   X0_ = M.reference(j.sliderX);
@@ -59,10 +68,10 @@ JointKinematics TranslationalJoint::kinematics() const {
   const std::size_t capacity = model_->beams[spec().rail].shape->evaluationCapacity();
   k.rail.reserve(capacity);
   for (int c = 0; c < 2; ++c) {
-    k.gIndex[c].reserve(capacity + 1);
-    k.gValue[c].reserve(capacity + 1);
+    k.gIndex[c].reserve(capacity);
+    k.gValue[c].reserve(capacity);
   }
-  k.weights = Eigen::VectorXd::Zero(model_->beams[spec().rail].params() / 3);
+  k.weights = Eigen::VectorXd::Zero(2 * (model_->beams[spec().rail].params() / 3));
   return k;
 }
 
@@ -128,94 +137,27 @@ void TranslationalJoint::subtractJdotForce(double xd, const Eigen::VectorXd& ful
 }
 
 void TranslationalJoint::constantColumns(Eigen::Ref<Eigen::MatrixXd> U) const {
-  for (auto [col, c] : {std::pair{&colU_, 0}, std::pair{&colV_, 1}})
-    for (auto [i, v] : *col)
-      if (model_->freeIndex[i] >= 0) U(model_->freeIndex[i], c) += model_->freeScale[i] * v;
+  for (const CEntry& e : c_) {
+    U(e.row, 0) += e.cx;
+    U(e.row, 1) += e.cy;
+  }
   U(xi(), 4) = 1.0;
 }
 
-void TranslationalJoint::keepRailInverse(const BandedLdlt& m0) {
+// J6: g_x, g_y = G', the slider rows of J on (xi, rail): the tangent on xi, N*_i on the rail's
+// u, v.
+void TranslationalJoint::fillColumns(const JointKinematics& jk,
+                                     Eigen::Ref<Eigen::MatrixXd> U) const {
   const Beam& N = model_->beams[spec().rail];
-  const int B = railHi_ - railLo_, nodes = N.params() / 3;
-  railInverse_[0].resize(0, 0);
-  railInverse_[1].resize(0, 0);
-  if (B <= 0 || static_cast<long>(B) * 2 * nodes > kRailInverseLimit) return;
-  Eigen::VectorXd e(model_->freeSize);
-  for (int c = 0; c < 2; ++c) {
-    railInverse_[c] = Eigen::MatrixXd::Zero(B, nodes);
-    for (int i = 0; i < nodes; ++i) {
-      const int p = N.offset + 3 * i + c, f = model_->freeIndex[p];
-      if (f < 0) continue;
-      e.setZero();
-      e[f] = model_->freeScale[p];
-      m0.solveInPlace(e, railLo_, railHi_);
-      railInverse_[c].col(i) = e.segment(railLo_, B);
-    }
-  }
-}
-
-// J6: g = G', the slider rows of J on (xi, rail): the tangent on xi, N*_i on the rail's u, v.
-// M0 is block diagonal (beams share mass only through pins, xi sits alone on the diagonal),
-// so only the rail's block and xi need solving: z = M0^-1 g by a solve on the block, or as
-// sum_i N*_i M0^-1 e_i from the kept columns, one matrix-vector product over the support's
-// nodes (the same up to round-off).
-void TranslationalJoint::fillColumns(JointKinematics& jk, const BandedLdlt& m0,
-                                     Eigen::Ref<Eigen::MatrixXd> U,
-                                     Eigen::Ref<Eigen::MatrixXd> Z) const {
-  const Joint& j = spec();
-  const Beam& N = model_->beams[j.rail];
   for (int c = 0; c < 2; ++c) {
     auto col = U.col(kFirstG + c);
     col.setZero();
-    jk.gIndex[c].assign(1, j.xi);
-    jk.gValue[c].assign(1, jk.tangent[c]);
+    col[xi()] = jk.tangent[c];
     for (std::size_t e = 0; e < jk.rail.size(); ++e) {
       const int i = N.offset + 3 * jk.rail.index[e] + c, f = model_->freeIndex[i];
-      if (f < 0) continue;
-      jk.gIndex[c].push_back(f);
-      jk.gValue[c].push_back(model_->freeScale[i] * jk.rail.N[e]);
+      if (f >= 0) col[f] += model_->freeScale[i] * jk.rail.N[e];
     }
-    for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e) col[jk.gIndex[c][e]] += jk.gValue[c][e];
   }
-  const int B = railHi_ - railLo_;
-  if (railInverse_[0].size() > 0 && jk.rail.size() > 0) {
-    const auto [lo, hi] = std::minmax_element(jk.rail.index.begin(), jk.rail.index.end());
-    jk.weightsFirst = *lo;
-    jk.weightsCount = *hi - *lo + 1;
-    jk.weights.head(jk.weightsCount).setZero();
-    for (std::size_t e = 0; e < jk.rail.size(); ++e)
-      jk.weights[jk.rail.index[e] - jk.weightsFirst] = jk.rail.N[e];
-  }
-  for (int c = 0; c < 2; ++c) {
-    auto z = Z.col(kFirstG + c);
-    if (railInverse_[c].size() > 0) {
-      z.setZero();
-      if (jk.rail.size() > 0)
-        z.segment(railLo_, B).noalias() =
-            railInverse_[c].middleCols(jk.weightsFirst, jk.weightsCount) *
-            jk.weights.head(jk.weightsCount);
-      z[j.xi] = jk.tangent[c];
-    } else {
-      z = U.col(kFirstG + c);
-      if (B > 0) m0.solveInPlace(z, railLo_, railHi_);
-    }
-    z[j.xi] /= mu_;
-  }
-}
-
-double TranslationalJoint::gDot(const JointKinematics& jk, int c,
-                                const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  double sum = 0.0;
-  for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e) sum += jk.gValue[c][e] * x[jk.gIndex[c][e]];
-  return sum;
-}
-
-// S^-1 = [[-m, I, 0], [I, 0, 0], [0, 0, -1/mu]] for the ordering (c, g, e_xi).
-void TranslationalJoint::addInverseS(Eigen::Ref<Eigen::MatrixXd> C) const {
-  C.block<2, 2>(0, 0) -= mkk_;
-  C.block<2, 2>(0, 2) += Eigen::Matrix2d::Identity();
-  C.block<2, 2>(2, 0) += Eigen::Matrix2d::Identity();
-  C(4, 4) -= 1.0 / mu_;
 }
 
 // S = [[0 0 1 0 0] [0 0 0 1 0] [1 0 m_xx m_xy 0] [0 1 m_yx m_yy 0] [0 0 0 0 -mu]].
@@ -227,6 +169,130 @@ Eigen::Matrix<double, TranslationalJoint::kRank, TranslationalJoint::kRank> Tran
   S.block<2, 2>(2, 2) = mkk_;
   S(4, 4) = -mu_;
   return S;
+}
+
+// J7: M1 = M0 - c m^-1 c'. c's rows are the slider beam's parameters that share mass with
+// (u_k, v_k), so M1 keeps M0's blocks (and, for a slider point at a beam's end, its band).
+void TranslationalJoint::addCondensation(std::vector<Eigen::Triplet<double>>& entries) const {
+  for (const CEntry& r : c_)
+    for (const CEntry& s : c_) {
+      const Eigen::Vector2d cr(r.cx, r.cy), cs(s.cx, s.cy);
+      entries.emplace_back(r.row, s.row, -cr.dot(mInv_ * cs));
+    }
+}
+
+void TranslationalJoint::prepareSolve(const BandedLdlt& m1) {
+  const int n = model_->freeSize;
+  cInverse_ = Eigen::MatrixXd::Zero(n, 2);
+  for (const CEntry& e : c_) {
+    cInverse_(e.row, 0) = e.cx;
+    cInverse_(e.row, 1) = e.cy;
+  }
+  for (int c = 0; c < 2; ++c) m1.solveInPlace(cInverse_.col(c));
+  const Beam& N = model_->beams[spec().rail];
+  const int B = railHi_ - railLo_, nodes = N.params() / 3;
+  railInverse_.resize(0, 0);
+  if (B <= 0 || static_cast<long>(B) * 2 * nodes > kRailInverseLimit) return;
+  railInverse_ = Eigen::MatrixXd::Zero(B, 2 * nodes);
+  Eigen::VectorXd e(n);
+  for (int i = 0; i < nodes; ++i)
+    for (int c = 0; c < 2; ++c) {
+      const int p = N.offset + 3 * i + c, f = model_->freeIndex[p];
+      if (f < 0) continue;
+      e.setZero();
+      e[f] = model_->freeScale[p];
+      m1.solveInPlace(e, railLo_, railHi_);
+      railInverse_.col(2 * i + c) = e.segment(railLo_, B);
+    }
+}
+
+// J7: g_r's entries, the scalars, and z = M1^-1 (g_r n + c p). M1 is block diagonal (beams
+// share mass only through pins, xi sits alone on the diagonal), so g_r n needs solving only
+// on the rail's block: by a solve there, or as sum_i n_c N*_i M1^-1 e_i from the kept columns,
+// one matrix-vector product over the support's nodes (the same up to round-off).
+void TranslationalJoint::fillSolve(JointKinematics& jk, const BandedLdlt& m1,
+                                   Eigen::Ref<Eigen::VectorXd> z) const {
+  const Beam& N = model_->beams[spec().rail];
+  for (int c = 0; c < 2; ++c) {
+    jk.gIndex[c].clear();
+    jk.gValue[c].clear();
+    for (std::size_t e = 0; e < jk.rail.size(); ++e) {
+      const int i = N.offset + 3 * jk.rail.index[e] + c, f = model_->freeIndex[i];
+      if (f < 0) continue;
+      jk.gIndex[c].push_back(f);
+      jk.gValue[c].push_back(model_->freeScale[i] * jk.rail.N[e]);
+    }
+  }
+  const Eigen::Vector2d& t = jk.tangent;
+  jk.a = mkk_ * t;
+  jk.tau = t.dot(jk.a);
+  jk.n = Eigen::Vector2d(-t.y(), t.x());
+  jk.p = mInv_ * jk.n;
+  jk.beta = detM_ / jk.tau;
+  const int B = railHi_ - railLo_;
+  if (railInverse_.size() > 0) {
+    z.noalias() = cInverse_ * jk.p;
+    if (jk.rail.size() == 0) return;
+    const auto [lo, hi] = std::minmax_element(jk.rail.index.begin(), jk.rail.index.end());
+    jk.weightsFirst = *lo;
+    jk.weightsCount = *hi - *lo + 1;
+    auto w = jk.weights.head(2 * jk.weightsCount);
+    w.setZero();
+    for (std::size_t e = 0; e < jk.rail.size(); ++e)
+      for (int c = 0; c < 2; ++c)
+        w[2 * (jk.rail.index[e] - jk.weightsFirst) + c] = jk.rail.N[e] * jk.n[c];
+    z.segment(railLo_, B).noalias() +=
+        railInverse_.middleCols(2 * jk.weightsFirst, 2 * jk.weightsCount) * w;
+  } else {
+    z.setZero();
+    for (int c = 0; c < 2; ++c)
+      for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e)
+        z[jk.gIndex[c][e]] += jk.n[c] * jk.gValue[c][e];
+    if (B > 0) m1.solveInPlace(z, railLo_, railHi_);
+    z.noalias() += cInverse_ * jk.p;
+  }
+}
+
+double TranslationalJoint::hDot(const JointKinematics& jk, const Eigen::Vector2d& gamma,
+                                const Eigen::Vector2d& kappa,
+                                const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  double sum = 0.0;
+  for (int c = 0; c < 2; ++c) {
+    double g = 0.0;
+    for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e) g += jk.gValue[c][e] * x[jk.gIndex[c][e]];
+    sum += gamma[c] * g;
+  }
+  for (const CEntry& e : c_) sum += (e.cx * kappa.x() + e.cy * kappa.y()) * x[e.row];
+  return sum;
+}
+
+void TranslationalJoint::hSubtract(const JointKinematics& jk, double s,
+                                   const Eigen::Vector2d& gamma, const Eigen::Vector2d& kappa,
+                                   Eigen::Ref<Eigen::VectorXd> x) const {
+  for (int c = 0; c < 2; ++c) {
+    const double sc = s * gamma[c];
+    for (std::size_t e = 0; e < jk.gIndex[c].size(); ++e)
+      x[jk.gIndex[c][e]] -= sc * jk.gValue[c][e];
+  }
+  for (const CEntry& e : c_) x[e.row] -= s * (e.cx * kappa.x() + e.cy * kappa.y());
+}
+
+double TranslationalJoint::wDot(const JointKinematics& jk,
+                                const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return hDot(jk, jk.n, jk.p, x);
+}
+
+double TranslationalJoint::eliminateXi(const JointKinematics& jk,
+                                       Eigen::Ref<Eigen::VectorXd> x) const {
+  const double bXi = x[xi()];
+  x[xi()] = 0.0;
+  hSubtract(jk, bXi / jk.tau, jk.a, jk.tangent, x);
+  return bXi;
+}
+
+void TranslationalJoint::recoverXi(const JointKinematics& jk, double bXi,
+                                   Eigen::Ref<Eigen::VectorXd> x) const {
+  x[xi()] = (bXi - hDot(jk, jk.a, jk.tangent, x)) / jk.tau;
 }
 
 // Eq. 26 from both sides: beam M's own interpolation at x_B^M, beam N's field at s.

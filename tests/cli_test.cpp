@@ -136,7 +136,7 @@ TEST(Cli, CheckReportsWhatEachSceneModels) {
       << r.output;
   EXPECT_TRUE(has(r, "unknowns: 1 sliding coordinate xi")) << r.output;
   EXPECT_TRUE(has(r, "unknowns: 38 = 37 free parameters + 1 sliding coordinate\n")) << r.output;
-  EXPECT_TRUE(has(r, "M(q) by a rank-5 Woodbury update")) << r.output;
+  EXPECT_TRUE(has(r, "xi eliminated, then a rank-1 Woodbury update")) << r.output;
   EXPECT_TRUE(has(r, "its end stop's force")) << r.output;
   EXPECT_FALSE(has(r, "not built")) << r.output;
 

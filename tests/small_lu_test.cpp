@@ -33,10 +33,10 @@ TEST(SmallLu, SolvesAsEigensPartialPivotingLu) {
     }
 }
 
-// The capacitance's own shape: symmetric, indefinite, with a zero diagonal block
-// (S^-1 = [[-m, I, 0], [I, 0, 0], [0, 0, -1/mu]] plus U' M0^-1 U), which an LU without
-// pivoting cannot factor when U' M0^-1 U is small there.
-TEST(SmallLu, FactorsASaddlePointCapacitance) {
+// A saddle-point matrix: symmetric, indefinite, with a zero diagonal block (the shape of the
+// joints' earlier rank-5 capacitance, S^-1 + U' M0^-1 U), which an LU without pivoting cannot
+// factor.
+TEST(SmallLu, FactorsASaddlePointMatrix) {
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(5, 5);
   C.block(0, 0, 2, 2) << -1.0, 0.1, 0.1, -2.0;
   C.block(0, 2, 2, 2).setIdentity();

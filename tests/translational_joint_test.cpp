@@ -2,8 +2,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <random>
+#include <sstream>
 
 #include "engine/observables.hpp"
 #include "engine/simulator.hpp"
@@ -413,6 +415,99 @@ TEST(TranslationalJoint, InverseMassSolvesTheExactMassWithKeptOrSolvedRailColumn
       Eigen::VectorXd e = Eigen::VectorXd::Zero(m.freeSize);
       e[i] = 1.0;
       EXPECT_LT((M * z - e).cwiseAbs().maxCoeff(), 1e-10) << nodes << " nodes, column " << i;
+    }
+  }
+}
+
+namespace {
+
+// The paper's joint scene with `extra` TOML appended (more beams and joints).
+std::unique_ptr<Built> buildWith(const std::string& extra, const std::string& remove = "") {
+  std::ifstream in(test::scenepath("translational_joint.toml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  if (!remove.empty()) {
+    const std::size_t at = s.find(remove);
+    EXPECT_NE(at, std::string::npos);
+    s.erase(at, remove.size());
+  }
+  auto b = std::make_unique<Built>();
+  b->scene = parseScene(s + extra, "translational_joint+.toml");
+  b->model = buildModel(b->scene);
+  b->dyn = std::make_shared<const Dynamics>(Dynamics::build(b->model));
+  return b;
+}
+
+}  // namespace
+
+// The solve eliminates each xi and updates the constant M1 = M0 - c m^-1 c' by one rank-one
+// term per joint (docs/joint-dynamics.md, J7). Where that could go wrong: two sliders on one
+// rail (their terms couple through the rail: a 2 x 2 capacitance), a slider point inside its
+// beam (c m^-1 c' widens M1's band there), and a slider beam pinned to its own rail (c and the
+// rail in one block of M1). In each, M(q) as implemented is J' M_full J (J by finite
+// differences of d(q)) and the solve inverts it.
+TEST(TranslationalJoint, InverseMassSolvesTheExactMassWithTwoSlidersOrAPinnedSlider) {
+  const std::string secondSlider = R"(
+[[beam]]
+name = "M2"
+start = [12.0, 0.0]
+end = [16.0, 0.0]
+EA = 1e4
+GA = 1e4
+EI = 50.0
+rhoA = 1.0
+rhoI = 0.1
+[beam.discretization]
+method = "efg"
+nodes = 5
+support = "2h"
+gauss = 3
+[[joint]]
+name = "B2"
+kind = "translational"
+slider = { beam = "M2", at = 0.3 }
+rail = "N"
+alpha = 0.0
+)";
+  const std::string pinToRail = R"(
+[[joint]]
+name = "P"
+kind = "revolute"
+a = { beam = "M", at = "start" }
+b = { beam = "N", at = 0.0 }
+)";
+  const std::string groundPin = R"([[support]]
+name = "A"
+beam = "M"
+at = "start"
+fix = ["u", "v"]     # pin
+)";
+  for (const auto& [name, b] : {std::pair{"two sliders", buildWith(secondSlider)},
+                                std::pair{"pinned to its rail", buildWith(pinToRail, groundPin)}}) {
+    const Model& m = b->model;
+    ASSERT_EQ(m.joints.size(), std::string(name) == "two sliders" ? 2u : 1u) << name;
+    Eigen::VectorXd q = randomQ(m, 0.05, 7.3, 6);
+    if (m.joints.size() > 1) q[m.joints[1].xi] = -2.1;
+    const Eigen::MatrixXd J = jacobianFd(*b->dyn, q);
+    const Eigen::MatrixXd ref = J.transpose() * Eigen::MatrixXd(b->dyn->fullMass()) * J;
+    const Eigen::MatrixXd M = b->dyn->generalizedMass(q);
+    EXPECT_LT((M - ref).cwiseAbs().maxCoeff(), 1e-8 * ref.cwiseAbs().maxCoeff()) << name;
+    DynamicsWorkspace ws = b->dyn->workspace();
+    std::vector<int> columns = {0, m.freeIndex[m.beams[1].offset + 3 * 4 + 1]};
+    for (const Joint& j : m.joints) columns.push_back(j.xi);
+    for (const Beam& beam : m.beams)  // the u and v of each beam's end node, where free
+      for (int p : {3, 2})
+        if (const int f = m.freeIndex[beam.offset + beam.params() - p]; f >= 0)
+          columns.push_back(f);
+    ASSERT_GE(columns.size(), m.joints.size() + 3) << name;
+    for (int i : columns) {
+      ASSERT_GE(i, 0) << name;
+      Eigen::VectorXd z(m.freeSize);
+      b->dyn->inverseMassColumn(i, q, z, ws);
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(m.freeSize);
+      e[i] = 1.0;
+      EXPECT_LT((M * z - e).cwiseAbs().maxCoeff(), 1e-10) << name << ", column " << i;
     }
   }
 }

@@ -301,8 +301,11 @@ void evaluatedLines(Report& r, const Model& model, const Dynamics* dyn, bool dyn
         n, n, dyn->massHalfBandwidth());
     if (xis > 0)
       mass += s.jointMass == SolverSpec::JointMass::Exact
-                  ? fmt::format(", M(q) by a rank-{} Woodbury update per right-hand side", 5 * xis)
-                  : fmt::format(", the rank-{} update frozen at q0", 5 * xis);
+                  ? fmt::format(
+                        ", M(q) = M1 + a rank-{} term: xi eliminated, then a rank-{} "
+                        "Woodbury update per right-hand side",
+                        2 * xis, xis)
+                  : fmt::format(", M(q)'s rank-{} term frozen at q0", 2 * xis);
     if (model.lagrangeCount() > 0)
       mass += fmt::format(", {} projected out",
                           plural(model.lagrangeCount(), "constraint", "constraints"));
