@@ -112,7 +112,7 @@ void Dynamics::buildMass() {
   fullMass_ = massMatrix(model);
   mass0_ = restrictToFree(fullMass_, model);
   for (int k = 0; k < static_cast<int>(model.joints.size()); ++k) {
-    joints_.emplace_back(model, k, fullMass_, mass0_);
+    joints_.emplace_back(model, k, fullMass_);
     mass0_.coeffRef(joints_.back().xi(), joints_.back().xi()) += joints_.back().mu();
     const Joint& j = model.joints[k];
     if (j.stop)
@@ -121,15 +121,15 @@ void Dynamics::buildMass() {
       stops_.emplace_back(std::nullopt);
   }
   buildDrives();
-  Eigen::SparseMatrix<double> mass1 = mass0_;
+  mass1_ = mass0_;
   if (!joints_.empty()) {
     std::vector<Eigen::Triplet<double>> t;
     for (const TranslationalJoint& j : joints_) j.addCondensation(t);
     Eigen::SparseMatrix<double> condensation(mass0_.rows(), mass0_.cols());
     condensation.setFromTriplets(t.begin(), t.end());
-    mass1 += condensation;
+    mass1_ += condensation;
   }
-  if (!massFactor_.factor(mass1))
+  if (!massFactor_.factor(mass1_))
     throw ModelError("beam", "the mass matrix is not positive definite");
 }
 
@@ -224,7 +224,7 @@ void Dynamics::buildJointSolve() {
   const int n = model_->freeSize, J = static_cast<int>(joints_.size());
   constU_ = Eigen::MatrixXd::Zero(n, kCols * J);
   for (int k = 0; k < J; ++k) joints_[k].constantColumns(constU_.middleCols(kCols * k, kCols));
-  for (TranslationalJoint& j : joints_) j.prepareSolve(massFactor_);
+  for (TranslationalJoint& j : joints_) j.prepareSolve(mass1_, massFactor_);
 }
 
 // External loads as full vectors with a unit factor, and their histories' breakpoints.

@@ -1,6 +1,6 @@
 #pragma once
 // LU factorisation with partial pivoting, P A = L U, of a small dense matrix: the joints'
-// capacitance (one row per joint, factored once per right-hand side, J7 of
+// capacitance (one row per joint, factored once per evaluation of M(q), J7 of
 // docs/joint-dynamics.md; issue 20: Eigen's general LU spent more on its blocking and dispatch
 // than on the few flops of a matrix this small). Plain loops; storage is allocated by the
 // constructor only, so factor and solve allocate nothing. A zero pivot is not reported: it

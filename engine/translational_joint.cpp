@@ -20,8 +20,7 @@ void railShape(const Beam& rail, double s, ShapeEval& e) {
 // The constant data of J6/J7: the columns of M_full at the slider point (c = P' M_full E_k and
 // m = E_k' M_full E_k), mu = m_xx, and the rail's block among the coordinates.
 TranslationalJoint::TranslationalJoint(const Model& model, int index,
-                                       const Eigen::SparseMatrix<double>& fullMass,
-                                       const Eigen::SparseMatrix<double>& mass0)
+                                       const Eigen::SparseMatrix<double>& fullMass)
     : model_(&model), index_(index) {
   const Joint& j = spec();
   for (auto [col, out] : {std::pair{j.uFull, &colU_}, std::pair{j.vFull, &colV_}})
@@ -51,16 +50,6 @@ TranslationalJoint::TranslationalJoint(const Model& model, int index,
       railLo_ = std::min(railLo_, model.freeIndex[i]);
       railHi_ = std::max(railHi_, model.freeIndex[i] + 1);
     }
-  // Widen to a block of M0: pins couple the rail's mass to other beams'.
-  for (int lo = -1, hi = -1; railLo_ < railHi_ && (lo != railLo_ || hi != railHi_);) {
-    lo = railLo_;
-    hi = railHi_;
-    for (int c = lo; c < hi; ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(mass0, c); it; ++it) {
-        railLo_ = std::min(railLo_, static_cast<int>(it.row()));
-        railHi_ = std::max(railHi_, static_cast<int>(it.row()) + 1);
-      }
-  }
 }
 
 JointKinematics TranslationalJoint::kinematics() const {
@@ -181,7 +170,19 @@ void TranslationalJoint::addCondensation(std::vector<Eigen::Triplet<double>>& en
     }
 }
 
-void TranslationalJoint::prepareSolve(const BandedLdlt& m1) {
+void TranslationalJoint::prepareSolve(const Eigen::SparseMatrix<double>& mass1,
+                                      const BandedLdlt& m1) {
+  // Widen the rail's range to a block of M1: pins couple the rail's mass to other beams', and
+  // the condensation couples c's rows (the slider beam's, which may be pinned to the rail).
+  for (int lo = -1, hi = -1; railLo_ < railHi_ && (lo != railLo_ || hi != railHi_);) {
+    lo = railLo_;
+    hi = railHi_;
+    for (int col = lo; col < hi; ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(mass1, col); it; ++it) {
+        railLo_ = std::min(railLo_, static_cast<int>(it.row()));
+        railHi_ = std::max(railHi_, static_cast<int>(it.row()) + 1);
+      }
+  }
   const int n = model_->freeSize;
   cInverse_ = Eigen::MatrixXd::Zero(n, 2);
   for (const CEntry& e : c_) {

@@ -47,10 +47,7 @@ class TranslationalJoint {
   static constexpr int kFirstG = 2;  // g_x, g_y are columns kFirstG, kFirstG + 1; the rest constant
 
   // `model` must outlive the joint (the Dynamics holding both shares its ownership).
-  // mass0: the constant part of M on the generalized coordinates, whose block holding the
-  // rail is the only one the joint's rank-one column needs solved (J7).
-  TranslationalJoint(const Model& model, int index, const Eigen::SparseMatrix<double>& fullMass,
-                     const Eigen::SparseMatrix<double>& mass0);
+  TranslationalJoint(const Model& model, int index, const Eigen::SparseMatrix<double>& fullMass);
 
   const Joint& spec() const { return model_->joints[index_]; }
   int xi() const { return spec().xi; }  // index of xi among the generalized coordinates
@@ -81,12 +78,12 @@ class TranslationalJoint {
   // J7: the entries of -c m^-1 c' (c = P' M_full E_k), which turn M0 into M1, the constant
   // part of M(q) = M1 + h m h'.
   void addCondensation(std::vector<Eigen::Triplet<double>>& entries) const;
-  // J7: M1^-1 c, and M1^-1 of each rail parameter's unit vector on the rail's block, kept where
-  // it is small (the block's size times twice the rail's nodes at most kRailInverseLimit
-  // doubles): then fillSolve gathers z from it instead of solving. Call once, after M1 is
-  // factored.
+  // J7: the block of M1 (mass1, factored in m1) that holds the rail, the only one the joint's
+  // rank-one column needs solved; M1^-1 c; and M1^-1 of each rail parameter's unit vector on
+  // that block, kept where it is small (the block's size times twice the rail's nodes at most
+  // kRailInverseLimit doubles): then fillSolve gathers z from it instead of solving. Call once.
   static constexpr long kRailInverseLimit = 1L << 18;  // 2 MiB
-  void prepareSolve(const BandedLdlt& m1);
+  void prepareSolve(const Eigen::SparseMatrix<double>& mass1, const BandedLdlt& m1);
   // J7: the sparse g and the scalars of jk at this q, and z = M1^-1 w, w = h_r n (the rank-one
   // column of the Schur complement of xi); needs expand() first.
   void fillSolve(JointKinematics& jk, const BandedLdlt& m1, Eigen::Ref<Eigen::VectorXd> z) const;
@@ -124,7 +121,7 @@ class TranslationalJoint {
                  const Eigen::Vector2d& kappa, Eigen::Ref<Eigen::VectorXd> x) const;
   Eigen::Vector2d X0_ = Eigen::Vector2d::Zero();  // reference position of the slider point
   Eigen::Vector2d railStart_ = Eigen::Vector2d::Zero(), railAxis_ = Eigen::Vector2d::Zero();
-  // The block of M0 that holds the rail's free parameters: the rail alone, or with the beams
+  // The block of M1 that holds the rail's free parameters: the rail alone, or with the beams
   // pinned to it (no coupling between [railLo_, railHi_) and the other coordinates).
   int railLo_ = 0, railHi_ = 0;
   // railInverse_ column 2 i + c: M1^-1 e_f on [railLo_, railHi_) for f the generalized

@@ -399,9 +399,9 @@ TEST(PinJoint, PinForcesAndReactionsMoveEachLinksCentreOfMass) {
 
 // A slider on a pinned rail: the joint scene with its rail's end D pinned to a post (a third
 // beam, pinned to the ground at its foot) instead of rolling on the ground. The pin couples the
-// rail's mass to the post's, so the Woodbury columns must solve the block of M0 holding both:
-// M(q) z = e_i for z = M(q)^-1 e_i, with M(q) = M0 + W S W' assembled densely (no block solve),
-// at a deformed state with the slider away from its start.
+// rail's mass to the post's, so the joint's rank-one column (J7) must be solved on the block
+// of M1 holding both: M(q) z = e_i for z = M(q)^-1 e_i, with M(q) = M0 + W S W' assembled
+// densely (J6, no block solve), at a deformed state with the slider away from its start.
 TEST(PinJoint, SliderOnAPinnedRailSolvesTheExactMassMatrix) {
   Scene scene = loadScene(test::scenepath("translational_joint.toml"));
   BeamSpec post = scene.spec.beams[0];

@@ -391,8 +391,9 @@ TEST(TranslationalJoint, ImpulseStopIntegrationIsStableAtBaseStep) {
   }
 }
 
-// M(q)^-1 through the Woodbury update (kept rail columns of M0^-1, sparse capacitance, small
-// LU; issue 20) solves the exact M(q) = J' M_full J as assembled densely: with the paper's
+// M(q)^-1 as the solve forms it (J7: xi eliminated, a rank-one update of M1's factor, with
+// M1^-1's rail columns kept or the rail's block solved; issue 20) solves the exact
+// M(q) = J' M_full J as assembled densely (J6): with the paper's
 // 9-node rail (columns kept) and with a 300-node rail, too long to keep them (the rail's
 // block solved per evaluation instead). Columns of xi, of a rail node near s, and of beam M.
 TEST(TranslationalJoint, InverseMassSolvesTheExactMassWithKeptOrSolvedRailColumns) {
@@ -421,19 +422,20 @@ TEST(TranslationalJoint, InverseMassSolvesTheExactMassWithKeptOrSolvedRailColumn
 
 namespace {
 
-// The paper's joint scene with `extra` TOML appended (more beams and joints).
-std::unique_ptr<Built> buildWith(const std::string& extra, const std::string& remove = "") {
+// The paper's joint scene with `remove` taken out and `extra` TOML appended (more beams and
+// joints), and `sets` applied.
+std::unique_ptr<Built> buildWith(const std::string& extra, const std::string& remove,
+                                 const std::vector<std::string>& sets) {
   std::ifstream in(test::scenepath("translational_joint.toml"));
   std::stringstream text;
   text << in.rdbuf();
   std::string s = text.str();
-  if (!remove.empty()) {
-    const std::size_t at = s.find(remove);
-    EXPECT_NE(at, std::string::npos);
+  if (const std::size_t at = s.find(remove); !remove.empty()) {
+    if (at == std::string::npos) throw std::runtime_error("not in the joint scene: " + remove);
     s.erase(at, remove.size());
   }
   auto b = std::make_unique<Built>();
-  b->scene = parseScene(s + extra, "translational_joint+.toml");
+  b->scene = parseScene(s + extra, "translational_joint+.toml", sets);
   b->model = buildModel(b->scene);
   b->dyn = std::make_shared<const Dynamics>(Dynamics::build(b->model));
   return b;
@@ -483,31 +485,45 @@ beam = "M"
 at = "start"
 fix = ["u", "v"]     # pin
 )";
-  for (const auto& [name, b] : {std::pair{"two sliders", buildWith(secondSlider)},
-                                std::pair{"pinned to its rail", buildWith(pinToRail, groundPin)}}) {
-    const Model& m = b->model;
-    ASSERT_EQ(m.joints.size(), std::string(name) == "two sliders" ? 2u : 1u) << name;
-    Eigen::VectorXd q = randomQ(m, 0.05, 7.3, 6);
-    if (m.joints.size() > 1) q[m.joints[1].xi] = -2.1;
-    const Eigen::MatrixXd J = jacobianFd(*b->dyn, q);
-    const Eigen::MatrixXd ref = J.transpose() * Eigen::MatrixXd(b->dyn->fullMass()) * J;
-    const Eigen::MatrixXd M = b->dyn->generalizedMass(q);
-    EXPECT_LT((M - ref).cwiseAbs().maxCoeff(), 1e-8 * ref.cwiseAbs().maxCoeff()) << name;
-    DynamicsWorkspace ws = b->dyn->workspace();
-    std::vector<int> columns = {0, m.freeIndex[m.beams[1].offset + 3 * 4 + 1]};
-    for (const Joint& j : m.joints) columns.push_back(j.xi);
-    for (const Beam& beam : m.beams)  // the u and v of each beam's end node, where free
-      for (int p : {3, 2})
-        if (const int f = m.freeIndex[beam.offset + beam.params() - p]; f >= 0)
-          columns.push_back(f);
-    ASSERT_GE(columns.size(), m.joints.size() + 3) << name;
-    for (int i : columns) {
-      ASSERT_GE(i, 0) << name;
-      Eigen::VectorXd z(m.freeSize);
-      b->dyn->inverseMassColumn(i, q, z, ws);
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(m.freeSize);
-      e[i] = 1.0;
-      EXPECT_LT((M * z - e).cwiseAbs().maxCoeff(), 1e-10) << name << ", column " << i;
-    }
-  }
+  struct Case {
+    const char* name;
+    std::string extra, remove;
+    std::size_t joints;
+  };
+  for (const Case& c : {Case{"two sliders", secondSlider, "", 2},
+                        Case{"pinned to its rail", pinToRail, groundPin, 1}})
+    for (const char* nodes : {"9", "300"})  // the rail's M1^-1 columns kept, or its block solved
+      for (const char* mass : {"exact", "constant"}) {
+        const std::string name = std::string(c.name) + ", " + nodes + " rail nodes, " + mass;
+        const auto b = buildWith(c.extra, c.remove,
+                                 {std::string("beam.N.discretization.nodes=") + nodes,
+                                  std::string("solver.joint_mass=\"") + mass + "\""});
+        const Model& m = b->model;
+        ASSERT_EQ(m.joints.size(), c.joints) << name;
+        ASSERT_EQ(b->dyn->exactJointMass(), std::string(mass) == "exact") << name;
+        Eigen::VectorXd q = randomQ(m, 0.05, 7.3, 6);
+        if (m.joints.size() > 1) q[m.joints[1].xi] = -2.1;
+        const Eigen::MatrixXd M = b->dyn->generalizedMass(q);
+        if (std::string(mass) == "exact") {
+          const Eigen::MatrixXd J = jacobianFd(*b->dyn, q);
+          const Eigen::MatrixXd ref = J.transpose() * Eigen::MatrixXd(b->dyn->fullMass()) * J;
+          EXPECT_LT((M - ref).cwiseAbs().maxCoeff(), 1e-8 * ref.cwiseAbs().maxCoeff()) << name;
+        }
+        DynamicsWorkspace ws = b->dyn->workspace();
+        std::vector<int> columns = {0, m.freeIndex[m.beams[1].offset + 3 * 4 + 1]};
+        for (const Joint& j : m.joints) columns.push_back(j.xi);
+        for (const Beam& beam : m.beams)  // the u and v of each beam's end node, where free
+          for (int p : {3, 2})
+            if (const int f = m.freeIndex[beam.offset + beam.params() - p]; f >= 0)
+              columns.push_back(f);
+        ASSERT_GE(columns.size(), m.joints.size() + 3) << name;
+        for (int i : columns) {
+          ASSERT_GE(i, 0) << name;
+          Eigen::VectorXd z(m.freeSize);
+          b->dyn->inverseMassColumn(i, q, z, ws);
+          Eigen::VectorXd e = Eigen::VectorXd::Zero(m.freeSize);
+          e[i] = 1.0;
+          EXPECT_LT((M * z - e).cwiseAbs().maxCoeff(), 1e-10) << name << ", column " << i;
+        }
+      }
 }
