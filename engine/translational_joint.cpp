@@ -161,7 +161,8 @@ Eigen::Matrix<double, TranslationalJoint::kRank, TranslationalJoint::kRank> Tran
 }
 
 // J7: M1 = M0 - c m^-1 c'. c's rows are the slider beam's parameters that share mass with
-// (u_k, v_k), so M1 keeps M0's blocks (and, for a slider point at a beam's end, its band).
+// (u_k, v_k): M1 couples them among themselves (prepareSolve widens the rail's block over
+// that), within M0's band for a slider point at a beam's end.
 void TranslationalJoint::addCondensation(std::vector<Eigen::Triplet<double>>& entries) const {
   for (const CEntry& r : c_)
     for (const CEntry& s : c_) {
