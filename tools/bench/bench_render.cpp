@@ -7,9 +7,13 @@
 //   mp4, webm, gif  the whole pipeline into a movie (draw; ffmpeg fed by a worker thread),
 //   png        the whole pipeline into PNG files (draw; libpng on a worker),
 //   ffmpeg alone    each movie format's ffmpeg encoding the same raw frames from memory,
+//              run in pairs with its pipeline (alone, pipeline, alone, ...; --pairs, 3): the
+//              medians of each and of the pairs' shares, so that both see the same machine,
 //   landing    the simulation with the steps landing on the frame times (efgsim render's
 //              frames, tools/common/frame_capture) against the first step at or after each.
-//   ./build/tools/efgsim_bench_render [frames] [--gl auto|egl|osmesa]   (frames >= 1; 90)
+//   ./build/tools/efgsim_bench_render [frames] [--gl auto|egl|osmesa] [--pairs N]
+//   (frames 1..100000, default 90; pairs 1..99, default 3)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +21,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <string>
+#include <vector>
 
 #include "engine/simulator.hpp"
 #include "engine/snapshot.hpp"
@@ -176,35 +181,24 @@ Breakdown profileFrames(Drawer& d, int passes) {
   return b;
 }
 
-// ffmpeg alone on the same frames, from memory, through the same writer thread as the
-// pipeline: the best of two runs after a short warm-up (its start-up and the page cache would
-// otherwise count against it).
-double ffmpegAlone(Drawer& d, const fs::path& dir, render::MovieFormat format) {
-  std::vector<std::vector<std::uint8_t>> raw;
-  for (std::size_t k = 0; k < d.size(); ++k) {
-    d.draw(k);
-    raw.push_back(d.rgba);
-  }
+// ffmpeg alone on the first `count` of the drawn frames, from memory, through the same writer
+// thread as the pipeline.
+double ffmpegAlone(const std::vector<std::vector<std::uint8_t>>& raw, std::size_t count,
+                   const fs::path& dir, render::MovieFormat format) {
   const std::string name = std::string("alone") + render::movieFormatInfo(format).extension;
-  double best = 0.0;
-  for (int run = 0; run < 3; ++run) {
-    const std::size_t count = run == 0 ? std::min<std::size_t>(10, raw.size()) : raw.size();
-    const auto t0 = Clock::now();
-    {
-      render::MovieWriter movie(dir / name, W, H, 30.0, format);
-      render::AsyncWriter writer(
-          [&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
-      std::vector<std::uint8_t> frame;
-      for (std::size_t k = 0; k < count; ++k) {
-        frame = raw[k];  // (the frames differ, as in the pipeline)
-        writer.push(frame);
-      }
-      writer.finish();
-      movie.finish();
+  const auto t0 = Clock::now();
+  {
+    render::MovieWriter movie(dir / name, W, H, 30.0, format);
+    render::AsyncWriter writer([&](const render::AsyncWriter::Frame& f, long) { movie.write(f); });
+    std::vector<std::uint8_t> frame;
+    for (std::size_t k = 0; k < count; ++k) {
+      frame = raw[k];  // (the frames differ, as in the pipeline)
+      writer.push(frame);
     }
-    if (run > 0) best = std::max(best, rate(t0, static_cast<int>(count)));
+    writer.finish();
+    movie.finish();
   }
-  return best;
+  return rate(t0, static_cast<int>(count));
 }
 
 // The whole pipeline into a movie: draw, then ffmpeg on a worker's pipe.
@@ -242,8 +236,41 @@ double pngPipeline(Drawer& d, const fs::path& dir) {
 
 struct Args {
   int frames = 90;
+  int pairs = 3;
   render::GlBackend gl = render::GlBackend::Auto;
 };
+
+// A movie format's figures: the medians of its runs alone and in the pipeline, and of the
+// pairs' shares (pipeline / alone), with their range.
+struct MovieFigures {
+  double alone = 0.0, pipeline = 0.0, share = 0.0, shareMin = 0.0, shareMax = 0.0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// After a short warm-up of ffmpeg alone (its start-up and the page cache would otherwise
+// count against the first run), `pairs` runs alone and in the pipeline, interleaved.
+MovieFigures measureMovie(Drawer& d, const std::vector<std::vector<std::uint8_t>>& raw,
+                          const fs::path& dir, render::MovieFormat format, int pairs) {
+  ffmpegAlone(raw, std::min<std::size_t>(10, raw.size()), dir, format);
+  std::vector<double> alone, pipeline, share;
+  for (int i = 0; i < pairs; ++i) {
+    alone.push_back(ffmpegAlone(raw, raw.size(), dir, format));
+    pipeline.push_back(moviePipeline(d, dir, format));
+    share.push_back(pipeline.back() / alone.back());
+  }
+  MovieFigures m;
+  m.alone = median(alone);
+  m.pipeline = median(pipeline);
+  m.share = median(share);
+  m.shareMin = *std::min_element(share.begin(), share.end());
+  m.shareMax = *std::max_element(share.begin(), share.end());
+  return m;
+}
 
 // [frames] [--gl B]; false (with a message) for anything else.
 bool parseArgs(int argc, char** argv, Args& a) {
@@ -258,12 +285,22 @@ bool parseArgs(int argc, char** argv, Args& a) {
       a.gl = *b;
       continue;
     }
+    if (arg == "--pairs" && i + 1 < argc) {
+      char* end = nullptr;
+      const long n = std::strtol(argv[++i], &end, 10);
+      if (end == argv[i] || *end != '\0' || n < 1 || n > 99) {
+        printError("efgsim_bench_render: --pairs {}: 1 to 99\n", argv[i]);
+        return false;
+      }
+      a.pairs = static_cast<int>(n);
+      continue;
+    }
     char* end = nullptr;
     const long n = std::strtol(arg.c_str(), &end, 10);
     if (end == arg.c_str() || *end != '\0' || n < 1 || n > 100000) {
       printError(
           "efgsim_bench_render: {}: the number of frames, 1 to 100000 (default 90); "
-          "usage: efgsim_bench_render [frames] [--gl auto|egl|osmesa]\n",
+          "usage: efgsim_bench_render [frames] [--gl auto|egl|osmesa] [--pairs N]\n",
           arg);
       return false;
     }
@@ -273,8 +310,7 @@ bool parseArgs(int argc, char** argv, Args& a) {
 }
 
 void printFigures(const Args& a, const Drawer& d, const Simulated& sim, const Breakdown& b,
-                  double drawRate, const double alone[3], const double pipeline[3],
-                  double pngRate) {
+                  double drawRate, const MovieFigures movies[3], double pngRate) {
   fmt::print("frames {} at {}x{}, gl {}: {}\n", a.frames, W, H, d.gl.context().description(),
              d.gl.context().renderer());
   const char* lp = std::getenv("LP_NUM_THREADS");
@@ -289,12 +325,17 @@ void printFigures(const Args& a, const Drawer& d, const Simulated& sim, const Br
   const char* what[3] = {"MP4 ", "WebM", "GIF "};
   const char* how[3] = {"libx264 veryfast, one thread", "libvpx-vp9 realtime, one thread",
                         "palettegen/paletteuse"};
+  fmt::print("movies: medians of {} runs alone and {} in the pipeline, interleaved\n", a.pairs,
+             a.pairs);
   for (int f = 0; f < 3; ++f)
     fmt::print("{} ffmpeg alone   {:7.1f} frames/s ({}, raw RGBA frames from memory)\n", what[f],
-               alone[f], how[f]);
+               movies[f].alone, how[f]);
   for (int f = 0; f < 3; ++f)
-    fmt::print("{} pipeline       {:7.1f} frames/s ({:.0f} % of its ffmpeg alone{})\n", what[f],
-               pipeline[f], 100.0 * pipeline[f] / alone[f], f == 0 ? "; target 90 %" : "");
+    fmt::print(
+        "{} pipeline       {:7.1f} frames/s ({:.0f} % of its ffmpeg alone: the median of the "
+        "pairs' shares, range {:.0f}-{:.0f} %{})\n",
+        what[f], movies[f].pipeline, 100.0 * movies[f].share, 100.0 * movies[f].shareMin,
+        100.0 * movies[f].shareMax, f == 0 ? "; target 90 %" : "");
   fmt::print("PNG  pipeline       {:7.1f} frames/s (libpng level 2 on a worker; target 60)\n",
              pngRate);
   fmt::print(
@@ -321,13 +362,15 @@ int main(int argc, char** argv) {
   const Breakdown b = profileFrames(d, std::max(1, 90 / a.frames));
   const render::MovieFormat formats[3] = {render::MovieFormat::Mp4, render::MovieFormat::WebM,
                                           render::MovieFormat::Gif};
-  double alone[3], pipeline[3];
-  for (int f = 0; f < 3; ++f) {
-    alone[f] = ffmpegAlone(d, dir, formats[f]);
-    pipeline[f] = moviePipeline(d, dir, formats[f]);
+  std::vector<std::vector<std::uint8_t>> raw;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    d.draw(k);
+    raw.push_back(d.rgba);
   }
+  MovieFigures movies[3];
+  for (int f = 0; f < 3; ++f) movies[f] = measureMovie(d, raw, dir, formats[f], a.pairs);
   const double pngRate = pngPipeline(d, dir);
   fs::remove_all(dir);
-  printFigures(a, d, sim, b, drawRate, alone, pipeline, pngRate);
+  printFigures(a, d, sim, b, drawRate, movies, pngRate);
   return efgsim::kExitDone;
 }

@@ -9,7 +9,8 @@
 #   spaghetti to t = 60) and on `BM_JointStepFree`, the top symbols (needs linux-perf; skipped
 #   with a note without it);
 # - issue 17's pipeline: `efgsim_bench_render 90` alternating --gl egl and --gl osmesa, `runs`
-#   times each, with the MP4 and WebM pipelines as a share of ffmpeg alone in each run.
+#   times each; each run interleaves three runs of ffmpeg alone with three of the pipeline and
+#   gives the medians and the median share (pipeline / alone) of the pairs, with its range.
 # Run it on an idle machine from a Release build: nothing else should compete for the cores.
 set -euo pipefail
 
@@ -81,13 +82,13 @@ echo
 
 echo "## Issue 17: the movie pipelines at 1280x720 (frames/s; share of ffmpeg alone)"
 echo
-echo "Command: \`$render 90 --gl egl|osmesa\`, alternating"
+echo "Command: \`$render 90 --gl egl|osmesa --pairs 3\`, alternating; medians of three pairs"
 echo
-echo "| run | gl | draw+read | MP4 ffmpeg alone | MP4 pipeline | share (90 %) | WebM alone | WebM pipeline | share |"
+echo "| run | gl | draw+read | MP4 ffmpeg alone | MP4 pipeline | share (90 %), range | WebM alone | WebM pipeline | share, range |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
 for ((r = 1; r <= runs; ++r)); do
   for gl in egl osmesa; do
-    "$render" 90 --gl "$gl" >"$scratch/render.txt" 2>&1 || {
+    "$render" 90 --gl "$gl" --pairs 3 >"$scratch/render.txt" 2>&1 || {
       echo "| $r | $gl | failed: $(tail -n 1 "$scratch/render.txt") |"
       continue
     }
@@ -95,7 +96,10 @@ for ((r = 1; r <= runs; ++r)); do
     draw="$(fps 'draw+read only')"
     mp4a="$(fps 'MP4  ffmpeg alone')" mp4p="$(fps 'MP4  pipeline')"
     webma="$(fps 'WebM ffmpeg alone')" webmp="$(fps 'WebM pipeline')"
-    share() { awk -v p="$1" -v a="$2" 'BEGIN { if (a > 0) printf "%.0f %%", 100 * p / a }'; }
-    echo "| $r | $gl | $draw | $mp4a | $mp4p | $(share "$mp4p" "$mp4a") | $webma | $webmp | $(share "$webmp" "$webma") |"
+    share() {
+      sed -n "s/^$1 *[0-9.]* frames\/s (\([0-9]*\) % of its ffmpeg alone: the median of the pairs' shares, range \([0-9-]*\) %.*/\1 %, \2 %/p" \
+        "$scratch/render.txt" | head -n 1
+    }
+    echo "| $r | $gl | $draw | $mp4a | $mp4p | $(share 'MP4  pipeline') | $webma | $webmp | $(share 'WebM pipeline') |"
   done
 done
