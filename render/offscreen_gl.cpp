@@ -77,7 +77,10 @@ void OffscreenGl::begin(float r, float g, float b) {
   glViewport(0, 0, w_, h_);
   glClearColor(r, g, b, 1.0f);
   glClearStencil(0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  // Depth too, though nothing tests it: the stencil alone is a masked write into the
+  // combined depth-stencil buffer (read, merge, write), the whole buffer a plain fill
+  // (llvmpipe: 0.70 -> 0.40 ms a frame at 1280x720; frames byte-identical).
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
 void OffscreenGl::read(std::vector<std::uint8_t>& rgba) {
