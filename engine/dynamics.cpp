@@ -82,8 +82,7 @@ Dynamics Dynamics::build(std::shared_ptr<const Model> shared) {
     throw ModelError(model.constraints.front().key,
                      "Lagrange multiplier supports cannot be combined with joints; use "
                      "boundary = \"modified\" or \"penalty\"");
-  dyn.buildMass();
-  dyn.buildJointSolve();
+  dyn.buildMass();  // and buildJointSolve, which needs M1
   dyn.buildLoads();
   dyn.buildLagrange();
   // [initial]: the static start (refused with a rigid motion; the drives' coordinates held at
@@ -121,16 +120,17 @@ void Dynamics::buildMass() {
       stops_.emplace_back(std::nullopt);
   }
   buildDrives();
-  mass1_ = mass0_;
+  Eigen::SparseMatrix<double> mass1 = mass0_;
   if (!joints_.empty()) {
     std::vector<Eigen::Triplet<double>> t;
     for (const TranslationalJoint& j : joints_) j.addCondensation(t);
     Eigen::SparseMatrix<double> condensation(mass0_.rows(), mass0_.cols());
     condensation.setFromTriplets(t.begin(), t.end());
-    mass1_ += condensation;
+    mass1 += condensation;
   }
-  if (!massFactor_.factor(mass1_))
+  if (!massFactor_.factor(mass1))
     throw ModelError("beam", "the mass matrix is not positive definite");
+  buildJointSolve(mass1);
 }
 
 // Drives (engine/drive.hpp): M's column of each driven coordinate k is kept for the inertia
@@ -220,11 +220,11 @@ double Dynamics::driveReactions(double t, const Eigen::VectorXd& qdd, DynamicsWo
 
 // J6: the constant columns c_x, c_y (M_full's slider columns on the other coordinates) and
 // e_xi of the dense form; J7: each joint's constant data for the solve with M1.
-void Dynamics::buildJointSolve() {
+void Dynamics::buildJointSolve(const Eigen::SparseMatrix<double>& mass1) {
   const int n = model_->freeSize, J = static_cast<int>(joints_.size());
   constU_ = Eigen::MatrixXd::Zero(n, kCols * J);
   for (int k = 0; k < J; ++k) joints_[k].constantColumns(constU_.middleCols(kCols * k, kCols));
-  for (TranslationalJoint& j : joints_) j.prepareSolve(mass1_, massFactor_);
+  for (TranslationalJoint& j : joints_) j.prepareSolve(mass1, massFactor_);
 }
 
 // External loads as full vectors with a unit factor, and their histories' breakpoints.

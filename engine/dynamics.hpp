@@ -177,7 +177,7 @@ class Dynamics {
 
  private:
   void buildMass();
-  void buildJointSolve();
+  void buildJointSolve(const Eigen::SparseMatrix<double>& mass1);
   void buildLoads();
   void buildLagrange();
   void buildDrives();
@@ -211,10 +211,9 @@ class Dynamics {
     double scale = 1.0;
   };
   std::vector<Run> runs_;
-  Eigen::SparseMatrix<double> fullMass_;       // full x full
-  Eigen::SparseMatrix<double> mass0_;          // q x q: the constant part (+ mu at each xi)
-  Eigen::SparseMatrix<double> mass1_;          // q x q: M1 = M0 - sum_j c_j m_j^-1 c_j' (J7)
-  BandedLdlt massFactor_;                      // of M1 (M0 without joints)
+  Eigen::SparseMatrix<double> fullMass_;  // full x full
+  Eigen::SparseMatrix<double> mass0_;     // q x q: the constant part (+ mu at each xi)
+  BandedLdlt massFactor_;  // of M1 = M0 - sum_j c_j m_j^-1 c_j' (J7; M0 without joints)
   std::vector<TranslationalJoint> joints_;     // the elimination map's joint parts, in order
   std::vector<std::optional<EndStop>> stops_;  // per joint
   Eigen::MatrixXd constU_;    // the constant columns of U (c_x, c_y, e_xi per joint)
